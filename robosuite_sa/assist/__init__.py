@@ -1,0 +1,5 @@
+"""The shared-autonomy core: pure numpy, no simulator imports."""
+
+from robosuite_sa.assist.goals import GoalSet
+
+__all__ = ["GoalSet"]

@@ -1,0 +1,85 @@
+"""Candidate goals: the discrete set the robot infers the operator's intent over."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from robosuite_sa.errors import InvalidInput
+
+__all__ = ["GoalSet"]
+
+
+@dataclass(frozen=True)
+class GoalSet:
+    """Named goal positions, in metres in the world frame.
+
+    Args:
+        names: one unique, non-empty name per goal (e.g. ``("salt", "pepper")``).
+        positions: ``(G, 3)`` finite positions, row ``i`` belongs to ``names[i]``.
+
+    Raises:
+        InvalidInput: on empty, duplicate or non-string names, or positions that are not a
+            finite ``(G, 3)`` array with ``G == len(names) >= 1``.
+    """
+
+    names: tuple[str, ...]
+    positions: NDArray[np.float64] = field(repr=False)
+
+    def __init__(self, names: Sequence[str], positions: ArrayLike) -> None:
+        names_t = tuple(names)
+        if len(names_t) < 1:
+            raise InvalidInput("`names` must hold at least one goal name")
+        for n in names_t:
+            if not isinstance(n, str) or not n:
+                raise InvalidInput(f"goal names must be non-empty strings, got {n!r}")
+        if len(set(names_t)) != len(names_t):
+            dup = sorted({n for n in names_t if names_t.count(n) > 1})
+            raise InvalidInput(f"goal names must be unique; repeated: {', '.join(dup)}")
+        try:
+            pos = np.array(positions, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise InvalidInput(f"`positions` must be a numeric (G, 3) array: {exc}") from exc
+        if pos.shape != (len(names_t), 3):
+            raise InvalidInput(
+                f"`positions` must have shape ({len(names_t)}, 3) for {len(names_t)} names, "
+                f"got {pos.shape}"
+            )
+        if not np.all(np.isfinite(pos)):
+            raise InvalidInput("`positions` must be finite (no NaN or inf)")
+        pos.setflags(write=False)
+        object.__setattr__(self, "names", names_t)
+        object.__setattr__(self, "positions", pos)
+
+    def __len__(self) -> int:
+        return len(self.names)
+
+    def index(self, name: str) -> int:
+        """Index of the goal called ``name``.
+
+        Raises:
+            KeyError: naming the goals there are.
+        """
+        try:
+            return self.names.index(name)
+        except ValueError:
+            raise KeyError(f"no goal {name!r}; goals: {', '.join(self.names)}") from None
+
+    def position(self, name: str) -> NDArray[np.float64]:
+        """Position of the goal called ``name`` (a read-only ``(3,)`` view)."""
+        return self.positions[self.index(name)]
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, GoalSet):
+            return NotImplemented
+        return self.names == other.names and bool(np.array_equal(self.positions, other.positions))
+
+    def __hash__(self) -> int:
+        return hash((self.names, self.positions.tobytes()))
+
+    def same_names(self, other: GoalSet | None) -> bool:
+        """True when ``other`` has the same goal names in the same order."""
+        return other is not None and self.names == other.names

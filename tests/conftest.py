@@ -1,0 +1,11 @@
+"""Headless test environment, set before anything imports robosuite or pygame."""
+
+import os
+
+# robosuite forces EGL on Linux unless osmesa/glx is set; Mesa's EGL renders on the CPU.
+os.environ.setdefault("MUJOCO_GL", "egl")
+os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
+os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
+# robosuite.devices imports pynput, which needs an X display unless told otherwise.
+os.environ.setdefault("PYNPUT_BACKEND", "dummy")

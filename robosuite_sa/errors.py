@@ -31,6 +31,6 @@ class UnknownName(RobosuiteSAError, ValueError):
     """A name (task, mode, robot, camera, profile, ...) is not one of the allowed ones."""
 
 
-def unknown_name(kind: str, name: object, allowed: "list[str] | tuple[str, ...]") -> UnknownName:
+def unknown_name(kind: str, name: object, allowed: list[str] | tuple[str, ...]) -> UnknownName:
     """Build an :class:`UnknownName` whose message lists the allowed values."""
     return UnknownName(f"unknown {kind} {name!r}; allowed: {', '.join(map(str, allowed))}")

@@ -1,0 +1,198 @@
+"""Configuration of the shared-autonomy core, with the paper's and the reference code's presets."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, replace
+from typing import Any, Literal
+
+from robosuite_sa.errors import InvalidConfig, unknown_name
+
+__all__ = [
+    "MODES",
+    "NORMALIZERS",
+    "TARGETS",
+    "AssistConfig",
+    "Mode",
+    "Normalizer",
+    "Target",
+]
+
+Mode = Literal["teleop", "learning", "communication", "aligned"]
+Normalizer = Literal["exact", "none"]
+Target = Literal["expected", "argmax"]
+
+MODES: tuple[str, ...] = ("teleop", "learning", "communication", "aligned")
+"""The paper's conditions plus plain teleoperation (DESIGN.md, Modes)."""
+NORMALIZERS: tuple[str, ...] = ("exact", "none")
+TARGETS: tuple[str, ...] = ("expected", "argmax")
+PRESETS: tuple[str, ...] = ("paper", "reference")
+
+#: Metres per unit of OSC_POSE position action per control step, measured on robosuite 1.5.2's
+#: default Panda OSC_POSE controller at 20 Hz (steady end-effector speed 0.256 m/s per unit
+#: action; `benchmarks/calibrate_k.py` re-measures it for any robot).
+PANDA_K_20HZ = 0.0128
+
+
+def _check_range(name: str, value: float, lo: float, hi: float, *, lo_open: bool = False) -> None:
+    if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
+        raise InvalidConfig(f"`{name}` must be a finite number, got {value!r}")
+    bad_lo = value <= lo if lo_open else value < lo
+    if bad_lo or value > hi:
+        left = "(" if lo_open else "["
+        raise InvalidConfig(f"`{name}` must be in the range {left}{lo}, {hi}], got {value!r}")
+
+
+@dataclass(frozen=True, kw_only=True)
+class AssistConfig:
+    """Everything that parameterises goal inference, assistance and arbitration.
+
+    Use the presets :meth:`paper` and :meth:`reference` rather than building one by hand; change
+    a field with :meth:`replace`. Every field is checked in ``__post_init__`` and a bad value
+    raises :class:`~robosuite_sa.errors.InvalidConfig` naming the allowed range.
+    """
+
+    mode: Mode = "aligned"
+    """`teleop` (no assistance), `learning`, `communication` or `aligned` (DESIGN.md, Modes)."""
+    beta: float = 60.0
+    """Boltzmann rationality, in 1/m (it multiplies a cost in metres); range (0, 1e6]."""
+    k: float = PANDA_K_20HZ
+    """Metres of end-effector displacement per unit action per control step; range (0, 1]."""
+    normalizer: Normalizer = "exact"
+    """`exact`: the per-goal normaliser Z_i; `none`: the paper-literal proportionality."""
+    max_belief: float = 0.99
+    """Upper clip on any one goal's belief, so that the belief can always recover; (0.5, 1]."""
+    target: Target = "expected"
+    """`expected`: belief-weighted robot action (paper); `argmax`: most likely goal (ref. code)."""
+    gain: float = 0.5
+    """Robot action gain on (goal - s) / k, before clipping to the action limits; (0, 10]."""
+    alpha_min: float = 0.25
+    """Lowest arbitration weight, reached while the operator keeps giving input; [0, 1]."""
+    alpha_max: float = 1.0
+    """Highest arbitration weight, reached while the operator lets go; [alpha_min, 1]."""
+    alpha_start: float = 0.25
+    """Arbitration weight after a reset; [alpha_min, alpha_max]."""
+    step_up: float = 0.05
+    """Alpha increment per step while the operator gives no input; [0, 1]."""
+    step_down: float = 0.1
+    """Alpha decrement per step while the operator gives input; [0, 1]."""
+    input_threshold: float = 0.05
+    """Operator translation norms below this count as "no input"; [0, 1)."""
+    confidence_margin: float | None = None
+    """Alpha moves only while top belief - second belief >= this; None disables; [0, 1]."""
+    alpha_unconfident: float | None = None
+    """Alpha applied while the confidence gate is closed; required with the margin; [0, 1]."""
+
+    def __post_init__(self) -> None:
+        if self.mode not in MODES:
+            raise unknown_name("mode", self.mode, MODES)
+        if self.normalizer not in NORMALIZERS:
+            raise unknown_name("normalizer", self.normalizer, NORMALIZERS)
+        if self.target not in TARGETS:
+            raise unknown_name("target", self.target, TARGETS)
+        _check_range("beta", self.beta, 0.0, 1e6, lo_open=True)
+        _check_range("k", self.k, 0.0, 1.0, lo_open=True)
+        _check_range("max_belief", self.max_belief, 0.5, 1.0, lo_open=True)
+        _check_range("gain", self.gain, 0.0, 10.0, lo_open=True)
+        _check_range("alpha_min", self.alpha_min, 0.0, 1.0)
+        _check_range("alpha_max", self.alpha_max, self.alpha_min, 1.0)
+        _check_range("alpha_start", self.alpha_start, self.alpha_min, self.alpha_max)
+        _check_range("step_up", self.step_up, 0.0, 1.0)
+        _check_range("step_down", self.step_down, 0.0, 1.0)
+        _check_range("input_threshold", self.input_threshold, 0.0, 1.0)
+        if self.input_threshold >= 1.0:
+            raise InvalidConfig("`input_threshold` must be in the range [0, 1), got 1.0")
+        if (self.confidence_margin is None) != (self.alpha_unconfident is None):
+            raise InvalidConfig(
+                "`confidence_margin` and `alpha_unconfident` go together: set both or neither"
+            )
+        if self.confidence_margin is not None and self.alpha_unconfident is not None:
+            _check_range("confidence_margin", self.confidence_margin, 0.0, 1.0)
+            _check_range("alpha_unconfident", self.alpha_unconfident, 0.0, 1.0)
+
+    @property
+    def assists(self) -> bool:
+        """False in `teleop`: the blended action is then the operator's own."""
+        return self.mode != "teleop"
+
+    @property
+    def shows_belief(self) -> bool:
+        """True in the modes whose interface communicates the belief to the operator."""
+        return self.mode in ("communication", "aligned")
+
+    @property
+    def effort_weighted_by_belief(self) -> bool:
+        """True in `aligned`: the effort term of Q is weighted by the belief, w_i = b(theta_i)."""
+        return self.mode == "aligned"
+
+    def replace(self, **changes: Any) -> AssistConfig:
+        """A copy with ``changes`` applied (and validated)."""
+        return replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain dict of every field (JSON-serialisable)."""
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> AssistConfig:
+        """Inverse of :meth:`to_dict`; unknown keys raise InvalidConfig naming them."""
+        fields = set(cls.__dataclass_fields__)
+        extra = sorted(set(data) - fields)
+        if extra:
+            raise InvalidConfig(
+                f"unknown AssistConfig field(s): {', '.join(extra)}; "
+                f"allowed: {', '.join(sorted(fields))}"
+            )
+        return cls(**data)
+
+    @classmethod
+    def paper(cls, mode: str = "aligned", **overrides: Any) -> AssistConfig:
+        """The paper's equations, with defaults calibrated on robosuite's Panda at 20 Hz.
+
+        - ``normalizer="exact"`` and ``target="expected"``: the paper's Boltzmann likelihood
+          with its per-goal normaliser (DESIGN.md) and its belief-weighted robot action.
+        - ``k = 0.0128`` m: measured (0.256 m/s per unit action at 20 Hz, Panda OSC_POSE).
+        - ``beta = 60`` /m: with ``k = 0.0128`` one full push costs ``beta * k = 0.77`` nats at
+          most, so no single step decides; a steady full push toward one of two goals 0.20 m
+          apart and 0.40 m away reaches ``b >= 0.9`` in about 25 steps (1.3 s), well inside the
+          40 of the core's test, while 0.1-0.2 s of noisy aiming moves the belief little.
+        - ``max_belief = 0.99``: Javdani et al.'s clip, which the paper builds on.
+        - ``gain = 0.5``: the robot covers half the remaining distance per step before the
+          action limit clips it, so it brakes smoothly on the goal instead of overshooting.
+        - alpha in [0.25, 1.0] from 0.25, +0.05 / -0.10 per step: letting go hands full
+          control to the robot in 0.75 s; pushing takes it back within 0.4 s.
+        - ``input_threshold = 0.05``: above the stick's resting noise after the pad's deadzone.
+        """
+        return cls(mode=mode, **overrides)  # type: ignore[arg-type]
+
+    @classmethod
+    def reference(cls, mode: str = "aligned", **overrides: Any) -> AssistConfig:
+        """The constants of the paper's reference code.
+
+        Belief clip 0.95; a confidence gate that moves alpha only while the top belief exceeds
+        the second by 0.15, holding it at 0.25 otherwise; alpha starting at 0.4 within
+        [0.3, 1.0] with steps +0.03 / -0.04; the robot heads for the most likely goal.
+        """
+        base: dict[str, Any] = {
+            "mode": mode,
+            "max_belief": 0.95,
+            "target": "argmax",
+            "alpha_min": 0.3,
+            "alpha_max": 1.0,
+            "alpha_start": 0.4,
+            "step_up": 0.03,
+            "step_down": 0.04,
+            "confidence_margin": 0.15,
+            "alpha_unconfident": 0.25,
+        }
+        base.update(overrides)
+        return cls(**base)
+
+    @classmethod
+    def preset(cls, name: str, mode: str = "aligned", **overrides: Any) -> AssistConfig:
+        """:meth:`paper` or :meth:`reference` by name (`paper`, `reference`)."""
+        if name == "paper":
+            return cls.paper(mode, **overrides)
+        if name == "reference":
+            return cls.reference(mode, **overrides)
+        raise unknown_name("preset", name, PRESETS)

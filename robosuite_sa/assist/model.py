@@ -1,0 +1,213 @@
+"""The maths of goal inference, assistance and arbitration, as pure vectorised functions.
+
+Notation (DESIGN.md): ``s`` the end-effector position (m), ``theta_i`` the goals (m, shape
+``(G, 3)``), ``a_H`` the operator's translation command in the unit ball, ``u = k * a_H`` the
+displacement it asks for in one control step (m), ``U = k`` the largest such displacement,
+``w_i`` the effort weight (1, or the belief in the aligned mode).
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = [
+    "BELIEF_FLOOR",
+    "blend",
+    "clip_belief",
+    "cost",
+    "log_likelihood",
+    "log_normalizer",
+    "robot_action",
+    "update_alpha",
+    "update_belief",
+]
+
+FloatArray = NDArray[np.float64]
+
+#: No goal's belief drops below this, so that a goal can always be recovered in log space
+#: (an exact zero would stay zero for ever).
+BELIEF_FLOOR = 1e-12
+#: Gauss-Legendre nodes per radial panel of the normaliser's quadrature.
+QUAD_NODES = 16
+_LOG_2PI = math.log(2.0 * math.pi)
+
+
+@lru_cache(maxsize=8)
+def _gauss_legendre_unit(n: int) -> tuple[FloatArray, FloatArray]:
+    """Nodes and weights of n-point Gauss-Legendre on [0, 1]."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    return 0.5 * (x + 1.0), 0.5 * w
+
+
+def cost(
+    s: FloatArray, u: FloatArray, goals: FloatArray, effort_weight: FloatArray | float
+) -> FloatArray:
+    """The paper's cost Q for every goal at once (lower is better).
+
+    ``Q_i(s, u) = d(s + u, theta_i) - d(s, theta_i) + w_i * |u|``
+
+    Args:
+        s: ``(3,)`` end-effector position (m).
+        u: ``(3,)`` displacement asked for in one step (m).
+        goals: ``(G, 3)`` goal positions (m).
+        effort_weight: ``w_i``, a scalar or ``(G,)``.
+
+    Returns:
+        ``(G,)`` costs in metres.
+    """
+    d_now = np.sqrt(np.sum((goals - s) ** 2, axis=1))
+    d_next = np.sqrt(np.sum((goals - (s + u)) ** 2, axis=1))
+    return d_next - d_now + effort_weight * math.sqrt(float(u @ u))
+
+
+def log_normalizer(
+    distances: FloatArray, effort_weight: FloatArray, beta: float, radius: float
+) -> FloatArray:
+    """``log Z_i`` for every goal: the Boltzmann normaliser over the ball of actions.
+
+    ``Z_i = integral over |u| <= U of exp(-beta * Q_i(s, u)) du``
+
+    In spherical coordinates about the direction to the goal, with ``D = d(s, theta_i)``,
+    ``r = |u|`` and ``c`` the cosine of the angle between ``u`` and ``theta_i - s``,
+    ``d(s + u, theta_i) = rho = sqrt(D^2 + r^2 - 2 D r c)``, and substituting ``rho`` for ``c``
+    (``dc = -rho drho / (D r)``) the angular integral is closed-form:
+
+    ``int_{-1}^{1} exp(-beta (rho - D)) dc = e^{beta D} [h(beta a) - h(beta b)] / (beta^2 D r)``
+
+    with ``a = |D - r|``, ``b = D + r`` and ``h(x) = e^{-x} (1 + x)``. What remains,
+
+    ``Z_i = int_0^U 2 pi r^2 e^{-beta w_i r} (angular integral) dr``,
+
+    is computed with a fixed Gauss-Legendre rule on two panels, ``[0, min(D, U)]`` and
+    ``[min(D, U), U]`` (the integrand has a kink at ``r = D``), all in log space, vectorised
+    over goals: deterministic, finite for any ``beta`` up to 1e6, and microseconds.
+
+    Args:
+        distances: ``(G,)`` ``D_i = d(s, theta_i)`` in metres.
+        effort_weight: ``(G,)`` ``w_i``.
+        beta: rationality, > 0.
+        radius: ``U``, the ball's radius in metres (> 0).
+
+    Returns:
+        ``(G,)`` ``log Z_i``.
+    """
+    t, wq = _gauss_legendre_unit(QUAD_NODES)
+    d = np.maximum(distances, 1e-12)[:, None]  # D = 0 is the limit of the same formula
+    split = np.minimum(d, radius)
+    # Radii and quadrature weights of both panels, shape (G, 2n).
+    r = np.concatenate([split * t, split + (radius - split) * t], axis=1)
+    with np.errstate(divide="ignore"):
+        log_w = np.log(np.concatenate([split * wq, (radius - split) * wq], axis=1))
+    xa = beta * np.abs(d - r)
+    xb = beta * (d + r)
+    log_ha = np.log1p(xa) - xa
+    log_hb = np.log1p(xb) - xb
+    # log[h(xa) - h(xb)] = log h(xa) + log(1 - h(xb)/h(xa)), with h(xb) <= h(xa).
+    log_diff = log_ha + np.log(-np.expm1(np.minimum(log_hb - log_ha, -1e-300)))
+    log_angular = beta * d - 2.0 * math.log(beta) - np.log(d * r) + log_diff
+    terms = log_w + _LOG_2PI + 2.0 * np.log(r) - beta * effort_weight[:, None] * r + log_angular
+    top = np.max(terms, axis=1, keepdims=True)
+    return (top + np.log(np.sum(np.exp(terms - top), axis=1, keepdims=True)))[:, 0]
+
+
+def log_likelihood(
+    s: FloatArray,
+    u: FloatArray,
+    goals: FloatArray,
+    effort_weight: FloatArray,
+    beta: float,
+    radius: float,
+    *,
+    normalize: bool = True,
+) -> FloatArray:
+    """``log P(u | s, theta_i)`` for every goal (maximum-entropy Boltzmann model).
+
+    ``log P(u | s, theta_i) = -beta * Q_i(s, u) - log Z_i``; with ``normalize=False`` the
+    paper-literal ``-beta * Q_i(s, u)`` (the proportionality alone), under which an input of
+    zero carries no information.
+    """
+    ll = -beta * cost(s, u, goals, effort_weight)
+    if normalize:
+        distances = np.sqrt(np.sum((goals - s) ** 2, axis=1))
+        ll = ll - log_normalizer(distances, effort_weight, beta, radius)
+    return ll
+
+
+def clip_belief(belief: FloatArray, max_belief: float) -> FloatArray:
+    """Floor every goal at :data:`BELIEF_FLOOR` and clip the top one at ``max_belief``.
+
+    The mass removed from the top goal is shared among the others in proportion to their
+    belief, so the result still sums to one. With a single goal the belief is ``[1]``.
+    """
+    g = belief.shape[0]
+    if g == 1:
+        return np.ones(1)
+    b = np.maximum(belief, BELIEF_FLOOR)
+    b = b / b.sum()
+    top = int(np.argmax(b))
+    if b[top] > max_belief:
+        b[top] = 0.0
+        b = b * ((1.0 - max_belief) / b.sum())  # the others' own sum: 1 - b[top] cancels
+        b[top] = max_belief
+    return b
+
+
+def update_belief(
+    belief: FloatArray, log_lik: FloatArray, max_belief: float
+) -> FloatArray:
+    """One recursive Bayesian update, in log space.
+
+    ``log b'(theta_i) = log b(theta_i) + log P(u | s, theta_i)``, normalised with logsumexp,
+    then :func:`clip_belief`.
+    """
+    log_post = np.log(np.maximum(belief, BELIEF_FLOOR)) + log_lik
+    post = np.exp(log_post - np.max(log_post))
+    return clip_belief(post / post.sum(), max_belief)
+
+
+def robot_action(
+    s: FloatArray, goals: FloatArray, belief: FloatArray, k: float, gain: float, target: str
+) -> FloatArray:
+    """The robot's translation command, in the operator's units (unit action = k m/step).
+
+    ``a_R = gain * sum_i b(theta_i) * (theta_i - s) / k``  (``target="expected"``, the paper)
+    ``a_R = gain * (theta_argmax - s) / k``                (``target="argmax"``, ref. code)
+
+    then scaled down, direction kept, so that no component leaves [-1, 1].
+    """
+    if target == "argmax":
+        delta = goals[int(np.argmax(belief))] - s
+    else:
+        delta = belief @ (goals - s)
+    a = (gain / k) * delta
+    peak = float(np.max(np.abs(a)))
+    return a / peak if peak > 1.0 else a
+
+
+def blend(human: FloatArray, robot: FloatArray, alpha: float) -> FloatArray:
+    """``a_B = (1 - alpha) * a_H + alpha * a_R``."""
+    return (1.0 - alpha) * human + alpha * robot
+
+
+def update_alpha(
+    alpha: float,
+    human_norm: float,
+    *,
+    input_threshold: float,
+    step_up: float,
+    step_down: float,
+    alpha_min: float,
+    alpha_max: float,
+) -> float:
+    """The arbitration schedule.
+
+    ``alpha <- min(alpha + step_up, alpha_max)``   while ``|a_H| < input_threshold``
+    ``alpha <- max(alpha - step_down, alpha_min)`` otherwise.
+    """
+    if human_norm < input_threshold:
+        return min(alpha + step_up, alpha_max)
+    return max(alpha - step_down, alpha_min)

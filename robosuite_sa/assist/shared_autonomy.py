@@ -1,0 +1,228 @@
+"""The stateful shared-autonomy loop: belief, robot action, blend and alpha, one step at a time."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from robosuite_sa.assist import model
+from robosuite_sa.assist.config import AssistConfig
+from robosuite_sa.assist.goals import GoalSet
+from robosuite_sa.errors import InvalidInput
+
+__all__ = ["AssistStep", "SharedAutonomy", "as_vector"]
+
+
+def as_vector(value: ArrayLike, name: str, size: int = 3) -> NDArray[np.float64]:
+    """``value`` as a finite float64 vector of ``size`` entries.
+
+    Raises:
+        InvalidInput: naming ``name`` and the expected shape, on a wrong shape, NaN or inf.
+    """
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInput(f"`{name}` must be a numeric array of shape ({size},): {exc}") from exc
+    if arr.shape != (size,):
+        raise InvalidInput(f"`{name}` must have shape ({size},), got {arr.shape}")
+    if not np.isfinite(arr).all():
+        raise InvalidInput(f"`{name}` must be finite (no NaN or inf), got {arr.tolist()}")
+    return arr
+
+
+@dataclass(frozen=True)
+class AssistStep:
+    """What one step of :class:`SharedAutonomy` decided.
+
+    Attributes:
+        belief: ``(G,)`` posterior over the goals after this step's input.
+        robot_action: ``(3,)`` the robot's translation command ``a_R`` (unit-action units).
+        blended_action: ``(3,)`` ``a_B``, what should be sent to the controller.
+        alpha: the arbitration weight used for this blend.
+        goal_names: the goals ``belief`` refers to, in order.
+        human_action: ``(3,)`` the operator's translation, clipped to [-1, 1] per component.
+    """
+
+    belief: NDArray[np.float64]
+    robot_action: NDArray[np.float64]
+    blended_action: NDArray[np.float64]
+    alpha: float
+    goal_names: tuple[str, ...]
+    human_action: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
+
+    @property
+    def most_likely_goal(self) -> str:
+        """Name of the goal with the highest belief."""
+        return self.goal_names[int(np.argmax(self.belief))]
+
+    def belief_by_name(self) -> dict[str, float]:
+        """The belief as ``{goal name: probability}``."""
+        return {n: float(b) for n, b in zip(self.goal_names, self.belief, strict=True)}
+
+
+class SharedAutonomy:
+    """Infers the operator's goal and blends assistance into their commands (DESIGN.md).
+
+    Each :meth:`step` takes the end-effector position ``s`` and the operator's translation
+    command ``a_H`` (robosuite's position action, nominally in [-1, 1] per axis), and:
+
+    1. takes ``a_H`` into the unit ball for the inference (a full push is a unit vector) and
+       forms ``u = k * a_H``;
+    2. updates the belief with the Boltzmann likelihood of ``u`` under every goal, with effort
+       weight ``w_i = 1`` (`teleop`, `learning`, `communication`) or ``w_i = b(theta_i)``
+       (`aligned`), and the exact normaliser unless ``normalizer="none"``;
+    3. computes the robot action from the updated belief and blends it with ``a_H`` by alpha;
+    4. moves alpha by the schedule (and the confidence gate, if configured).
+
+    In `teleop` mode the belief is still inferred (for metrics) but alpha is 0 and the
+    blended action is the operator's own.
+
+    Example:
+        >>> sa = SharedAutonomy(AssistConfig.paper("aligned"))
+        >>> sa.reset(GoalSet(["a", "b"], [[0.4, 0.1, 0.0], [0.4, -0.1, 0.0]]))
+        >>> out = sa.step([0.0, 0.0, 0.0], [1.0, 0.25, 0.0])
+        >>> out.goal_names
+        ('a', 'b')
+    """
+
+    def __init__(self, config: AssistConfig | None = None) -> None:
+        self.config = config if config is not None else AssistConfig.paper()
+        self._goals: GoalSet | None = None
+        self._belief = np.ones(1)
+        self._alpha = self._start_alpha()
+        self._schedule_alpha = self.config.alpha_start
+
+    def _start_alpha(self) -> float:
+        return self.config.alpha_start if self.config.assists else 0.0
+
+    @property
+    def goals(self) -> GoalSet | None:
+        """The goal set of the current phase (None before :meth:`reset`)."""
+        return self._goals
+
+    @property
+    def belief(self) -> NDArray[np.float64]:
+        """A copy of the current belief over :attr:`goals`."""
+        return self._belief.copy()
+
+    @property
+    def alpha(self) -> float:
+        """The arbitration weight the last step used (``alpha_start`` after a reset)."""
+        return self._alpha
+
+    def reset(self, goals: GoalSet, prior: ArrayLike | None = None) -> None:
+        """Start over with ``goals``: belief from ``prior`` (uniform if None), alpha from start.
+
+        Raises:
+            InvalidInput: if ``prior`` is not a finite, non-negative ``(G,)`` vector with a
+                positive sum.
+        """
+        if not isinstance(goals, GoalSet):
+            raise InvalidInput(f"`goals` must be a GoalSet, got {type(goals).__name__}")
+        g = len(goals)
+        if prior is None:
+            belief = np.full(g, 1.0 / g)
+        else:
+            p = as_vector(prior, "prior", g)
+            if (p < 0).any() or p.sum() <= 0:
+                raise InvalidInput("`prior` must be non-negative with a positive sum")
+            belief = p / p.sum()
+        self._goals = goals
+        self._belief = model.clip_belief(belief, self.config.max_belief)
+        self._schedule_alpha = self.config.alpha_start
+        self._alpha = self._start_alpha()
+
+    def set_goals(self, goals: GoalSet, prior: ArrayLike | None = None) -> bool:
+        """Follow a goal set that may have changed: restart (as :meth:`reset`) only if it did.
+
+        A phase change shows as new goal names, and restarts the belief from the prior and
+        alpha from its start. Goals whose names are unchanged but whose positions moved (an
+        item nudged, a carried item's base) keep the belief and alpha.
+
+        Returns:
+            True if the goal names changed and everything restarted.
+        """
+        if goals.same_names(self._goals):
+            self._goals = goals
+            return False
+        self.reset(goals, prior)
+        return True
+
+    def step(self, eef_pos: ArrayLike, human_translation: ArrayLike) -> AssistStep:
+        """Advance one control step.
+
+        Args:
+            eef_pos: ``(3,)`` end-effector position in metres (world frame).
+            human_translation: ``(3,)`` the operator's translation action (clipped to [-1, 1]).
+
+        Returns:
+            The new belief, the robot and blended actions and the alpha used.
+
+        Raises:
+            RuntimeError: if :meth:`reset` was never called.
+            InvalidInput: on a wrong shape, NaN or inf.
+        """
+        if self._goals is None:
+            raise RuntimeError("SharedAutonomy.step() called before reset(goals)")
+        cfg = self.config
+        s = as_vector(eef_pos, "eef_pos")
+        a_h = np.clip(as_vector(human_translation, "human_translation"), -1.0, 1.0)
+        norm = math.sqrt(float(a_h @ a_h))
+        a_unit = a_h / norm if norm > 1.0 else a_h
+        goals = self._goals.positions
+
+        weight = self._belief if cfg.effort_weighted_by_belief else np.ones(len(goals))
+        log_lik = model.log_likelihood(
+            s,
+            cfg.k * a_unit,
+            goals,
+            weight,
+            cfg.beta,
+            cfg.k,
+            normalize=cfg.normalizer == "exact",
+        )
+        self._belief = model.update_belief(self._belief, log_lik, cfg.max_belief)
+        a_r = model.robot_action(s, goals, self._belief, cfg.k, cfg.gain, cfg.target)
+
+        if cfg.assists:
+            alpha = self._next_alpha(min(norm, 1.0))
+            a_b = model.blend(a_h, a_r, alpha)
+        else:
+            alpha, a_b = 0.0, a_h.copy()
+        self._alpha = alpha
+        return AssistStep(
+            belief=self._belief.copy(),
+            robot_action=a_r,
+            blended_action=a_b,
+            alpha=alpha,
+            goal_names=self._goals.names,
+            human_action=a_h,
+        )
+
+    def _next_alpha(self, human_norm: float) -> float:
+        """Move the schedule, unless the confidence gate holds alpha low."""
+        cfg = self.config
+        if cfg.confidence_margin is not None and cfg.alpha_unconfident is not None:
+            if _top_margin(self._belief) < cfg.confidence_margin:
+                return cfg.alpha_unconfident
+        self._schedule_alpha = model.update_alpha(
+            self._schedule_alpha,
+            human_norm,
+            input_threshold=cfg.input_threshold,
+            step_up=cfg.step_up,
+            step_down=cfg.step_down,
+            alpha_min=cfg.alpha_min,
+            alpha_max=cfg.alpha_max,
+        )
+        return self._schedule_alpha
+
+
+def _top_margin(belief: NDArray[np.float64]) -> float:
+    """Top belief minus the second (the top belief itself for a single goal)."""
+    if belief.shape[0] == 1:
+        return float(belief[0])
+    two = np.partition(belief, -2)[-2:]
+    return float(two[1] - two[0])

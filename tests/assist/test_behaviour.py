@@ -1,0 +1,162 @@
+"""The behaviour issue #2 asks of the core, each as a test that could fail."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from robosuite_sa.assist import AssistConfig, GoalSet, SharedAutonomy
+
+K = AssistConfig.paper().k
+# Goals A and B 0.20 m apart, both about 0.41 m from the start.
+A = np.array([0.40, 0.10, 0.0])
+B = np.array([0.40, -0.10, 0.0])
+GOALS = GoalSet(["A", "B"], [A, B])
+START = np.zeros(3)
+
+
+def unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v)
+
+
+def make(mode: str, prior=None, preset: str = "paper", **kw) -> SharedAutonomy:
+    sa = SharedAutonomy(AssistConfig.preset(preset, mode, **kw))
+    sa.reset(GOALS, prior)
+    return sa
+
+
+def test_consistent_input_toward_a_is_inferred_within_40_steps() -> None:
+    sa = make("learning")
+    s = START.copy()
+    trace = []
+    for _ in range(40):
+        out = sa.step(s, unit(A - s))
+        s = s + K * out.blended_action  # the controller moves by k per unit action
+        trace.append(out.belief[0])
+    assert max(trace) >= 0.9, f"b(A) only reached {max(trace):.3f} in 40 steps"
+    assert trace[-1] >= 0.9  # and it stays there
+
+
+@pytest.mark.parametrize("prior", [None, [0.7, 0.3]], ids=["uniform", "favours-A"])
+@pytest.mark.parametrize("mode", ["learning", "communication"])
+def test_zero_input_changes_nothing_without_belief_weighted_effort(mode, prior) -> None:
+    sa = make(mode, prior)
+    before = sa.belief
+    for _ in range(20):
+        sa.step(START, np.zeros(3))
+    np.testing.assert_allclose(sa.belief, before, atol=1e-9)
+
+
+def test_letting_go_raises_the_shown_goal_monotonically_in_aligned_mode() -> None:
+    cfg = AssistConfig.paper("aligned")
+    sa = make("aligned", [0.6, 0.4])
+    trace = [sa.belief[0]]
+    for _ in range(20):
+        trace.append(sa.step(START, np.zeros(3)).belief[0])
+    trace = np.array(trace)
+    rising = np.diff(trace)
+    # Strictly rising until it reaches the clip, then held there.
+    assert np.all((rising > 0) | np.isclose(trace[1:], cfg.max_belief)), trace
+    assert trace[-1] > 0.9
+    assert trace.max() <= cfg.max_belief + 1e-12
+
+
+def test_letting_go_is_uninformative_without_the_normaliser() -> None:
+    sa = make("aligned", [0.6, 0.4], normalizer="none")
+    for _ in range(20):
+        sa.step(START, np.zeros(3))
+    np.testing.assert_allclose(sa.belief, [0.6, 0.4], atol=1e-9)
+
+
+def steps_until_b_exceeds_half(mode: str, normalizer: str) -> int:
+    sa = make(mode, [0.8, 0.2], normalizer=normalizer)
+    s = START.copy()
+    for step in range(1, 500):
+        a_h = unit(B - s)
+        out = sa.step(s, a_h)
+        s = s + K * a_h
+        if out.belief[1] > 0.5:
+            return step
+    raise AssertionError(f"{mode}/{normalizer}: b(B) never exceeded 0.5")
+
+
+@pytest.mark.parametrize("normalizer", ["exact", "none"])
+def test_contradicting_input_is_heard_sooner_in_aligned_mode(normalizer) -> None:
+    aligned = steps_until_b_exceeds_half("aligned", normalizer)
+    learning = steps_until_b_exceeds_half("learning", normalizer)
+    assert aligned < learning, (aligned, learning)
+
+
+def test_alpha_rises_to_max_and_falls_to_min_within_bounds() -> None:
+    cfg = AssistConfig.paper("aligned")
+    sa = make("aligned")
+    alphas = [sa.step(START, np.zeros(3)).alpha for _ in range(40)]
+    assert alphas[-1] == pytest.approx(cfg.alpha_max)
+    assert np.all(np.diff(alphas) >= 0)
+    alphas += [sa.step(START, unit(A)).alpha for _ in range(40)]
+    assert alphas[-1] == pytest.approx(cfg.alpha_min)
+    assert min(alphas) >= cfg.alpha_min - 1e-12
+    assert max(alphas) <= cfg.alpha_max + 1e-12
+
+
+def test_reference_gate_holds_alpha_while_the_top_two_are_close() -> None:
+    sa = make("learning", [0.55, 0.45], preset="reference")
+    # Zero input in learning mode leaves the belief at 0.55/0.45: margin 0.10 < 0.15.
+    alphas = [sa.step(START, np.zeros(3)).alpha for _ in range(20)]
+    assert alphas == [0.25] * 20
+    # Once the margin exceeds 0.15 the schedule moves from its start value, 0.4.
+    sa = make("learning", [0.7, 0.3], preset="reference")
+    alphas = [sa.step(START, np.zeros(3)).alpha for _ in range(30)]
+    assert alphas[0] == pytest.approx(0.43)
+    assert alphas[-1] == pytest.approx(1.0)
+
+
+def test_teleop_mode_passes_the_operator_through() -> None:
+    sa = make("teleop")
+    a_h = np.array([0.3, -0.2, 0.9])
+    out = sa.step(START, a_h)
+    np.testing.assert_array_equal(out.blended_action, a_h)
+    assert out.alpha == 0.0
+
+
+def test_blend_uses_the_updated_belief_and_alpha() -> None:
+    cfg = AssistConfig.paper("aligned")
+    sa = make("aligned")
+    a_h = np.array([0.5, 0.5, 0.0])
+    out = sa.step(START, a_h)
+    expected_r = cfg.gain * (out.belief @ (GOALS.positions - START)) / cfg.k
+    expected_r = expected_r / max(1.0, np.abs(expected_r).max())
+    np.testing.assert_allclose(out.robot_action, expected_r)
+    np.testing.assert_allclose(
+        out.blended_action, (1 - out.alpha) * a_h + out.alpha * out.robot_action
+    )
+
+
+def test_argmax_target_heads_for_the_most_likely_goal() -> None:
+    sa = make("aligned", [0.3, 0.7], target="argmax")
+    out = sa.step(START, np.zeros(3))
+    direction = unit(out.robot_action)
+    np.testing.assert_allclose(direction, unit(B - START), atol=1e-9)
+
+
+def test_new_goal_names_restart_the_belief_same_names_keep_it() -> None:
+    sa = make("learning")
+    for _ in range(10):
+        sa.step(START, unit(A))
+    favoured = sa.belief
+    assert favoured[0] > 0.6
+    moved = GoalSet(["A", "B"], [A + 0.01, B])
+    assert sa.set_goals(moved) is False
+    np.testing.assert_array_equal(sa.belief, favoured)
+    new = GoalSet(["plate", "mug", "base"], [[0.5, 0, 0], [0.5, 0.2, 0], [0.3, 0, 0]])
+    assert sa.set_goals(new) is True
+    np.testing.assert_allclose(sa.belief, np.full(3, 1 / 3))
+    assert sa.alpha == AssistConfig.paper().alpha_start
+
+
+def test_single_goal_is_certain() -> None:
+    sa = SharedAutonomy(AssistConfig.paper("aligned"))
+    sa.reset(GoalSet(["only"], [A]))
+    out = sa.step(START, unit(B))
+    np.testing.assert_array_equal(out.belief, [1.0])
+    assert out.most_likely_goal == "only"

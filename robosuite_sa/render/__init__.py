@@ -1,0 +1,30 @@
+"""Showing the robot's belief: the HUD drawn on frames, and writing frames to disk.
+
+- :class:`BeliefOverlay` draws a :class:`HudState` (belief per goal, alpha, mode, phase) on
+  an upright RGB frame, the paper's "interface"; :class:`OverlayStyle` sets its look.
+- :func:`shows_interface` says in which modes the operator sees the belief.
+- :class:`VideoRecorder` writes mp4 files; :func:`save_png` writes a still.
+"""
+
+from robosuite_sa.render.modes import shows_interface
+from robosuite_sa.render.overlay import (
+    BeliefOverlay,
+    GoalRowLayout,
+    HudLayout,
+    HudState,
+    OverlayStyle,
+    Rect,
+)
+from robosuite_sa.render.video import VideoRecorder, save_png
+
+__all__ = [
+    "BeliefOverlay",
+    "GoalRowLayout",
+    "HudLayout",
+    "HudState",
+    "OverlayStyle",
+    "Rect",
+    "VideoRecorder",
+    "save_png",
+    "shows_interface",
+]

@@ -154,8 +154,9 @@ class AssistConfig:
         - ``k = 0.0128`` m: measured (0.256 m/s per unit action at 20 Hz, Panda OSC_POSE).
         - ``beta = 60`` /m: with ``k = 0.0128`` one full push costs ``beta * k = 0.77`` nats at
           most, so no single step decides; a steady full push toward one of two goals 0.20 m
-          apart and 0.40 m away reaches ``b >= 0.9`` in about 25 steps (1.3 s), well inside the
-          40 of the core's test, while 0.1-0.2 s of noisy aiming moves the belief little.
+          apart and 0.41 m away reaches ``b >= 0.9`` in 15 steps (0.75 s) in `learning` and in
+          20 in `aligned` (where effort toward the leading goal counts against it), well inside
+          the 40 of the core's test, while a few steps of noisy aiming move the belief little.
         - ``max_belief = 0.99``: Javdani et al.'s clip, which the paper builds on.
         - ``gain = 0.5``: the robot covers half the remaining distance per step before the
           action limit clips it, so it brakes smoothly on the goal instead of overshooting.

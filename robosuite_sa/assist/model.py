@@ -43,6 +43,11 @@ def _gauss_legendre_unit(n: int) -> tuple[FloatArray, FloatArray]:
     return 0.5 * (x + 1.0), 0.5 * w
 
 
+def _distances(s: FloatArray, goals: FloatArray) -> FloatArray:
+    diff = goals - s
+    return np.sqrt(np.einsum("ij,ij->i", diff, diff))
+
+
 def cost(
     s: FloatArray, u: FloatArray, goals: FloatArray, effort_weight: FloatArray | float
 ) -> FloatArray:
@@ -59,9 +64,13 @@ def cost(
     Returns:
         ``(G,)`` costs in metres.
     """
-    d_now = np.sqrt(np.sum((goals - s) ** 2, axis=1))
-    d_next = np.sqrt(np.sum((goals - (s + u)) ** 2, axis=1))
-    return d_next - d_now + effort_weight * math.sqrt(float(u @ u))
+    return _cost(_distances(s, goals), s, u, goals, effort_weight)
+
+
+def _cost(
+    d_now: FloatArray, s: FloatArray, u: FloatArray, goals: FloatArray, w: FloatArray | float
+) -> FloatArray:
+    return _distances(s + u, goals) - d_now + w * math.sqrt(float(u @ u))
 
 
 def log_normalizer(
@@ -82,9 +91,11 @@ def log_normalizer(
 
     ``Z_i = int_0^U 2 pi r^2 e^{-beta w_i r} (angular integral) dr``,
 
-    is computed with a fixed Gauss-Legendre rule on two panels, ``[0, min(D, U)]`` and
-    ``[min(D, U), U]`` (the integrand has a kink at ``r = D``), all in log space, vectorised
-    over goals: deterministic, finite for any ``beta`` up to 1e6, and microseconds.
+    is a smooth 1-D integral for ``D >= U``, computed with a fixed Gauss-Legendre rule of
+    :data:`QUAD_NODES` nodes, as a direct sum while that is safe. When a goal lies inside the
+    ball (``D < U``) the integrand has a kink at ``r = D`` and the rule is applied on
+    ``[0, D]`` and ``[D, U]``, in log space (as for very large ``beta``). Vectorised over
+    goals: deterministic, finite for any ``beta`` in the configured range, and microseconds.
 
     Args:
         distances: ``(G,)`` ``D_i = d(s, theta_i)`` in metres.
@@ -95,18 +106,64 @@ def log_normalizer(
     Returns:
         ``(G,)`` ``log Z_i``.
     """
+    d_min = float(distances.min())
+    if d_min >= radius and beta * radius <= _DIRECT_MAX_BETA_U and beta * d_min >= 1e-3:
+        return _log_normalizer_direct(distances, effort_weight, beta, radius)
+    return _log_normalizer_two_panels(distances, effort_weight, beta, radius)
+
+
+#: Above this ``beta * U`` the direct sum could overflow; the log-space rule takes over.
+_DIRECT_MAX_BETA_U = 30.0
+
+
+@lru_cache(maxsize=64)
+def _direct_weights(beta: float, radius: float, n: int) -> tuple[FloatArray, FloatArray]:
+    """Per-node constants of the direct rule: ``beta * r_j`` and the ``(n, 2)`` weights.
+
+    With ``c_j = U w_j 2 pi r_j / beta^2``, ``A_j = 1 - e^{-2 beta r_j}`` and
+    ``B_j = beta r_j (1 + e^{-2 beta r_j})``, the columns are ``c_j A_j`` and ``c_j B_j``.
+    """
+    t, wq = _gauss_legendre_unit(n)
+    r = radius * t
+    br = beta * r
+    c = radius * wq * 2.0 * math.pi * r / beta**2
+    e = np.exp(-2.0 * br)
+    return br, np.stack([c * -np.expm1(-2.0 * br), c * br * (1.0 + e)], axis=1)
+
+
+def _log_normalizer_direct(
+    distances: FloatArray, effort_weight: FloatArray, beta: float, radius: float
+) -> FloatArray:
+    """:func:`log_normalizer` for ``D >= U``, as a plain sum (no logs inside).
+
+    For ``D >= U`` one panel suffices, and ``(1 + beta a) e^{-beta a} - (1 + beta b)
+    e^{-beta b}``, times ``e^{beta D}``, is ``(1 + beta D) A_j - B_j`` at node ``r_j``, so
+
+    ``Z_i D_i = sum_j c_j e^{beta r_j (1 - w_i)} [(1 + beta D_i) A_j - B_j]``.
+
+    Safe while ``beta U`` is moderate (no overflow) and ``beta D`` is not tiny (no
+    cancellation); :func:`log_normalizer` checks both before it comes here.
+    """
+    br, weights = _direct_weights(beta, radius, QUAD_NODES)
+    sums = np.dot(np.exp((1.0 - effort_weight)[:, None] * br), weights)
+    return np.log(((1.0 + beta * distances) * sums[:, 0] - sums[:, 1]) / distances)
+
+
+def _log_normalizer_two_panels(
+    distances: FloatArray, effort_weight: FloatArray, beta: float, radius: float
+) -> FloatArray:
+    """:func:`log_normalizer` split at ``r = min(D, U)``, for goals within reach of one step."""
     t, wq = _gauss_legendre_unit(QUAD_NODES)
     d = np.maximum(distances, 1e-12)[:, None]  # D = 0 is the limit of the same formula
     split = np.minimum(d, radius)
-    # Radii and quadrature weights of both panels, shape (G, 2n).
     r = np.concatenate([split * t, split + (radius - split) * t], axis=1)
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore"):  # a zero-width second panel has weight 0
         log_w = np.log(np.concatenate([split * wq, (radius - split) * wq], axis=1))
     xa = beta * np.abs(d - r)
     xb = beta * (d + r)
     log_ha = np.log1p(xa) - xa
     log_hb = np.log1p(xb) - xb
-    # log[h(xa) - h(xb)] = log h(xa) + log(1 - h(xb)/h(xa)), with h(xb) <= h(xa).
+    # log[h(xa) - h(xb)] = log h(xa) + log(1 - h(xb)/h(xa)), with h(xb) < h(xa).
     log_diff = log_ha + np.log(-np.expm1(np.minimum(log_hb - log_ha, -1e-300)))
     log_angular = beta * d - 2.0 * math.log(beta) - np.log(d * r) + log_diff
     terms = log_w + _LOG_2PI + 2.0 * np.log(r) - beta * effort_weight[:, None] * r + log_angular
@@ -130,10 +187,30 @@ def log_likelihood(
     paper-literal ``-beta * Q_i(s, u)`` (the proportionality alone), under which an input of
     zero carries no information.
     """
-    ll = -beta * cost(s, u, goals, effort_weight)
+    diff = goals - s
+    return _log_likelihood(
+        diff, np.sqrt(np.einsum("ij,ij->i", diff, diff)), u, effort_weight, beta, radius, normalize
+    )
+
+
+def _log_likelihood(
+    diff: FloatArray,
+    d_now: FloatArray,
+    u: FloatArray,
+    effort_weight: FloatArray,
+    beta: float,
+    radius: float,
+    normalize: bool,
+) -> FloatArray:
+    """:func:`log_likelihood` from ``diff = goals - s`` and its norms, computed once a step.
+
+    ``d(s + u, theta)^2 = D^2 - 2 u . (theta - s) + |u|^2`` saves a second pass over goals.
+    """
+    uu = float(np.dot(u, u))
+    d_next = np.sqrt(np.maximum(d_now * d_now - 2.0 * np.dot(diff, u) + uu, 0.0))
+    ll = (d_now - d_next - effort_weight * math.sqrt(uu)) * beta
     if normalize:
-        distances = np.sqrt(np.sum((goals - s) ** 2, axis=1))
-        ll = ll - log_normalizer(distances, effort_weight, beta, radius)
+        ll -= log_normalizer(d_now, effort_weight, beta, radius)
     return ll
 
 
@@ -143,30 +220,38 @@ def clip_belief(belief: FloatArray, max_belief: float) -> FloatArray:
     The mass removed from the top goal is shared among the others in proportion to their
     belief, so the result still sums to one. With a single goal the belief is ``[1]``.
     """
-    g = belief.shape[0]
-    if g == 1:
+    if belief.shape[0] == 1:
         return np.ones(1)
     b = np.maximum(belief, BELIEF_FLOOR)
-    b = b / b.sum()
-    top = int(np.argmax(b))
+    b /= b.sum()
+    return _cap_top(b, max_belief)
+
+
+def _cap_top(b: FloatArray, max_belief: float) -> FloatArray:
+    """Clip the largest entry of the normalised ``b`` at ``max_belief`` (in place)."""
+    top = int(b.argmax())
     if b[top] > max_belief:
         b[top] = 0.0
-        b = b * ((1.0 - max_belief) / b.sum())  # the others' own sum: 1 - b[top] cancels
+        b *= (1.0 - max_belief) / b.sum()  # the others' own sum: 1 - b[top] would cancel
         b[top] = max_belief
     return b
 
 
-def update_belief(
-    belief: FloatArray, log_lik: FloatArray, max_belief: float
-) -> FloatArray:
+def update_belief(belief: FloatArray, log_lik: FloatArray, max_belief: float) -> FloatArray:
     """One recursive Bayesian update, in log space.
 
-    ``log b'(theta_i) = log b(theta_i) + log P(u | s, theta_i)``, normalised with logsumexp,
-    then :func:`clip_belief`.
+    ``log b'(theta_i) = log b(theta_i) + log P(u | s, theta_i)``, normalised with logsumexp
+    (as ``exp(x - max x)`` and a sum), floored and clipped as in :func:`clip_belief`.
     """
-    log_post = np.log(np.maximum(belief, BELIEF_FLOOR)) + log_lik
-    post = np.exp(log_post - np.max(log_post))
-    return clip_belief(post / post.sum(), max_belief)
+    if belief.shape[0] == 1:
+        return np.ones(1)
+    log_post = np.log(belief)  # a belief from clip_belief/update_belief is >= the floor
+    log_post += log_lik
+    log_post -= log_post.max()
+    post = np.exp(log_post)
+    np.maximum(post, BELIEF_FLOOR, out=post)
+    post /= post.sum()
+    return _cap_top(post, max_belief)
 
 
 def robot_action(
@@ -179,12 +264,15 @@ def robot_action(
 
     then scaled down, direction kept, so that no component leaves [-1, 1].
     """
-    if target == "argmax":
-        delta = goals[int(np.argmax(belief))] - s
-    else:
-        delta = belief @ (goals - s)
-    a = (gain / k) * delta
-    peak = float(np.max(np.abs(a)))
+    return _robot_action(goals - s, belief, k, gain, target)
+
+
+def _robot_action(
+    diff: FloatArray, belief: FloatArray, k: float, gain: float, target: str
+) -> FloatArray:
+    delta = diff[int(belief.argmax())] if target == "argmax" else np.dot(belief, diff)
+    a = delta * (gain / k)
+    peak = max(abs(x) for x in a.tolist())  # three entries: cheaper than two numpy calls
     return a / peak if peak > 1.0 else a
 
 

@@ -28,7 +28,7 @@ def as_vector(value: ArrayLike, name: str, size: int = 3) -> NDArray[np.float64]
         raise InvalidInput(f"`{name}` must be a numeric array of shape ({size},): {exc}") from exc
     if arr.shape != (size,):
         raise InvalidInput(f"`{name}` must have shape ({size},), got {arr.shape}")
-    if not np.isfinite(arr).all():
+    if not all(map(math.isfinite, arr.tolist())):  # faster than numpy for a few entries
         raise InvalidInput(f"`{name}` must be finite (no NaN or inf), got {arr.tolist()}")
     return arr
 
@@ -92,6 +92,8 @@ class SharedAutonomy:
         self.config = config if config is not None else AssistConfig.paper()
         self._goals: GoalSet | None = None
         self._belief = np.ones(1)
+        self._ones = np.ones(1)
+        self._normalize = self.config.normalizer == "exact"
         self._alpha = self._start_alpha()
         self._schedule_alpha = self.config.alpha_start
 
@@ -131,6 +133,7 @@ class SharedAutonomy:
                 raise InvalidInput("`prior` must be non-negative with a positive sum")
             belief = p / p.sum()
         self._goals = goals
+        self._ones = np.ones(g)
         self._belief = model.clip_belief(belief, self.config.max_belief)
         self._schedule_alpha = self.config.alpha_start
         self._alpha = self._start_alpha()
@@ -169,23 +172,23 @@ class SharedAutonomy:
             raise RuntimeError("SharedAutonomy.step() called before reset(goals)")
         cfg = self.config
         s = as_vector(eef_pos, "eef_pos")
-        a_h = np.clip(as_vector(human_translation, "human_translation"), -1.0, 1.0)
-        norm = math.sqrt(float(a_h @ a_h))
+        # Three entries: plain floats are cheaper than numpy calls here.
+        hx, hy, hz = (
+            min(max(x, -1.0), 1.0)
+            for x in as_vector(human_translation, "human_translation").tolist()
+        )
+        a_h = np.array((hx, hy, hz))
+        norm = math.sqrt(hx * hx + hy * hy + hz * hz)
         a_unit = a_h / norm if norm > 1.0 else a_h
-        goals = self._goals.positions
 
-        weight = self._belief if cfg.effort_weighted_by_belief else np.ones(len(goals))
-        log_lik = model.log_likelihood(
-            s,
-            cfg.k * a_unit,
-            goals,
-            weight,
-            cfg.beta,
-            cfg.k,
-            normalize=cfg.normalizer == "exact",
+        diff = self._goals.positions - s
+        d_now = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+        weight = self._belief if cfg.effort_weighted_by_belief else self._ones
+        log_lik = model._log_likelihood(
+            diff, d_now, a_unit * cfg.k, weight, cfg.beta, cfg.k, self._normalize
         )
         self._belief = model.update_belief(self._belief, log_lik, cfg.max_belief)
-        a_r = model.robot_action(s, goals, self._belief, cfg.k, cfg.gain, cfg.target)
+        a_r = model._robot_action(diff, self._belief, cfg.k, cfg.gain, cfg.target)
 
         if cfg.assists:
             alpha = self._next_alpha(min(norm, 1.0))
@@ -194,7 +197,7 @@ class SharedAutonomy:
             alpha, a_b = 0.0, a_h.copy()
         self._alpha = alpha
         return AssistStep(
-            belief=self._belief.copy(),
+            belief=self._belief,  # update_belief returns a fresh array every step
             robot_action=a_r,
             blended_action=a_b,
             alpha=alpha,

@@ -1,0 +1,3 @@
+"""Console entry points (see ``[project.scripts]`` in pyproject.toml)."""
+
+__all__: list[str] = []

@@ -13,12 +13,10 @@ belief, and its own method, which shows it too (DESIGN.md, "Modes"):
 
 from __future__ import annotations
 
+from robosuite_sa.assist.config import MODES
 from robosuite_sa.errors import unknown_name
 
 __all__ = ["INTERFACE_MODES", "MODES", "check_mode", "shows_interface"]
-
-MODES: tuple[str, ...] = ("teleop", "learning", "communication", "aligned")
-"""Every assistance mode, in the order of DESIGN.md."""
 
 INTERFACE_MODES: frozenset[str] = frozenset({"communication", "aligned"})
 """The modes in which the operator sees the belief (overlay and in-scene markers)."""

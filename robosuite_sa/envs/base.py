@@ -1,0 +1,331 @@
+"""The shared base of every task: a table, goal candidates, task phases and belief markers.
+
+A task says which candidate goals exist in each phase (:meth:`SharedAutonomyEnv.goals`),
+which one it wants (:attr:`SharedAutonomyEnv.intended_goal`) and how the phase follows from
+the simulation state (:meth:`SharedAutonomyEnv._phase_from_state`). This base turns that into
+observables (``goal_pos``, ``phase_index``), a sparse or staged reward, and one visual-only
+marker sphere per candidate goal that :meth:`SharedAutonomyEnv.set_goal_markers` colours from
+a belief.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections import OrderedDict
+from typing import Any, ClassVar
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from robosuite.environments.manipulation.manipulation_env import ManipulationEnv
+from robosuite.models.arenas import TableArena
+from robosuite.models.objects import MujocoObject
+from robosuite.models.tasks import ManipulationTask
+from robosuite.utils.mjcf_utils import new_body, new_geom
+from robosuite.utils.observables import Observable, sensor
+
+from robosuite_sa.assist.goals import GoalSet
+from robosuite_sa.envs._registry import SAEnvMeta
+from robosuite_sa.envs.markers import marker_style
+from robosuite_sa.errors import InvalidInput
+
+__all__ = ["SharedAutonomyEnv"]
+
+logger = logging.getLogger(__name__)
+
+_HIDDEN_MARKER_POS = np.array([0.0, 0.0, -5.0])  # below the floor, out of every camera's view
+
+
+class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
+    """A single-arm table-top task with candidate goals, phases and belief markers.
+
+    Subclasses set :attr:`PHASES` and :attr:`MAX_GOALS` and implement :meth:`_scene_objects`,
+    :meth:`_sample_placements`, :meth:`_draw_intent`, :meth:`goals`, :attr:`intended_goal`,
+    :meth:`_phase_from_state` and :meth:`_check_success`.
+
+    Args:
+        robots: robosuite robot name(s); one single-arm robot.
+        table_full_size: table size ``(x, y, z)`` in metres.
+        table_friction: table friction ``(sliding, torsional, rolling)``.
+        use_object_obs: include object and goal observables.
+        reward_scale: the reward on success; ``None`` leaves it unscaled (1.0).
+        reward_shaping: give a staged reward below the success reward before success.
+        **kwargs: robosuite's usual arguments (``has_renderer``, ``has_offscreen_renderer``,
+            ``use_camera_obs``, ``camera_names``, ``control_freq``, ``horizon``, ``seed``, ...),
+            passed on to :class:`~robosuite.environments.manipulation.manipulation_env.ManipulationEnv`.
+    """
+
+    _abstract = True
+
+    PHASES: ClassVar[tuple[str, ...]] = ()
+    """The task's phases, in order; :attr:`task_phase` is always one of them."""
+    MAX_GOALS: ClassVar[int] = 1
+    """The largest number of candidate goals in any phase (one marker each)."""
+    TABLE_TOP_Z: ClassVar[float] = 0.8
+
+    def __init__(
+        self,
+        robots: str | list[str],
+        *,
+        table_full_size: tuple[float, float, float] = (0.8, 1.2, 0.05),
+        table_friction: tuple[float, float, float] = (1.0, 5e-3, 1e-4),
+        use_object_obs: bool = True,
+        reward_scale: float | None = 1.0,
+        reward_shaping: bool = False,
+        **kwargs: Any,
+    ) -> None:
+        self.table_full_size = tuple(table_full_size)
+        self.table_friction = tuple(table_friction)
+        self.table_offset = np.array((0.0, 0.0, self.TABLE_TOP_Z))
+        self.use_object_obs = use_object_obs
+        self.reward_scale = reward_scale
+        self.reward_shaping = reward_shaping
+        self._phase = self.PHASES[0]
+        self._marker_geom_ids: list[int] = []
+        self._marker_mocap_ids: list[int] = []
+        self._markers_shown = False
+        self._marker_belief: NDArray[np.float64] | None = None
+        super().__init__(robots=robots, **kwargs)
+
+    # ----------------------------------------------------------------- for subclasses
+    def _scene_objects(self) -> list[MujocoObject]:
+        """Build (fresh, on every model load) and return the task's objects."""
+        raise NotImplementedError
+
+    def _sample_placements(self) -> None:
+        """Place the objects in the sim (random, from ``self.rng``); record base poses."""
+        raise NotImplementedError
+
+    def _draw_intent(self) -> None:
+        """Choose what the task wants this episode (from ``self.rng`` when not fixed)."""
+        raise NotImplementedError
+
+    def _phase_from_state(self) -> str:
+        """The phase that follows from the previous phase and the simulation state."""
+        raise NotImplementedError
+
+    def _restore_episode(self, meta: dict[str, Any]) -> None:
+        """Restore the intent and base poses from :meth:`get_ep_meta` output, if present."""
+
+    def _episode_meta(self) -> dict[str, Any]:
+        """JSON-serialisable intent and base poses, for :meth:`get_ep_meta`."""
+        return {}
+
+    def goals(self) -> GoalSet:
+        """The current phase's candidate goals: where the gripper should go (world, m)."""
+        raise NotImplementedError
+
+    @property
+    def intended_goal(self) -> str:
+        """The name of the goal the task wants now; always one of ``goals().names``."""
+        raise NotImplementedError
+
+    # ----------------------------------------------------------------- public API
+    @property
+    def task_phase(self) -> str:
+        """The current phase, one of :attr:`PHASES`."""
+        return self._phase
+
+    @property
+    def phase_index(self) -> int:
+        """Index of :attr:`task_phase` in :attr:`PHASES`."""
+        return self.PHASES.index(self._phase)
+
+    def eef_pos(self) -> NDArray[np.float64]:
+        """The end-effector (grip site) position in the world frame, ``(3,)`` metres."""
+        site = self.robots[0].eef_site_id[self.robots[0].arms[0]]
+        return np.array(self.sim.data.site_xpos[site])
+
+    def eef_quat(self) -> NDArray[np.float64]:
+        """The end-effector orientation as a world-frame quaternion ``(x, y, z, w)``."""
+        from robosuite.utils.transform_utils import mat2quat
+
+        site = self.robots[0].eef_site_id[self.robots[0].arms[0]]
+        return mat2quat(np.array(self.sim.data.site_xmat[site]).reshape(3, 3))
+
+    def set_goal_markers(self, belief: ArrayLike | None) -> None:
+        """Show the belief in the scene, one sphere per candidate goal; ``None`` hides them.
+
+        The spheres are visual only (geom group 1, no collision) and follow the goals as they
+        move (updated every control step). Colour and size come from
+        :func:`~robosuite_sa.envs.markers.marker_style`.
+
+        Args:
+            belief: ``(len(goals()),)`` belief over the current goals, or ``None``.
+
+        Raises:
+            InvalidInput: if the belief's length is not the number of current goals, or it is
+                not a valid (non-negative, finite, positive-sum) vector.
+        """
+        if belief is None:
+            self._markers_shown = False
+            self._marker_belief = None
+        else:
+            b = np.asarray(belief, dtype=np.float64)
+            n = len(self.goals())
+            if b.shape != (n,):
+                raise InvalidInput(f"`belief` must have shape ({n},) for {n} goals, got {b.shape}")
+            marker_style(b)  # validates before anything changes
+            self._markers_shown = True
+            self._marker_belief = b.copy()
+        self._update_markers()
+        self.sim.forward()  # so that a render right now shows the change
+
+    # ----------------------------------------------------------------- robosuite hooks
+    def _load_model(self) -> None:
+        super()._load_model()
+        robot = self.robots[0]
+        robot.robot_model.set_base_xpos(
+            robot.robot_model.base_xpos_offset["table"](self.table_full_size[0])
+        )
+        arena = TableArena(
+            table_full_size=self.table_full_size,
+            table_friction=self.table_friction,
+            table_offset=self.table_offset,
+        )
+        arena.set_origin([0, 0, 0])
+        self.model = ManipulationTask(
+            mujoco_arena=arena,
+            mujoco_robots=[r.robot_model for r in self.robots],
+            mujoco_objects=self._scene_objects(),
+        )
+        for i in range(self.MAX_GOALS):
+            body = new_body(name=f"goal_marker{i}", pos=tuple(_HIDDEN_MARKER_POS), mocap=True)
+            body.append(
+                new_geom(
+                    name=f"goal_marker{i}_vis",
+                    type="sphere",
+                    size=(0.02,),
+                    rgba=(1, 1, 1, 0),
+                    group=1,
+                    contype=0,
+                    conaffinity=0,
+                )
+            )
+            self.model.worldbody.append(body)
+
+    def _setup_references(self) -> None:
+        super()._setup_references()
+        m = self.sim.model
+        self._marker_geom_ids = [m.geom_name2id(f"goal_marker{i}_vis") for i in range(self.MAX_GOALS)]
+        self._marker_mocap_ids = [
+            int(m.body_mocapid[m.body_name2id(f"goal_marker{i}")]) for i in range(self.MAX_GOALS)
+        ]
+
+    def _reset_internal(self) -> None:
+        super()._reset_internal()
+        if self.deterministic_reset:
+            # The model came from XML (e.g. DataCollectionWrapper): keep placements and intent.
+            self._restore_episode(self._ep_meta)
+        else:
+            self._sample_placements()
+            self._draw_intent()
+        self._reset_task_state()
+        self.sim.forward()
+        self._phase = self.PHASES[0]
+        self._phase = self._phase_from_state()
+        self._markers_shown = False
+        self._marker_belief = None
+        self._update_markers()
+
+    def _reset_task_state(self) -> None:
+        """Clear per-episode latches (grasp hysteresis, visited targets)."""
+
+    def _pre_action(self, action: NDArray[np.float64], policy_step: bool = False) -> None:
+        if policy_step and self._markers_shown:
+            self._update_markers()
+        super()._pre_action(action, policy_step)
+
+    def _post_action(self, action: NDArray[np.float64]) -> tuple[float, bool, dict[str, Any]]:
+        new_phase = self._phase_from_state()
+        if new_phase != self._phase:
+            logger.debug("%s: phase %s -> %s", type(self).__name__, self._phase, new_phase)
+            self._phase = new_phase
+            if self._markers_shown and self._marker_belief is not None:
+                # A new phase brings a new goal set; the old belief does not describe it.
+                self._marker_belief = np.full(len(self.goals()), 1.0 / len(self.goals()))
+        reward, done, info = super()._post_action(action)
+        info["task_phase"] = self._phase
+        info["success"] = bool(self._check_success())
+        return reward, done, info
+
+    def _update_markers(self) -> None:
+        m, d = self.sim.model, self.sim.data
+        if self._markers_shown and self._marker_belief is not None:
+            goals = self.goals()
+            if len(self._marker_belief) != len(goals):
+                self._marker_belief = np.full(len(goals), 1.0 / len(goals))
+            rgba, radius = marker_style(self._marker_belief)
+            positions = goals.positions
+        else:
+            rgba, radius, positions = np.zeros((0, 4)), np.zeros(0), np.zeros((0, 3))
+        for i, (gid, mid) in enumerate(zip(self._marker_geom_ids, self._marker_mocap_ids)):
+            if i < len(radius):
+                m.geom_rgba[gid] = rgba[i]
+                m.geom_size[gid, 0] = radius[i]
+                d.mocap_pos[mid] = positions[i]
+            else:
+                m.geom_rgba[gid, 3] = 0.0
+                d.mocap_pos[mid] = _HIDDEN_MARKER_POS
+
+    def _setup_observables(self) -> OrderedDict[str, Observable]:
+        observables = super()._setup_observables()
+        if not self.use_object_obs:
+            return observables
+        modality = "object"
+
+        @sensor(modality=modality)
+        def goal_pos(obs_cache: dict[str, Any]) -> NDArray[np.float64]:
+            out = np.zeros((self.MAX_GOALS, 3))
+            pos = self.goals().positions
+            out[: len(pos)] = pos
+            return out.ravel()
+
+        @sensor(modality=modality)
+        def phase_index(obs_cache: dict[str, Any]) -> NDArray[np.float64]:
+            return np.array([float(self.phase_index)])
+
+        for s in (goal_pos, phase_index, *self._object_sensors(modality)):
+            observables[s.__name__] = Observable(
+                name=s.__name__, sensor=s, sampling_rate=self.control_freq
+            )
+        return observables
+
+    def _object_sensors(self, modality: str) -> list[Any]:
+        """Extra object sensors of the task (positions of its items)."""
+        return []
+
+    def reward(self, action: NDArray[np.float64] | None = None) -> float:
+        """1.0 on success; with shaping, a staged reward below 1.0 before it.
+
+        The staged reward is ``(k + 1 - tanh(10 d)) / (K + 1)``, with ``k`` the phase index,
+        ``K`` the number of phases and ``d`` the end-effector's distance to the intended goal
+        (m): it grows with every phase reached and as the gripper nears the intended goal.
+        Both are multiplied by ``reward_scale`` when it is set.
+        """
+        if self._check_success():
+            r = 1.0
+        elif self.reward_shaping:
+            d = float(np.linalg.norm(self.eef_pos() - self.goals().position(self.intended_goal)))
+            r = (self.phase_index + 1.0 - np.tanh(10.0 * d)) / (len(self.PHASES) + 1.0)
+        else:
+            r = 0.0
+        return r * (self.reward_scale if self.reward_scale is not None else 1.0)
+
+    def get_ep_meta(self) -> dict[str, Any]:
+        """robosuite's episode metadata plus the task's intent and base poses."""
+        meta = super().get_ep_meta()
+        meta["robosuite_sa"] = self._episode_meta()
+        return meta
+
+    # ----------------------------------------------------------------- helpers
+    def _body_pos(self, obj: MujocoObject) -> NDArray[np.float64]:
+        return np.array(self.sim.data.body_xpos[self.sim.model.body_name2id(obj.root_body)])
+
+    def _body_mat(self, obj: MujocoObject) -> NDArray[np.float64]:
+        bid = self.sim.model.body_name2id(obj.root_body)
+        return np.array(self.sim.data.body_xmat[bid]).reshape(3, 3)
+
+    def _set_free_pose(self, obj: MujocoObject, pos: ArrayLike, quat_wxyz: ArrayLike) -> None:
+        self.sim.data.set_joint_qpos(
+            obj.joints[0], np.concatenate([np.asarray(pos, float), np.asarray(quat_wxyz, float)])
+        )

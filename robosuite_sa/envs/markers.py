@@ -1,0 +1,50 @@
+"""How a belief over candidate goals looks in the scene: one sphere per goal.
+
+A pure function from the belief to marker colours and radii, so the mapping can be tested and
+changed without a simulator.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from robosuite_sa.errors import InvalidInput
+
+__all__ = ["MARKER_RADIUS_MAX", "MARKER_RADIUS_MIN", "marker_style"]
+
+MARKER_RADIUS_MIN = 0.012  # m, a goal the robot does not believe in stays visible
+MARKER_RADIUS_MAX = 0.035  # m, at belief 1
+_LOW = np.array([0.15, 0.35, 1.0])  # blue for belief 0
+_HIGH = np.array([1.0, 0.85, 0.0])  # yellow for belief 1
+
+
+def marker_style(belief: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Colours and radii of the goal markers for a belief.
+
+    With ``b`` the belief scaled so that its largest entry is 1 (``b_i / max_j b_j``), goal
+    ``i`` gets the colour ``(1 - b_i) * blue + b_i * yellow``, opacity ``0.35 + 0.6 * b_i`` and
+    radius ``r_min + (r_max - r_min) * b_i``: the goal the robot believes in most is always the
+    largest and most opaque.
+
+    Args:
+        belief: ``(G,)`` non-negative, finite, with a positive sum (it need not be normalised).
+
+    Returns:
+        ``(rgba, radius)``: ``(G, 4)`` colours in ``[0, 1]`` and ``(G,)`` radii in metres.
+
+    Raises:
+        InvalidInput: if the belief is not a non-empty 1-D finite non-negative vector with a
+            positive sum.
+    """
+    b = np.asarray(belief, dtype=np.float64)
+    if b.ndim != 1 or b.size == 0:
+        raise InvalidInput(f"`belief` must be a non-empty 1-D vector, got shape {b.shape}")
+    if not np.all(np.isfinite(b)) or np.any(b < 0) or b.sum() <= 0:
+        raise InvalidInput("`belief` must be finite, non-negative and have a positive sum")
+    rel = b / b.max()
+    rgba = np.empty((b.size, 4))
+    rgba[:, :3] = (1.0 - rel)[:, None] * _LOW + rel[:, None] * _HIGH
+    rgba[:, 3] = 0.35 + 0.6 * rel
+    radius = MARKER_RADIUS_MIN + (MARKER_RADIUS_MAX - MARKER_RADIUS_MIN) * rel
+    return rgba, radius

@@ -451,35 +451,45 @@ class _Stamp:
     ``keep = 1 - m`` and ``add = m * (colour + 1/2)`` for coverage ``m``, both stored as
     contiguous ``(h, w, 3)`` arrays: numpy is several times slower when it must broadcast a
     length-3 colour axis, and these two in-place operations are the whole per-pixel cost.
+    Rows and columns without ink are trimmed off (``dx``, ``dy`` locate what is kept inside
+    the nominal ``shape``), since blending them would change nothing.
     """
 
-    __slots__ = ("add", "keep")
+    __slots__ = ("add", "dx", "dy", "keep", "shape")
 
     def __init__(self, mask: NDArray[np.float32], color: NDArray[np.float32]) -> None:
+        self.shape: tuple[int, int] = (mask.shape[0], mask.shape[1])
+        rows = np.flatnonzero(mask.any(axis=1))
+        cols = np.flatnonzero(mask.any(axis=0))
+        if rows.size:
+            self.dy, self.dx = int(rows[0]), int(cols[0])
+            mask = mask[rows[0] : rows[-1] + 1, cols[0] : cols[-1] + 1]
+        else:
+            self.dy, self.dx = 0, 0
+            mask = mask[:0, :0]
         m = np.repeat(mask[..., None], 3, axis=2).astype(np.float32)
         self.keep = 1.0 - m
         self.add = m * color
         self.keep.setflags(write=False)
         self.add.setflags(write=False)
 
-    @property
-    def shape(self) -> tuple[int, int]:
-        return self.keep.shape[0], self.keep.shape[1]
-
     def apply(self, buf: NDArray[np.float32], x: int, y: int, width: int | None = None) -> None:
-        """Blend the stamp's first ``width`` columns (all by default) with its top-left at
-        ``(x, y)`` of ``buf``, clipped to ``buf``."""
-        h, w = self.shape
+        """Blend the stamp with the top-left of its nominal shape at ``(x, y)`` of ``buf``,
+        only its first ``width`` nominal columns (all by default), clipped to ``buf``."""
+        h, w = self.keep.shape[0], self.keep.shape[1]
+        x += self.dx
+        y += self.dy
         if width is not None:
-            w = min(w, width)
+            w = min(w, width - self.dx)
         y0, x0 = max(y, 0), max(x, 0)
         y1, x1 = min(y + h, buf.shape[0]), min(x + w, buf.shape[1])
         if y1 <= y0 or x1 <= x0:
             return
         dst = buf[y0:y1, x0:x1]
         src = (slice(y0 - y, y1 - y), slice(x0 - x, x1 - x))
-        dst *= self.keep[src]
-        dst += self.add[src]
+        # ufuncs with out=: measurably faster than the augmented operators on these views.
+        np.multiply(dst, self.keep[src], out=dst)
+        np.add(dst, self.add[src], out=dst)
 
 
 @dataclass(frozen=True, eq=False)
@@ -785,8 +795,8 @@ class BeliefOverlay:
             inside = (slice(0, rows.stop - rows.start), slice(0, cols.stop - cols.start))
             buf = np.zeros((panel.height, panel.width, 3), dtype=np.float32)
             buf[inside] = region
-        buf *= comp.keep
-        buf += comp.add
+        np.multiply(buf, comp.keep, out=buf)
+        np.add(buf, comp.add, out=buf)
         self._draw_dynamic(buf, comp, hud)
         np.copyto(region, buf[inside], casting="unsafe")
 
@@ -846,20 +856,15 @@ class BeliefOverlay:
     def _fill_bar(
         self, buf: NDArray[np.float32], comp: _Compiled, bar: Rect, fraction: float, color: str
     ) -> None:
-        """Fill ``fraction * bar.width`` columns of ``bar``, the last one partly covered.
+        """Fill ``round(fraction * bar.width)`` columns of ``bar``.
 
         The fill is the bar's own rounded mask cut at the fill's end, so its left end is
-        round like the track and a full bar covers the track exactly.
+        round like the track and a full bar covers the track exactly. Whole columns only: a
+        column is at most 1/46 of the bar at 256x256, finer than the percentage printed.
         """
         stamp = comp.bar_stamps.get(color)
         if stamp is None:
             stamp = comp.bar_stamps[color] = _Stamp(comp.bar_mask, self._colors[color])
-        extent = fraction * bar.width
-        full = min(int(extent), bar.width)
-        if full > 0:
-            stamp.apply(buf, bar.x, bar.y, width=full)
-        partial = extent - full
-        if full < bar.width and partial > 0.0:
-            m = comp.bar_mask[:, full : full + 1, None] * np.float32(partial)
-            dst = buf[bar.y : bar.bottom, bar.x + full : bar.x + full + 1]
-            dst += (self._colors[color] - dst) * m
+        columns = min(int(fraction * bar.width + 0.5), bar.width)
+        if columns > 0:
+            stamp.apply(buf, bar.x, bar.y, width=columns)

@@ -1,0 +1,281 @@
+"""The robosuite wrapper that joins the operator, the assistance core and the env."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import mujoco
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from robosuite.utils import transform_utils as T
+from robosuite.wrappers import Wrapper
+
+from robosuite_sa.assist import AssistConfig, AssistStep, SharedAutonomy
+from robosuite_sa.errors import InvalidConfig, InvalidInput, unknown_name
+from robosuite_sa.render import BeliefOverlay, HudState
+
+__all__ = ["BeliefListener", "SharedAutonomyWrapper", "base_env"]
+
+logger = logging.getLogger(__name__)
+
+BeliefListener = Callable[[NDArray[np.float64]], Any]
+"""Called with the belief after every step (e.g. ``Gamepad.notify_belief`` for rumble)."""
+
+#: Rotation commands with every component below this count as "no rotation".
+ROTATION_DEADBAND = 1e-6
+_SA_API = ("goals", "task_phase", "intended_goal", "eef_pos", "set_goal_markers")
+
+
+def base_env(env: Any) -> Any:
+    """The innermost env under any number of robosuite wrappers."""
+    while isinstance(env, Wrapper):
+        env = env.env
+    return env
+
+
+class SharedAutonomyWrapper(Wrapper):
+    """Shared autonomy around a robosuite-sa task env (a robosuite :class:`Wrapper`).
+
+    :meth:`step` takes the operator's env action, in robosuite's flat action layout (what a
+    device produces: OSC_POSE delta position and axis-angle, then the gripper), and
+
+    - infers the goal from the operator's translation and blends the robot's assistance into
+      it (:class:`~robosuite_sa.assist.SharedAutonomy`);
+    - passes the operator's rotation through, or, when they give none, commands the
+      orientation held since they last rotated (OSC drifts a few degrees per 10 s under a
+      zero rotation command);
+    - keeps the operator's gripper command, and steps the env with the result.
+
+    In ``teleop`` mode the action goes to the env untouched (no blend, no orientation hold), so
+    the wrapped env reproduces the raw one exactly. The belief restarts whenever the env's goal
+    set changes names (a new task phase). ``info["assist"]`` says what happened; in the modes
+    that show the belief, the env's in-scene goal markers follow it.
+
+    Args:
+        env: a robosuite-sa env (``Seasoning``, ``Drink``, ``Utensil``, ``ReachCube``), or
+            any env offering ``goals()``, ``task_phase``, ``intended_goal``, ``eef_pos()`` and
+            ``set_goal_markers()``, possibly under other robosuite wrappers (for example
+            ``DataCollectionWrapper``, which then records the executed, blended actions).
+        config: the assistance configuration; ``AssistConfig.paper("aligned")`` if None.
+        hold_orientation: hold the orientation while the operator gives no rotation; None:
+            on in every mode but ``teleop``.
+        belief_listeners: called with the belief after every step.
+
+    Raises:
+        InvalidConfig: for a robot other than one single arm under an OSC_POSE delta
+            controller, or an env without the shared-autonomy API.
+    """
+
+    def __init__(
+        self,
+        env: Any,
+        config: AssistConfig | None = None,
+        *,
+        hold_orientation: bool | None = None,
+        belief_listeners: Sequence[BeliefListener] = (),
+    ) -> None:
+        super().__init__(env)
+        self.config = config if config is not None else AssistConfig.paper("aligned")
+        self.assist = SharedAutonomy(self.config)
+        self.hold_orientation = (
+            self.config.mode != "teleop" if hold_orientation is None else hold_orientation
+        )
+        self.belief_listeners = list(belief_listeners)
+        self._base = base_env(env)
+        missing = [name for name in _SA_API if not hasattr(self._base, name)]
+        if missing:
+            raise InvalidConfig(
+                f"{type(self._base).__name__} lacks the shared-autonomy API ({', '.join(missing)});"
+                " use a robosuite-sa task: Seasoning, Drink, Utensil or ReachCube"
+            )
+        self._check_robot()
+        self._held_ori: NDArray[np.float64] | None = None
+        self._last: AssistStep | None = None
+        self._overlay: BeliefOverlay | None = None
+        self._cheap_context: Any = None
+
+    # ----------------------------------------------------------------------------- set-up
+    def _check_robot(self) -> None:
+        robots = self._base.robots
+        if len(robots) != 1 or len(robots[0].arms) != 1:
+            arms = [len(r.arms) for r in robots]
+            raise InvalidConfig(
+                f"SharedAutonomyWrapper drives one single-arm robot (Panda, UR5e, IIWA, ...); "
+                f"got {len(robots)} robot(s) with {arms} arm(s)"
+            )
+        robot = robots[0]
+        self._arm = robot.arms[0]
+        composite = robot.composite_controller
+        ctrl = composite.part_controllers.get(self._arm)
+        if ctrl is None or getattr(ctrl, "name", None) != "OSC_POSE" or ctrl.input_type != "delta":
+            name = getattr(ctrl, "name", type(ctrl).__name__)
+            raise InvalidConfig(
+                f"the arm's controller must be OSC_POSE with delta input; got {name}"
+            )
+        start, end = composite._action_split_indexes[self._arm]
+        if end - start != 6:
+            raise InvalidConfig(f"expected a 6-D OSC_POSE arm action, got {end - start}-D")
+        self._pos = slice(start, start + 3)
+        self._rot = slice(start + 3, end)
+        self._ctrl = ctrl
+        # With goal_update_mode "desired" a zero rotation already keeps the goal orientation;
+        # with "achieved" (robosuite's default) it is relative to the drifting current one.
+        self._needs_hold = getattr(ctrl, "_goal_update_mode", "achieved") == "achieved"
+        # Radians of orientation change per unit of rotation action.
+        scale = np.abs(ctrl.output_max - ctrl.output_min) / np.abs(ctrl.input_max - ctrl.input_min)
+        self._rot_scale = np.broadcast_to(np.asarray(scale, dtype=float), (6,))[3:].copy()
+        self._eef_site = robot.eef_site_id[self._arm]
+        self._action_dim = int(self._base.action_dim)
+
+    def _base_rotation(self) -> NDArray[np.float64]:
+        """World-from-base rotation of the controller's reference frame."""
+        ori = getattr(self._ctrl, "origin_ori", None)
+        if ori is None or self._ctrl.input_ref_frame != "base":
+            return np.eye(3)
+        return np.asarray(ori, dtype=float).reshape(3, 3)
+
+    def _eef_mat(self) -> NDArray[np.float64]:
+        return self._base.sim.data.site_xmat[self._eef_site].reshape(3, 3).copy()
+
+    # ----------------------------------------------------------------------------- API
+    @property
+    def last_step(self) -> AssistStep | None:
+        """What the assistance decided at the last :meth:`step` (None after a reset)."""
+        return self._last
+
+    def reset(self) -> Any:
+        """Reset the env, the belief (from the uniform prior), alpha and the held orientation."""
+        obs = self.env.reset()
+        self.assist.reset(self._base.goals())
+        self._held_ori = None
+        self._last = None
+        self._base.set_goal_markers(self.assist.belief if self.config.shows_belief else None)
+        return obs
+
+    def step(self, action: ArrayLike) -> tuple[Any, float, bool, dict[str, Any]]:
+        """One control step with assistance; see the class docstring.
+
+        Raises:
+            InvalidInput: for an action of the wrong length or with NaN or inf.
+        """
+        try:
+            a = np.array(action, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise InvalidInput(f"`action` must be numeric of shape ({self._action_dim},)") from exc
+        if a.shape != (self._action_dim,):
+            raise InvalidInput(f"`action` must have shape ({self._action_dim},), got {a.shape}")
+        if not np.isfinite(a).all():
+            raise InvalidInput(f"`action` must be finite (no NaN or inf), got {a.tolist()}")
+        base = self._base
+        goals_changed = self.assist.set_goals(base.goals())
+        # The controller reads translations in its base frame; the goals are in the world's.
+        r_base = self._base_rotation()
+        out = self.assist.step(base.eef_pos(), r_base @ np.clip(a[self._pos], -1.0, 1.0))
+        executed = a  # teleop: the operator's action, untouched
+        if self.config.assists:
+            executed = a.copy()
+            executed[self._pos] = r_base.T @ out.blended_action
+        if self.hold_orientation and self._needs_hold:
+            if executed is a:
+                executed = a.copy()
+            self._apply_orientation_hold(executed)
+        self._last = out
+        obs, reward, done, info = self.env.step(executed)
+        if self.config.shows_belief:
+            base.set_goal_markers(out.belief)
+        for listener in self.belief_listeners:
+            listener(out.belief)
+        info = dict(info)
+        info["assist"] = {
+            "belief": out.belief_by_name(),
+            "goal_names": out.goal_names,
+            "alpha": out.alpha,
+            "human_action": a[self._pos].copy(),
+            "robot_action": out.robot_action,
+            "blended_action": executed[self._pos].copy(),
+            "executed_action": executed,
+            "mode": self.config.mode,
+            "phase": base.task_phase,
+            "intended_goal": base.intended_goal,
+            "goals_changed": goals_changed,
+        }
+        return obs, reward, done, info
+
+    def _apply_orientation_hold(self, executed: NDArray[np.float64]) -> None:
+        """Command the held orientation while the operator's rotation is zero (in place)."""
+        if np.abs(executed[self._rot]).max() > ROTATION_DEADBAND:
+            self._held_ori = None  # the operator turns: hold wherever they stop
+            return
+        current = self._eef_mat()
+        if self._held_ori is None:
+            self._held_ori = current
+            return
+        error_world = T.quat2axisangle(T.mat2quat(self._held_ori @ current.T))
+        error_base = self._base_rotation().T @ error_world
+        executed[self._rot] = np.clip(error_base / self._rot_scale, -1.0, 1.0)
+
+    # ----------------------------------------------------------------------------- render
+    def hud_state(self) -> HudState:
+        """What the interface shows now: belief per goal, alpha, mode and phase."""
+        goals = self.assist.goals
+        if goals is None:
+            raise RuntimeError("hud_state() before reset()")
+        return HudState(
+            goal_names=goals.names,
+            belief=self.assist.belief,
+            alpha=float(self.assist.alpha),
+            mode=self.config.mode,
+            phase=str(self._base.task_phase),
+        )
+
+    def render_frame(
+        self,
+        camera: str = "frontview",
+        width: int = 256,
+        height: int = 256,
+        *,
+        overlay: bool = True,
+    ) -> NDArray[np.uint8]:
+        """The offscreen camera image, upright, with the belief HUD in the modes that show it.
+
+        Raises:
+            InvalidConfig: if the env was made without ``has_offscreen_renderer=True``, or for
+                a size out of [16, 4096].
+            UnknownName: for a camera the model does not have, listing those it has.
+        """
+        base = self._base
+        if not getattr(base, "has_offscreen_renderer", False):
+            raise InvalidConfig(
+                "render_frame() needs the env made with has_offscreen_renderer=True"
+            )
+        for name, value in (("width", width), ("height", height)):
+            if not 16 <= int(value) <= 4096:
+                raise InvalidConfig(f"`{name}` must be in the range [16, 4096], got {value}")
+        cameras = tuple(base.sim.model.camera_names)
+        if camera not in cameras:
+            raise unknown_name("camera", camera, cameras)
+        self._use_cheap_render_settings()
+        frame = np.ascontiguousarray(
+            base.sim.render(width=int(width), height=int(height), camera_name=camera)[::-1]
+        )
+        if overlay and self.config.shows_belief:
+            if self._overlay is None:
+                self._overlay = BeliefOverlay()
+            self._overlay.draw_into(frame, self.hud_state())
+        return frame
+
+    def _use_cheap_render_settings(self) -> None:
+        """No multisampling and no reflections: ~3x cheaper on llvmpipe (DESIGN.md)."""
+        ctx = self._base.sim._render_context_offscreen
+        if ctx is None or ctx is self._cheap_context:
+            return
+        model = self._base.sim.model._model
+        if model.vis.quality.offsamples != 0:
+            model.vis.quality.offsamples = 0
+            ctx.con.free()
+            ctx._set_mujoco_context_and_buffers()
+        ctx.scn.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
+        self._cheap_context = ctx
+        logger.debug("offscreen render context set to offsamples=0, reflections off")

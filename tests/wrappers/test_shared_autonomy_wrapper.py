@@ -1,0 +1,256 @@
+"""SharedAutonomyWrapper on real robosuite-sa envs, headless."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+import robosuite as suite
+from robosuite.utils import transform_utils as T
+from robosuite.wrappers import Wrapper
+
+import robosuite_sa  # noqa: F401  (registers the tasks)
+from robosuite_sa import AssistConfig, SharedAutonomy
+from robosuite_sa.envs.oracle import Oracle
+from robosuite_sa.errors import InvalidConfig, InvalidInput
+from robosuite_sa.wrappers import SharedAutonomyWrapper
+
+pytestmark = pytest.mark.sim
+
+
+def make_env(task: str = "Seasoning", robot: str = "Panda", seed: int = 0, **kw):
+    kw.setdefault("has_offscreen_renderer", False)
+    return suite.make(
+        task,
+        robots=robot,
+        has_renderer=False,
+        use_camera_obs=False,
+        seed=seed,
+        **kw,
+    )
+
+
+class ActionRecorder(Wrapper):
+    """Records the actions that reach the env (what the controller executes)."""
+
+    def __init__(self, env):
+        super().__init__(env)
+        self.actions: list[np.ndarray] = []
+
+    def step(self, action):
+        self.actions.append(np.array(action, copy=True))
+        return self.env.step(action)
+
+
+@pytest.fixture(scope="module")
+def aligned():
+    recorder = ActionRecorder(make_env(has_offscreen_renderer=True))
+    wrapper = SharedAutonomyWrapper(recorder, AssistConfig.paper("aligned"))
+    wrapper.reset()
+    return wrapper, recorder
+
+
+def test_step_returns_robosuite_tuple_and_assist_info(aligned) -> None:
+    wrapper, _ = aligned
+    wrapper.reset()
+    action = np.zeros(7)
+    action[0] = 0.5
+    obs, reward, done, info = wrapper.step(action)
+    assert isinstance(obs, dict) and "robot0_eef_pos" in obs
+    assert isinstance(reward, float) and isinstance(done, bool)
+    assist = info["assist"]
+    names = wrapper.env.goals().names
+    assert tuple(assist["belief"]) == names == assist["goal_names"]
+    assert sum(assist["belief"].values()) == pytest.approx(1.0)
+    assert 0.0 <= assist["alpha"] <= 1.0
+    for key in ("human_action", "robot_action", "blended_action"):
+        assert assist[key].shape == (3,)
+    np.testing.assert_array_equal(assist["human_action"], [0.5, 0.0, 0.0])
+    assert assist["mode"] == "aligned"
+    assert assist["phase"] == wrapper.env.task_phase
+    assert assist["intended_goal"] in names
+
+
+def test_applied_translation_is_the_cores_blend(aligned) -> None:
+    wrapper, recorder = aligned
+    wrapper.reset()
+    rng = np.random.default_rng(3)
+    for _ in range(15):
+        action = np.concatenate([rng.uniform(-1, 1, 3), rng.uniform(-0.2, 0.2, 3), [-1.0]])
+        _, _, _, info = wrapper.step(action)
+        executed = recorder.actions[-1]
+        np.testing.assert_allclose(executed[:3], wrapper.last_step.blended_action, atol=1e-12)
+        np.testing.assert_allclose(executed[:3], info["assist"]["blended_action"], atol=1e-12)
+        np.testing.assert_array_equal(executed[3:], action[3:])  # rotation and gripper pass
+
+
+def test_teleop_reproduces_the_raw_env_exactly() -> None:
+    raw = make_env(seed=5)
+    wrapped = SharedAutonomyWrapper(make_env(seed=5), AssistConfig.paper("teleop"))
+    raw.reset()
+    wrapped.reset()
+    np.testing.assert_array_equal(raw.sim.get_state().flatten(), wrapped.sim.get_state().flatten())
+    rng = np.random.default_rng(0)
+    for _ in range(30):
+        action = rng.uniform(-1, 1, 7)
+        raw.step(action)
+        _, _, _, info = wrapped.step(action)
+        assert info["assist"]["alpha"] == 0.0
+    np.testing.assert_array_equal(raw.sim.get_state().flatten(), wrapped.sim.get_state().flatten())
+
+
+def angle_deg(q1: np.ndarray, q2: np.ndarray) -> float:
+    rel = T.quat_multiply(q1, T.quat_inverse(q2))
+    return float(np.degrees(np.linalg.norm(T.quat2axisangle(rel))))
+
+
+@pytest.mark.parametrize("robot", ["Panda", "UR5e"])
+def test_orientation_hold_keeps_the_gripper_within_2_degrees(robot) -> None:
+    wrapper = SharedAutonomyWrapper(make_env(robot=robot), AssistConfig.paper("learning"))
+    wrapper.reset()
+    start = wrapper.env.eef_quat()
+    worst = 0.0
+    for t in range(200):
+        action = np.zeros(7)
+        action[:3] = 0.4 * np.array([np.sin(t / 15), np.cos(t / 20), 0.3 * np.sin(t / 10)])
+        wrapper.step(action)
+        worst = max(worst, angle_deg(wrapper.env.eef_quat(), start))
+    assert worst <= 2.0, f"{robot}: orientation drifted {worst:.2f} degrees"
+
+
+def test_operator_rotation_passes_and_is_then_held() -> None:
+    wrapper = SharedAutonomyWrapper(make_env(), AssistConfig.paper("aligned"))
+    wrapper.reset()
+    start = wrapper.env.eef_quat()
+    turn = np.zeros(7)
+    turn[5] = 0.5  # yaw
+    for _ in range(10):
+        wrapper.step(turn)
+    turned = wrapper.env.eef_quat()
+    assert angle_deg(turned, start) > 10.0
+    for _ in range(60):
+        wrapper.step(np.zeros(7))
+    assert angle_deg(wrapper.env.eef_quat(), turned) < 2.0
+
+
+def test_belief_restarts_when_the_phase_changes() -> None:
+    env = make_env(task="Seasoning", seed=1)
+    wrapper = SharedAutonomyWrapper(env, AssistConfig.paper("learning"))
+    wrapper.reset()
+    oracle = Oracle(env)
+    first_names = env.goals().names
+    for _ in range(env.horizon):
+        action = oracle.act()
+        names_before = wrapper.assist.goals.names
+        belief_before = wrapper.assist.belief
+        _, _, _, info = wrapper.step(action)
+        if env.goals().names != names_before:
+            # The env moved on during this step; the next step restarts the belief.
+            pending = env.goals()
+            action = oracle.act()
+            fresh = SharedAutonomy(wrapper.config)
+            fresh.reset(pending)
+            expected = fresh.step(env.eef_pos(), action[:3]).belief
+            _, _, _, info = wrapper.step(action)
+            assert info["assist"]["goals_changed"] is True
+            assert info["assist"]["goal_names"] == pending.names != first_names
+            np.testing.assert_allclose(wrapper.assist.belief, expected, atol=1e-12)
+            assert belief_before.max() > 0.5  # the old belief had learnt something
+            return
+    pytest.fail("the oracle never reached a second phase")
+
+
+def test_markers_follow_the_belief_only_in_modes_that_show_it(monkeypatch) -> None:
+    for mode, shown in (("aligned", True), ("communication", True), ("learning", False)):
+        env = make_env()
+        calls: list = []
+        original = env.set_goal_markers
+        monkeypatch.setattr(
+            env,
+            "set_goal_markers",
+            lambda b, calls=calls, o=original: (
+                calls.append(None if b is None else np.array(b)),
+                o(b),
+            ),
+        )
+        wrapper = SharedAutonomyWrapper(env, AssistConfig.paper(mode))
+        wrapper.reset()
+        action = np.zeros(7)
+        action[1] = 1.0
+        for _ in range(5):
+            wrapper.step(action)
+        if shown:
+            assert calls[-1] is not None
+            np.testing.assert_allclose(calls[-1], wrapper.assist.belief)
+        else:
+            assert calls and all(c is None for c in calls)
+
+
+def test_render_frame_has_the_hud_only_in_modes_that_show_it(aligned) -> None:
+    wrapper, _ = aligned
+    wrapper.reset()
+    with_hud = wrapper.render_frame("frontview", 128, 128)
+    plain = wrapper.render_frame("frontview", 128, 128, overlay=False)
+    assert with_hud.shape == (128, 128, 3) and with_hud.dtype == np.uint8
+    assert plain.std() > 5  # not blank
+    assert np.abs(with_hud.astype(int) - plain).sum() > 0
+    learning = SharedAutonomyWrapper(
+        make_env(has_offscreen_renderer=True), AssistConfig.paper("learning")
+    )
+    learning.reset()
+    np.testing.assert_array_equal(
+        learning.render_frame("frontview", 96, 96),
+        learning.render_frame("frontview", 96, 96, overlay=False),
+    )
+
+
+def test_render_frame_rejects_unknown_cameras_and_missing_renderer(aligned) -> None:
+    wrapper, _ = aligned
+    with pytest.raises(ValueError, match=r"unknown camera .topview.; allowed: .*frontview"):
+        wrapper.render_frame("topview")
+    no_render = SharedAutonomyWrapper(make_env(), AssistConfig.paper("aligned"))
+    no_render.reset()
+    with pytest.raises(InvalidConfig, match="has_offscreen_renderer=True"):
+        no_render.render_frame()
+
+
+@pytest.mark.parametrize(
+    ("action", "words"),
+    [
+        (np.full(7, np.nan), "must be finite"),
+        (np.zeros(6), "must have shape (7,)"),
+        ("forward", "must be numeric"),
+    ],
+    ids=["nan", "short", "text"],
+)
+def test_bad_actions_are_named(aligned, action, words) -> None:
+    wrapper, _ = aligned
+    with pytest.raises(InvalidInput) as err:
+        wrapper.step(action)
+    assert words in str(err.value)
+
+
+def test_env_without_the_sa_api_is_refused() -> None:
+    lift = suite.make(
+        "Lift",
+        robots="Panda",
+        has_renderer=False,
+        has_offscreen_renderer=False,
+        use_camera_obs=False,
+    )
+    with pytest.raises(InvalidConfig, match=r"lacks the shared-autonomy API.*Seasoning"):
+        SharedAutonomyWrapper(lift)
+
+
+def test_two_arm_robots_are_refused() -> None:
+    fake = SimpleNamespace(
+        goals=None,
+        task_phase="",
+        intended_goal="",
+        eef_pos=None,
+        set_goal_markers=None,
+        robots=[SimpleNamespace(arms=["right", "left"])],
+    )
+    with pytest.raises(InvalidConfig, match=r"one single-arm robot .* \[2\] arm"):
+        SharedAutonomyWrapper(fake)

@@ -143,7 +143,21 @@ def _declare(lib: ctypes.CDLL) -> None:
         "SDL_JoystickSetVirtualAxis": ([c_void_p, c_int, ctypes.c_int16], c_int),
         "SDL_JoystickSetVirtualButton": ([c_void_p, c_int, ctypes.c_uint8], c_int),
         "SDL_JoystickSetVirtualHat": ([c_void_p, c_int, ctypes.c_uint8], c_int),
-        "SDL_GameControllerAddMapping": ([ctypes.c_char_p], c_int),
+        "SDL_InitSubSystem": ([ctypes.c_uint32], c_int),
+        "SDL_QuitSubSystem": ([ctypes.c_uint32], None),
+        "SDL_JoystickInstanceID": ([c_void_p], ctypes.c_int32),
+        "SDL_IsGameController": ([c_int], c_int),
+        "SDL_GameControllerOpen": ([c_int], c_void_p),
+        "SDL_GameControllerClose": ([c_void_p], None),
+        "SDL_GameControllerName": ([c_void_p], ctypes.c_char_p),
+        "SDL_GameControllerGetAttached": ([c_void_p], c_int),
+        "SDL_GameControllerGetJoystick": ([c_void_p], c_void_p),
+        "SDL_GameControllerGetAxis": ([c_void_p, c_int], ctypes.c_int16),
+        "SDL_GameControllerGetButton": ([c_void_p, c_int], ctypes.c_uint8),
+        "SDL_GameControllerRumble": (
+            [c_void_p, ctypes.c_uint16, ctypes.c_uint16, ctypes.c_uint32],
+            c_int,
+        ),
     }
     for name, (argtypes, restype) in signatures.items():
         function = getattr(lib, name)

@@ -28,6 +28,7 @@ roll, pitch and yaw are robosuite's raw device rotation (``raw_drotation``), whi
 from __future__ import annotations
 
 import logging
+import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -49,7 +50,6 @@ _sdl.prepare_headless_environment()
 Device = _sdl.import_robosuite_devices_quietly()
 
 import pygame  # noqa: E402  (after the SDL environment defaults above)
-from pygame._sdl2 import controller as sdl_controller  # noqa: E402
 
 __all__ = [
     "Gamepad",
@@ -182,25 +182,120 @@ class GamepadState:
 
 
 class _Source:
-    """One opened pad, read through SDL's GameController API or a raw-joystick profile."""
+    """One opened pad; subclasses read it through GameController or a raw-joystick profile."""
+
+    backend: Literal["controller", "joystick"]
+    instance_id: int
+    name: str
+    profile: GamepadProfile | None = None
+
+    def attached(self) -> bool:
+        raise NotImplementedError
+
+    def read_axis(self, name: str) -> float:
+        """Standard axis in [-1, 1], SDL's convention (right and down positive)."""
+        raise NotImplementedError
+
+    def read_button(self, name: str) -> bool:
+        raise NotImplementedError
+
+    def translate(self, event: pygame.event.Event) -> list[tuple[str, str, float]]:
+        """Turn one pygame event of this pad into ``(kind, standard name, value)`` updates."""
+        raise NotImplementedError
+
+    def rumble(self, low: float, high: float, duration_ms: int) -> bool:
+        raise NotImplementedError
+
+    def close(self) -> None:
+        raise NotImplementedError
+
+
+class _ControllerSource(_Source):
+    """A pad SDL's GameController API knows, read through SDL directly (ctypes).
+
+    pygame's own ``pygame._sdl2.controller`` is experimental and keeps stale handles across
+    ``pygame.quit()``, which made re-opened pads read as detached; SDL's C API has no such
+    problem.
+    """
+
+    backend = "controller"
+
+    def __init__(self, index: int) -> None:
+        self._lib = _sdl.sdl_library()
+        handle = self._lib.SDL_GameControllerOpen(index)
+        if not handle:
+            raise pygame.error(f"SDL_GameControllerOpen({index}): {_sdl.last_error()}")
+        self._handle: int | None = handle
+        self.instance_id = self._lib.SDL_JoystickInstanceID(
+            self._lib.SDL_GameControllerGetJoystick(handle)
+        )
+        raw_name = self._lib.SDL_GameControllerName(handle)
+        self.name = raw_name.decode(errors="replace") if raw_name else f"controller {index}"
+        # Opening it through pygame too registers the pad in pygame's joystick map; without
+        # that, pygame's event.get() fails on the removal of a pad attached before
+        # pygame.display.init() (KeyError inside pygame, raised as SystemError).
+        self._joystick = pygame.joystick.Joystick(index)
+        _OPEN_CONTROLLERS.add(self)
+
+    def attached(self) -> bool:
+        return self._handle is not None and bool(
+            self._lib.SDL_GameControllerGetAttached(self._handle)
+        )
+
+    def read_axis(self, name: str) -> float:
+        if self._handle is None:
+            return 0.0
+        raw = self._lib.SDL_GameControllerGetAxis(self._handle, STANDARD_AXES.index(name))
+        return max(-1.0, raw / _AXIS_MAX)
+
+    def read_button(self, name: str) -> bool:
+        if self._handle is None:
+            return False
+        return bool(
+            self._lib.SDL_GameControllerGetButton(self._handle, STANDARD_BUTTONS.index(name))
+        )
+
+    def translate(self, event: pygame.event.Event) -> list[tuple[str, str, float]]:
+        if getattr(event, "instance_id", None) != self.instance_id:
+            return []
+        if event.type == pygame.CONTROLLERAXISMOTION and event.axis < len(STANDARD_AXES):
+            return [("axis", STANDARD_AXES[event.axis], max(-1.0, event.value / _AXIS_MAX))]
+        if event.type in (pygame.CONTROLLERBUTTONDOWN, pygame.CONTROLLERBUTTONUP):
+            if event.button < len(STANDARD_BUTTONS):
+                down = float(event.type == pygame.CONTROLLERBUTTONDOWN)
+                return [("button", STANDARD_BUTTONS[event.button], down)]
+        return []  # the JOY* events SDL also sends for this pad carry the same input
+
+    def rumble(self, low: float, high: float, duration_ms: int) -> bool:
+        if self._handle is None:
+            return False
+        low16, high16 = round(low * 0xFFFF), round(high * 0xFFFF)
+        return self._lib.SDL_GameControllerRumble(self._handle, low16, high16, duration_ms) == 0
+
+    def close(self) -> None:
+        handle, self._handle = self._handle, None
+        _OPEN_CONTROLLERS.discard(self)
+        if handle is not None and self._lib.SDL_WasInit(_sdl.SDL_INIT_GAMECONTROLLER):
+            self._lib.SDL_GameControllerClose(handle)
+        try:
+            self._joystick.quit()
+        except pygame.error as exc:  # subsystem already shut down (pygame.quit())
+            _LOG.debug("closing pad %r: %s", self.name, exc)
+
+
+class _JoystickSource(_Source):
+    """A raw SDL joystick read through a profile."""
+
+    backend = "joystick"
 
     def __init__(self, index: int, profile: GamepadProfile | None) -> None:
         self.joystick = pygame.joystick.Joystick(index)
-        self.instance_id: int = self.joystick.get_instance_id()
-        self.name: str = self.joystick.get_name()
-        self.controller: Any = None
-        self.profile: GamepadProfile | None = None
-        if profile is None and sdl_controller.is_controller(index):
-            self.controller = sdl_controller.Controller(index)
-        else:
-            self.profile = profile or select_profile(self.name, self.joystick.get_numaxes())
-            self._axis_names = {i: n for n, i in self.profile.axes.items()}
-            self._button_names = {i: n for n, i in self.profile.buttons.items()}
-            self._check_profile_fits()
-
-    @property
-    def backend(self) -> Literal["controller", "joystick"]:
-        return "controller" if self.controller is not None else "joystick"
+        self.instance_id = self.joystick.get_instance_id()
+        self.name = self.joystick.get_name()
+        self.profile = profile or select_profile(self.name, self.joystick.get_numaxes())
+        self._axis_names = {i: n for n, i in self.profile.axes.items()}
+        self._button_names = {i: n for n, i in self.profile.buttons.items()}
+        self._check_profile_fits()
 
     def _check_profile_fits(self) -> None:
         assert self.profile is not None
@@ -221,13 +316,9 @@ class _Source:
             )
 
     def attached(self) -> bool:
-        if self.controller is not None:
-            return bool(self.controller.attached())
         return bool(self.joystick.get_init()) and self.instance_id in _attached_instance_ids()
 
     def read_axis(self, name: str) -> float:
-        if self.controller is not None:
-            return max(-1.0, self.controller.get_axis(STANDARD_AXES.index(name)) / _AXIS_MAX)
         assert self.profile is not None
         index = self.profile.axes.get(name)
         if index is None or index >= self.joystick.get_numaxes():
@@ -237,8 +328,6 @@ class _Source:
         return -value if name in self.profile.inverted_axes else value
 
     def read_button(self, name: str) -> bool:
-        if self.controller is not None:
-            return bool(self.controller.get_button(STANDARD_BUTTONS.index(name)))
         assert self.profile is not None
         if name in _HAT_BUTTONS and self.profile.hat is not None:
             if self.profile.hat >= self.joystick.get_numhats():
@@ -250,24 +339,13 @@ class _Source:
         return bool(self.joystick.get_button(index))
 
     def translate(self, event: pygame.event.Event) -> list[tuple[str, str, float]]:
-        """Turn one pygame event of this pad into ``(kind, standard name, value)`` updates."""
         if getattr(event, "instance_id", None) != self.instance_id:
-            return []
-        if self.controller is not None:
-            if event.type == pygame.CONTROLLERAXISMOTION and event.axis < len(STANDARD_AXES):
-                value = max(-1.0, event.value / _AXIS_MAX)
-                return [("axis", STANDARD_AXES[event.axis], value)]
-            if event.type in (pygame.CONTROLLERBUTTONDOWN, pygame.CONTROLLERBUTTONUP):
-                if event.button < len(STANDARD_BUTTONS):
-                    down = float(event.type == pygame.CONTROLLERBUTTONDOWN)
-                    return [("button", STANDARD_BUTTONS[event.button], down)]
             return []
         assert self.profile is not None
         if event.type == pygame.JOYAXISMOTION and event.axis in self._axis_names:
             name = self._axis_names[event.axis]
             value = min(1.0, max(-1.0, event.value))
-            value = -value if name in self.profile.inverted_axes else value
-            return [("axis", name, value)]
+            return [("axis", name, -value if name in self.profile.inverted_axes else value)]
         if event.type in (pygame.JOYBUTTONDOWN, pygame.JOYBUTTONUP):
             if event.button in self._button_names:
                 down = float(event.type == pygame.JOYBUTTONDOWN)
@@ -278,8 +356,6 @@ class _Source:
         return []
 
     def rumble(self, low: float, high: float, duration_ms: int) -> bool:
-        if self.controller is not None:
-            return bool(self.controller.rumble(low, high, duration_ms))
         assert self.profile is not None
         if not self.profile.rumble:
             return False
@@ -287,11 +363,15 @@ class _Source:
 
     def close(self) -> None:
         try:
-            if self.controller is not None:
-                self.controller.quit()
             self.joystick.quit()
         except pygame.error as exc:  # subsystem already shut down (pygame.quit())
             _LOG.debug("closing pad %r: %s", self.name, exc)
+
+
+def _open_source(index: int, profile: GamepadProfile | None) -> _Source:
+    if profile is None and _sdl.sdl_library().SDL_IsGameController(index):
+        return _ControllerSource(index)
+    return _JoystickSource(index, profile)
 
 
 def _hat_pressed(button: str, value: tuple[int, int]) -> bool:
@@ -314,17 +394,39 @@ def _describe_joysticks() -> str:
         )
     lines = [f"SDL {version} sees {count} joystick(s):"]
     for i in range(count):
-        kind = "game controller" if sdl_controller.is_controller(i) else "raw joystick"
+        kind = "game controller" if _sdl.sdl_library().SDL_IsGameController(i) else "raw joystick"
         joystick = pygame.joystick.Joystick(i)
         lines.append(f"  [{i}] {joystick.get_name()!r} guid={joystick.get_guid()} ({kind})")
     return "\n".join(lines)
 
 
+# Controllers opened through ctypes, and our references on SDL's GameController subsystem:
+# pygame.quit() does not know about either, so a quit hook releases them.
+_OPEN_CONTROLLERS: weakref.WeakSet[_ControllerSource] = weakref.WeakSet()
+_controller_subsystem_refs = 0
+
+
+def _release_sdl_on_pygame_quit() -> None:
+    global _controller_subsystem_refs
+    for source in list(_OPEN_CONTROLLERS):
+        source.close()
+    lib = _sdl.sdl_library()
+    for _ in range(_controller_subsystem_refs):
+        lib.SDL_QuitSubSystem(_sdl.SDL_INIT_GAMECONTROLLER)
+    _controller_subsystem_refs = 0
+
+
 def _init_pygame() -> None:
+    global _controller_subsystem_refs
     if not pygame.display.get_init():
         pygame.display.init()  # pygame's event queue lives in the video subsystem
     pygame.joystick.init()
-    sdl_controller.init()
+    if _controller_subsystem_refs == 0:
+        lib = _sdl.sdl_library()
+        if lib.SDL_InitSubSystem(_sdl.SDL_INIT_GAMECONTROLLER) < 0:
+            raise GamepadNotFound(f"SDL cannot start its GameController API: {_sdl.last_error()}")
+        _controller_subsystem_refs = 1
+        pygame.register_quit(_release_sdl_on_pygame_quit)
     _sdl.allow_background_events()
 
 
@@ -471,6 +573,11 @@ class Gamepad(Device):
         except pygame.error as exc:  # video/joystick subsystem shut down under us
             self._disconnect(f"SDL stopped delivering events ({exc})")
             return
+        except (SystemError, KeyError) as exc:
+            # pygame 2.6 fails this way on the removal of a pad it never registered; the
+            # batch is lost, and the reconciliation below recovers levels and detachment.
+            _LOG.debug("pygame.event.get failed: %r", exc)
+            events = []
         for event in events:
             self.process_event(event)
         self._reconcile()
@@ -601,7 +708,7 @@ class Gamepad(Device):
 
     def _connect(self, index: int, raise_errors: bool) -> None:
         try:
-            source = _Source(index, self.config.profile)
+            source = _open_source(index, self.config.profile)
             self._axes = {name: source.read_axis(name) for name in STANDARD_AXES}
             # Buttons already held when the pad appears are not presses.
             self._buttons = {name: source.read_button(name) for name in STANDARD_BUTTONS}

@@ -328,13 +328,14 @@ class Rect:
 class GoalRowLayout:
     """Where one goal's row is drawn, in frame pixels.
 
-    The bar's fill covers ``bar.x .. bar.x + belief * bar.width`` (the last column partly).
+    The bar's fill covers the first ``round(belief * bar.width)`` columns of ``bar``.
     """
 
     name: str
     """The goal's name."""
     label: str
-    """The name as drawn: cut with an ellipsis when it does not fit ``name_box``."""
+    """The name as drawn in the regular font: cut with an ellipsis when it does not fit
+    ``name_box``. The highlighted goal is drawn in bold, cut to the same box."""
     row: Rect
     name_box: Rect
     bar: Rect
@@ -520,8 +521,9 @@ class BeliefOverlay:
         UnknownName: on an override that is not a field of :class:`OverlayStyle`.
         InvalidConfig: on a style value out of range or a font that cannot be loaded.
 
-    One instance keeps caches (layouts per frame size and goal set, text masks); reuse it
-    across frames. It is not thread-safe.
+    One instance keeps caches (the static layer of the last 8 frame sizes and goal sets,
+    24 bytes per panel pixel: about 1 MB at 256x256, 8 MB at 1024x1024; text stamps up to
+    64 MB); reuse it across frames. It is not thread-safe.
     """
 
     def __init__(self, style: OverlayStyle | None = None, **overrides: Any) -> None:
@@ -608,14 +610,16 @@ class BeliefOverlay:
     def warm_up(self, frame_shape: Sequence[int], hud: HudState) -> None:
         """Render in advance every percentage and alpha value for this frame size and goals.
 
-        Optional: without it the first frames showing new values pay a few tens of
-        microseconds per new string. Useful before a real-time loop.
+        Optional: without it the first frame showing a new value pays about 0.1 ms per new
+        string. Useful before a real-time loop. Costs about 400 cached strings (roughly 2 MB
+        at 256x256, 30 MB at 1024x1024).
         """
         t = self.layout(frame_shape, hud).text_px
         for p in range(101):
-            for bold in (False, True):
-                self._glyphs.mask(f"{p}%", t, bold)
-            self._glyphs.mask(f"{p / 100:.2f}", t)
+            self._text(f"{p}%", t, "text")
+            self._text(f"{p}%", t, "leading", bold=True)
+            self._text(f"{p}%", t, "confident", bold=True)
+            self._text(f"{p / 100:.2f}", t, "text")
 
     # ---------------------------------------------------------------------------- layout
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import Any
 
 import pygame
@@ -16,7 +16,7 @@ def _quit_pygame() -> Iterator[None]:
     pygame.quit()
 
 
-def make_lift() -> Any:
+def _make_lift() -> Any:
     """A headless Lift/Panda env with robosuite's default (OSC_POSE) controller."""
     import robosuite as suite
 
@@ -31,10 +31,16 @@ def make_lift() -> Any:
     )
 
 
+@pytest.fixture
+def make_lift() -> Callable[[], Any]:
+    """A factory of fresh Lift envs, for tests that close theirs."""
+    return _make_lift
+
+
 @pytest.fixture(scope="session")
 def lift_env() -> Iterator[Any]:
     """One Lift env for every device test that only needs robots to map actions onto."""
-    env = make_lift()
+    env = _make_lift()
     env.reset()
     yield env
     env.close()

@@ -93,6 +93,7 @@ _PROFILE_KEYS: tuple[str, ...] = (
     "rumble",
 )
 _MAX_INDEX = 255
+_SINGULAR = {"axes": "axis", "buttons": "button"}
 
 
 def _check_index(key: str, value: object, where: str) -> int:
@@ -113,7 +114,7 @@ def _check_controls(
     for name, index in controls.items():
         if name not in allowed:
             raise InvalidConfig(
-                f"{where}: unknown {kind[:-1]} `{kind}.{name}`; allowed: {', '.join(allowed)}"
+                f"{where}: unknown {_SINGULAR[kind]} `{kind}.{name}`; allowed: {', '.join(allowed)}"
             )
         checked[name] = _check_index(f"{kind}.{name}", index, where)
     missing = [name for name in required if name not in checked]

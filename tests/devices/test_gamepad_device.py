@@ -383,3 +383,21 @@ def test_headless_import_needs_no_display_and_prints_nothing() -> None:
     assert result.stdout.strip().splitlines()[-1] == "Gamepad"
     assert "hid" not in result.stdout
     assert "pygame" not in result.stdout.lower()
+
+
+def test_levels_survive_another_consumer_draining_the_queue(lift_env: Any) -> None:
+    with VirtualPad("f310_xinput") as pad:
+        gamepad = make_gamepad(lift_env)
+        pad.press("leftshoulder")
+        pad.set_stick("right", 1.0, 0.0)
+        pygame.event.pump()
+        pygame.event.get()  # e.g. a viewer's own event loop takes every event, ours included
+        assert not pygame.event.peek(pygame.JOYAXISMOTION)
+        action = gamepad.input2action()
+        assert gamepad.state.rotation_mode  # a held LB is read from the pad's state
+        np.testing.assert_allclose(motion(action), [0, 0, 0, 0, 0, -1], atol=1e-4)
+        pad.press("x")
+        pygame.event.pump()
+        pygame.event.get()
+        gamepad.poll()
+        assert gamepad.grasp  # a press whose event was taken is still seen while held

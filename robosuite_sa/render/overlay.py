@@ -33,10 +33,11 @@ from numpy.typing import ArrayLike, NDArray
 from robosuite_sa.errors import InvalidConfig, InvalidInput, unknown_name
 from robosuite_sa.render.frames import check_frame
 from robosuite_sa.render.glyphs import GlyphCache, default_font_paths
-from robosuite_sa.render.modes import check_mode, shows_interface
+from robosuite_sa.render.modes import MODES, check_mode, shows_interface
 
 __all__ = [
     "CORNERS",
+    "LAYOUTS",
     "BeliefOverlay",
     "GoalRowLayout",
     "HudLayout",
@@ -51,6 +52,9 @@ Color = tuple[int, int, int]
 
 CORNERS: tuple[str, ...] = ("top-left", "top-right", "bottom-left", "bottom-right")
 """Where the HUD panel can sit in the frame."""
+
+LAYOUTS: tuple[str, ...] = ("stacked", "rows")
+"""How a goal's name, bar and percentage are arranged (see ``OverlayStyle.layout``)."""
 
 ALPHA_LABEL = "assist \u03b1"
 """Label of the alpha gauge (``α``: the share of the robot's action in the blend)."""
@@ -104,6 +108,11 @@ class OverlayStyle:
 
     corner: str = "top-left"
     """Corner of the frame the panel sits in; one of :data:`CORNERS`."""
+    layout: str = "stacked"
+    """``stacked``: each goal's name and percentage on a line with its bar underneath, a
+    narrow panel (about 40% of a square frame) that leaves robosuite's frontview robot in the
+    middle visible. ``rows``: name, bar and percentage on one line, a wider, shorter panel
+    (about 60% of the width) for wide frames. One of :data:`LAYOUTS`."""
     confident_threshold: float = 0.6
     """Belief at or above which the most likely goal turns green ("confident"). 0.6 is above
     one half, so a confident goal always holds more belief than all the others together, and
@@ -112,8 +121,8 @@ class OverlayStyle:
     """Opacity of the dark panel behind the HUD, in [0, 1]: the scene stays visible."""
     opacity: float = 1.0
     """Opacity of the whole HUD (panel, bars and text), in [0, 1]."""
-    text_height: float = 0.042
-    """Text size as a fraction of the frame's shorter side: 11 px at 256, 43 px at 1024."""
+    text_height: float = 0.04
+    """Text size as a fraction of the frame's shorter side: 10 px at 256, 41 px at 1024."""
     min_text_px: int = 8
     """Smallest text size in pixels; below it text is unreadable, so the panel is clipped."""
     show_intended_goal: bool = False
@@ -140,6 +149,8 @@ class OverlayStyle:
     def __post_init__(self) -> None:
         if self.corner not in CORNERS:
             raise unknown_name("corner", self.corner, CORNERS)
+        if self.layout not in LAYOUTS:
+            raise unknown_name("layout", self.layout, LAYOUTS)
         set_ = object.__setattr__
         set_(
             self,
@@ -353,7 +364,7 @@ class HudLayout:
     panel: Rect
     """The whole HUD; nothing outside it is ever changed."""
     header: Rect
-    """Row with the mode (left) and the phase (right)."""
+    """The mode, then the phase: right of it (``rows``) or on a second line (``stacked``)."""
     goals: tuple[GoalRowLayout, ...]
     alpha_bar: Rect
     """The alpha gauge; its fill covers ``alpha * alpha_bar.width``."""
@@ -365,13 +376,15 @@ class HudLayout:
 
 @dataclass(frozen=True)
 class _Metrics:
-    """Every length of the HUD for text size ``t`` (pixels). The factors set the look."""
+    """Every length of the HUD for text size ``t`` (pixels), and the rows built from them."""
 
     t: int
+    stacked: bool
     pad: int
     gap: int
     line_h: int
     bar_h: int
+    row_gap: int
     rule: int
     sep: int
     name_w: int
@@ -380,33 +393,76 @@ class _Metrics:
     radius: int
 
     @property
+    def row_h(self) -> int:
+        return self.line_h + self.bar_h + self.row_gap if self.stacked else self.line_h
+
+    @property
+    def inner_w(self) -> int:
+        if self.stacked:
+            return self.name_w + self.gap + self.value_w
+        return self.name_w + self.gap + self.bar_w + self.gap + self.value_w
+
+    @property
     def panel_w(self) -> int:
-        return 2 * self.pad + self.name_w + self.gap + self.bar_w + self.gap + self.value_w
+        return 2 * self.pad + self.inner_w
 
-    def panel_h(self, n_rows: int) -> int:
-        return 2 * self.pad + (n_rows + 2) * self.line_h + 2 * (2 * self.sep + self.rule)
+    def panel_h(self, n_rows: int, header_lines: int) -> int:
+        """Header, rule, ``n_rows`` goal rows, rule, alpha row, with padding."""
+        return (
+            2 * self.pad
+            + header_lines * self.line_h
+            + (n_rows + 1) * self.row_h
+            + 2 * (2 * self.sep + self.rule)
+        )
+
+    def row(self, y: int) -> tuple[Rect, Rect, Rect, Rect]:
+        """``(row, name_box, bar, percent)`` of a row whose top is ``y`` (panel coordinates)."""
+        x = self.pad
+        name = Rect(x, y, self.name_w, self.line_h)
+        if self.stacked:
+            percent = Rect(x + self.name_w + self.gap, y, self.value_w, self.line_h)
+            bar = Rect(x, y + self.line_h, self.inner_w, self.bar_h)
+        else:
+            bar_x = x + self.name_w + self.gap
+            bar = Rect(bar_x, y + (self.line_h - self.bar_h) // 2, self.bar_w, self.bar_h)
+            percent = Rect(bar_x + self.bar_w + self.gap, y, self.value_w, self.line_h)
+        return Rect(x, y, self.inner_w, self.row_h), name, bar, percent
 
 
-def _metrics(t: int, glyphs: GlyphCache) -> _Metrics:
+def _metrics(t: int, glyphs: GlyphCache, stacked: bool) -> _Metrics:
     """Lengths in units of the text size ``t``.
 
     ::
 
-        pad = 0.55 t   gap = 0.45 t   row height = max(line box, 1.4 t)   bar height = 0.55 t
-        name column = 5.2 t   bar = 4.2 t   value column = width of "100%" in bold
-        panel width = 2 pad + name + gap + bar + gap + value        (~ 13.4 t)
-        panel height = 2 pad + (rows + 2) * row height + 2 * (2 sep + rule)
+        pad = 0.55 t   gap = 0.45 t   value column = width of "100%" in bold (~ 2.9 t)
+        stacked (name and percentage on a line, the bar under them, full width):
+            text line = max(line box, 1.2 t)   bar height = 0.42 t   gap under it = 0.4 t
+            name column = 5.2 t (wider if a bold mode name needs it)
+            panel width = 2 pad + name + gap + value   (~ 9.85 t)
+        rows (name, bar and percentage on one line):
+            text line = max(line box, 1.4 t)   bar height = 0.55 t   bar = 4.2 t
+            name column = 5.2 t   panel width = 2 pad + name + 2 gap + bar + value  (~ 13.4 t)
+        panel height = 2 pad + text line + (goals + 1) * row height + 2 * (2 sep + rule)
+        with sep = 0.3 t and rule = t / 14 (the two dividers).
     """
     value_w = max(glyphs.width("100%", t, bold=True), glyphs.width("0.00", t))
+    box = max(glyphs.line_height(t), glyphs.line_height(t, bold=True))
+    gap = max(2, round(0.45 * t))
+    name_w = round(5.2 * t)
+    if stacked:  # the header line must hold every mode name uncut (bold "communication")
+        mode_w = max(glyphs.width(mode, t, bold=True) for mode in MODES)
+        name_w = max(name_w, mode_w - gap - value_w)
     return _Metrics(
         t=t,
+        stacked=stacked,
         pad=max(2, round(0.55 * t)),
-        gap=max(2, round(0.45 * t)),
-        line_h=max(glyphs.line_height(t), glyphs.line_height(t, bold=True), round(1.4 * t)),
-        bar_h=max(3, round(0.55 * t)),
+        gap=gap,
+        line_h=max(box, round((1.2 if stacked else 1.4) * t)),
+        bar_h=max(3, round((0.42 if stacked else 0.55) * t)),
+        row_gap=max(1, round(0.4 * t)) if stacked else 0,
         rule=max(1, round(t / 14)),
         sep=max(1, round(0.3 * t)),
-        name_w=round(5.2 * t),
+        name_w=name_w,
         bar_w=max(4, round(4.2 * t)),
         value_w=value_w,
         radius=max(1, round(0.45 * t)),
@@ -544,7 +600,9 @@ class BeliefOverlay:
             bold = style.bold_font_path
         self._glyphs = GlyphCache(regular, bold)
         self._glyphs.font(style.min_text_px)  # fail now, not at the first frame, on a bad font
-        self._compiled: OrderedDict[tuple[int, int, tuple[str, ...]], _Compiled] = OrderedDict()
+        self._compiled: OrderedDict[tuple[int, int, tuple[str, ...], int], _Compiled] = (
+            OrderedDict()
+        )
 
         # +0.5: the final float -> uint8 cast truncates, so this rounds.
         self._colors: dict[str, NDArray[np.float32]] = {
@@ -589,7 +647,7 @@ class BeliefOverlay:
             raise InvalidInput(f"`hud` must be a HudState, got {type(hud).__name__}")
         if not shows_interface(hud.mode):
             return frame
-        comp = self._compile(frame.shape[0], frame.shape[1], hud.goal_names)
+        comp = self._compile(frame.shape[0], frame.shape[1], hud)
         self._compose(frame, comp, hud)
         return frame
 
@@ -605,7 +663,7 @@ class BeliefOverlay:
         """
         if len(frame_shape) < 2 or int(frame_shape[0]) < 1 or int(frame_shape[1]) < 1:
             raise InvalidInput(f"`frame_shape` must start with (H, W) >= 1, got {frame_shape}")
-        return self._compile(int(frame_shape[0]), int(frame_shape[1]), hud.goal_names).layout
+        return self._compile(int(frame_shape[0]), int(frame_shape[1]), hud).layout
 
     def warm_up(self, frame_shape: Sequence[int], hud: HudState) -> None:
         """Render in advance every percentage and alpha value for this frame size and goals.
@@ -623,24 +681,32 @@ class BeliefOverlay:
 
     # ---------------------------------------------------------------------------- layout
 
-    def _compile(self, height: int, width: int, names: tuple[str, ...]) -> _Compiled:
-        key = (height, width, names)
+    def _header_lines(self, hud: HudState) -> int:
+        """The stacked layout puts the phase on its own line (the panel is too narrow for
+        both); the rows layout puts it right of the mode."""
+        return 2 if hud.phase and self._style.layout == "stacked" else 1
+
+    def _compile(self, height: int, width: int, hud: HudState) -> _Compiled:
+        key = (height, width, hud.goal_names, self._header_lines(hud))
         comp = self._compiled.get(key)
         if comp is not None:
             self._compiled.move_to_end(key)
             return comp
-        comp = self._build(height, width, names)
+        comp = self._build(height, width, hud.goal_names, key[3])
         self._compiled[key] = comp
         if len(self._compiled) > _LAYOUT_CACHE_SIZE:
             self._compiled.popitem(last=False)
         return comp
 
-    def _choose_metrics(self, height: int, width: int, n_rows: int) -> tuple[_Metrics, bool]:
+    def _choose_metrics(
+        self, height: int, width: int, n_rows: int, header_lines: int
+    ) -> tuple[_Metrics, bool]:
         style = self._style
         t = max(style.min_text_px, round(style.text_height * min(height, width)))
         while True:
-            m = _metrics(t, self._glyphs)
-            if m.panel_w + 2 * m.pad <= width and m.panel_h(n_rows) + 2 * m.pad <= height:
+            m = _metrics(t, self._glyphs, stacked=style.layout == "stacked")
+            ph = m.panel_h(n_rows, header_lines)
+            if m.panel_w + 2 * m.pad <= width and ph + 2 * m.pad <= height:
                 return m, True
             if t <= style.min_text_px:
                 logger.debug(
@@ -649,42 +715,39 @@ class BeliefOverlay:
                 return m, False
             t -= 1
 
-    def _build(self, height: int, width: int, names: tuple[str, ...]) -> _Compiled:
+    def _build(
+        self, height: int, width: int, names: tuple[str, ...], header_lines: int
+    ) -> _Compiled:
         style, glyphs = self._style, self._glyphs
         n_rows = max(len(names), 1)  # an empty goal set shows one "no goals" row
-        m, fits = self._choose_metrics(height, width, n_rows)
-        pw, ph = m.panel_w, m.panel_h(n_rows)
-        name_x = m.pad
-        bar_x = name_x + m.name_w + m.gap
-        value_x = bar_x + m.bar_w + m.gap
-        bar_dy = (m.line_h - m.bar_h) // 2
-
-        header = Rect(m.pad, m.pad, pw - 2 * m.pad, m.line_h)
-        rule1 = Rect(m.pad, header.bottom + m.sep, pw - 2 * m.pad, m.rule)
+        m, fits = self._choose_metrics(height, width, n_rows, header_lines)
+        pw, ph = m.panel_w, m.panel_h(n_rows, header_lines)
+        header = Rect(m.pad, m.pad, m.inner_w, header_lines * m.line_h)
+        rule1 = Rect(m.pad, header.bottom + m.sep, m.inner_w, m.rule)
         goals_y = rule1.bottom + m.sep
         rows = []
         for i, name in enumerate(names):
-            y = goals_y + i * m.line_h
+            row, name_box, bar, percent = m.row(goals_y + i * m.row_h)
             rows.append(
                 GoalRowLayout(
                     name=name,
                     label=glyphs.fit(name, m.t, m.name_w),
-                    row=Rect(m.pad, y, pw - 2 * m.pad, m.line_h),
-                    name_box=Rect(name_x, y, m.name_w, m.line_h),
-                    bar=Rect(bar_x, y + bar_dy, m.bar_w, m.bar_h),
-                    percent=Rect(value_x, y, m.value_w, m.line_h),
+                    row=row,
+                    name_box=name_box,
+                    bar=bar,
+                    percent=percent,
                 )
             )
-        rule2 = Rect(m.pad, goals_y + n_rows * m.line_h + m.sep, pw - 2 * m.pad, m.rule)
-        alpha_y = rule2.bottom + m.sep
+        rule2 = Rect(m.pad, goals_y + n_rows * m.row_h + m.sep, m.inner_w, m.rule)
+        _, alpha_label, alpha_bar, alpha_value = m.row(rule2.bottom + m.sep)
         local = HudLayout(
             frame_shape=(height, width),
             text_px=m.t,
             panel=Rect(0, 0, pw, ph),
             header=header,
             goals=tuple(rows),
-            alpha_bar=Rect(bar_x, alpha_y + bar_dy, m.bar_w, m.bar_h),
-            alpha_value=Rect(value_x, alpha_y, m.value_w, m.line_h),
+            alpha_bar=alpha_bar,
+            alpha_value=alpha_value,
             fits=fits,
         )
 
@@ -703,12 +766,12 @@ class BeliefOverlay:
                 style.muted_color,
                 _RULE_OPACITY * style.opacity,
             )
-        bar_mask = _rounded_rect_mask(m.bar_h, m.bar_w, m.bar_h / 2.0)
+        bar_mask = _rounded_rect_mask(alpha_bar.height, alpha_bar.width, alpha_bar.height / 2.0)
         for bar in [r.bar for r in rows] + [local.alpha_bar]:
             layer.over(bar, bar_mask, style.track_color, _TRACK_OPACITY * style.opacity)
-        labels = [(ALPHA_LABEL, Rect(name_x, alpha_y, m.name_w, m.line_h))]
+        labels = [(ALPHA_LABEL, alpha_label)]
         if not names:
-            labels.append((NO_GOALS_LABEL, Rect(name_x, goals_y, pw - 2 * m.pad, m.line_h)))
+            labels.append((NO_GOALS_LABEL, Rect(m.pad, goals_y, m.inner_w, m.line_h)))
         for text, box in labels:
             mask = glyphs.mask(glyphs.fit(text, m.t, box.width), m.t)
             dy = (box.height - mask.shape[0]) // 2
@@ -822,15 +885,13 @@ class BeliefOverlay:
                 name = self._text(label, t, highlight, bold=True)
             else:
                 name = self._text(row.label, t, "text")
-            name.apply(buf, row.name_box.x, row.row.y + (row.row.height - name.shape[0]) // 2)
+            box = row.name_box
+            name.apply(buf, box.x, box.y + (box.height - name.shape[0]) // 2)
             pct = self._text(
                 f"{int(belief[i] * 100.0 + 0.5)}%", t, highlight if is_lead else "text", is_lead
             )
-            pct.apply(
-                buf,
-                row.percent.right - pct.shape[1] + 1,
-                row.row.y + (row.row.height - pct.shape[0]) // 2,
-            )
+            box = row.percent
+            pct.apply(buf, box.right - pct.shape[1] + 1, box.y + (box.height - pct.shape[0]) // 2)
 
         if self._style.show_intended_goal and hud.intended_goal is not None:
             row = local.goals[hud.goal_names.index(hud.intended_goal)].row
@@ -847,15 +908,15 @@ class BeliefOverlay:
 
         header = local.header
         mode = self._text(self._glyphs.fit(hud.mode, t, header.width, bold=True), t, "text", True)
-        mode.apply(buf, header.x, header.y + (header.height - mode.shape[0]) // 2)
+        mode.apply(buf, header.x, header.y + (m.line_h - mode.shape[0]) // 2)
         if hud.phase:
-            room = header.width - mode.shape[1] - m.gap
+            if header.height > m.line_h:  # a line of its own, left-aligned
+                room, y = header.width, header.y + m.line_h
+            else:  # right of the mode, right-aligned
+                room, y = header.width - mode.shape[1] - m.gap, header.y
             phase = self._text(self._glyphs.fit(hud.phase, t, room), t, "muted")
-            phase.apply(
-                buf,
-                header.right - phase.shape[1] + 1,
-                header.y + (header.height - phase.shape[0]) // 2,
-            )
+            x = header.x if header.height > m.line_h else header.right - phase.shape[1] + 1
+            phase.apply(buf, x, y + (m.line_h - phase.shape[0]) // 2)
 
     def _fill_bar(
         self, buf: NDArray[np.float32], comp: _Compiled, bar: Rect, fraction: float, color: str

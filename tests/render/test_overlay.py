@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from robosuite_sa.render import BeliefOverlay, HudState, OverlayStyle
 from robosuite_sa.render.glyphs import ELLIPSIS
-from robosuite_sa.render.overlay import CORNERS
+from robosuite_sa.render.overlay import CORNERS, LAYOUTS
 
 from .conftest import FIVE_GOALS, changed, gradient_frame, make_hud, rect_mask
 
@@ -27,6 +27,10 @@ LONG_NAMES = (
 )
 
 
+def overlaps(a, b) -> bool:
+    return a.x < b.right and b.x < a.right and a.y < b.bottom and b.y < a.bottom
+
+
 def bar_centre_row(rect) -> int:
     return rect.y + rect.height // 2
 
@@ -34,10 +38,10 @@ def bar_centre_row(rect) -> int:
 # ----------------------------------------------------------------------- what is drawn where
 
 
+@pytest.mark.parametrize("layout", LAYOUTS)
 @pytest.mark.parametrize("size", [256, 512, 1024])
-def test_changing_one_goals_belief_changes_its_bar_and_nothing_else(
-    overlay: BeliefOverlay, size: int
-) -> None:
+def test_changing_one_goals_belief_changes_its_bar_and_nothing_else(layout: str, size: int) -> None:
+    overlay = BeliefOverlay(layout=layout)
     frame = gradient_frame(size)
     before = make_hud((0.5, 0.2, 0.1, 0.1, 0.1))
     after = make_hud((0.5, 0.2, 0.3, 0.1, 0.1))  # goal 2 rises but stays below the leader
@@ -72,18 +76,37 @@ def test_alpha_gauge_changes_with_alpha_only_inside_the_gauge(overlay: BeliefOve
     assert not np.any(diff & ~rect_mask(frame.shape, lay.alpha_bar, lay.alpha_value, grow=1))
 
 
-def test_phase_and_mode_are_drawn_in_the_header(overlay: BeliefOverlay) -> None:
+@pytest.mark.parametrize("layout", LAYOUTS)
+def test_phase_and_mode_are_drawn_in_the_header(layout: str) -> None:
+    overlay = BeliefOverlay(layout=layout)
     frame = gradient_frame(256)
     lay = overlay.layout(frame.shape, make_hud())
     outside_header = ~rect_mask(frame.shape, lay.header, grow=1)
     for a, b in [
         (make_hud(phase="grasp"), make_hud(phase="place")),
-        (make_hud(phase="grasp"), make_hud(phase="")),
         (make_hud(mode="aligned"), make_hud(mode="communication")),
     ]:
         diff = changed(overlay.draw(frame, a), overlay.draw(frame, b))
         assert diff[lay.header.slices].any()
         assert not np.any(diff & outside_header)
+
+
+def test_stacked_layout_gives_the_phase_its_own_line() -> None:
+    stacked, rows = BeliefOverlay(layout="stacked"), BeliefOverlay(layout="rows")
+    with_phase, without = make_hud(phase="grasp"), make_hud(phase="")
+    for overlay in (stacked, rows):
+        lay = overlay.layout((256, 256), with_phase)
+        assert lay.header.height >= overlay.layout((256, 256), without).header.height
+    line = stacked.layout((256, 256), without).header.height
+    assert stacked.layout((256, 256), with_phase).header.height == 2 * line
+    assert rows.layout((256, 256), with_phase).header == rows.layout((256, 256), without).header
+
+
+def test_stacked_panel_is_narrower_than_rows() -> None:
+    hud = make_hud()
+    stacked = BeliefOverlay(layout="stacked").layout((256, 256), hud).panel
+    rows = BeliefOverlay(layout="rows").layout((256, 256), hud).panel
+    assert stacked.right <= 0.42 * 256 < rows.right
 
 
 @pytest.mark.parametrize("mode", ["teleop", "learning"])
@@ -231,9 +254,11 @@ def text_pixels(out: np.ndarray, box, colour=STYLE.text_color, tolerance: int = 
     return int(np.all(np.abs(pixels - colour) <= tolerance, axis=1).sum())
 
 
+@pytest.mark.parametrize("layout", LAYOUTS)
 @pytest.mark.parametrize("size", [256, 1024])
 @pytest.mark.parametrize("n_goals", range(2, 10))
-def test_hud_fits_and_text_is_not_blank(overlay: BeliefOverlay, size: int, n_goals: int) -> None:
+def test_hud_fits_and_text_is_not_blank(layout: str, size: int, n_goals: int) -> None:
+    overlay = BeliefOverlay(layout=layout)
     names = LONG_NAMES[:n_goals]
     belief = np.full(n_goals, 1.0 / n_goals)
     belief[0] += 0.01  # a unique leader, drawn in the highlight colour
@@ -253,9 +278,14 @@ def test_hud_fits_and_text_is_not_blank(overlay: BeliefOverlay, size: int, n_goa
     for upper, lower in zip(lay.goals[:-1], lay.goals[1:], strict=True):
         assert upper.row.bottom <= lower.row.y
     for row in lay.goals:
-        assert row.name_box.right <= row.bar.x <= row.bar.right <= row.percent.x
-    # Text large enough relative to the frame: at least 4% of its side (11 px at 256).
-    assert lay.text_px >= 0.04 * size
+        parts = (row.name_box, row.bar, row.percent)
+        assert all(row.row.contains(r) for r in parts)
+        for i, a in enumerate(parts):
+            for b in parts[i + 1 :]:
+                assert not overlaps(a, b), (a, b)
+    # Text large enough relative to the frame: 10 px at 256 for up to 5 goals; more goals
+    # may shrink it to fit, but not below 9 px at 256.
+    assert lay.text_px >= (10 if n_goals <= 5 else 9) * size / 256 - 1
     min_pixels = max(4, (lay.text_px // 4) ** 2)
     for row in lay.goals[1:]:  # goal 0 is highlighted, in another colour
         assert text_pixels(out, row.name_box) >= min_pixels, row.label

@@ -79,6 +79,8 @@ def main() -> None:
     env.reset()
 
     print(f"gamepad benchmark: {args.samples} samples per figure, Lift/Panda, OSC_POSE")
+    if hasattr(os, "getloadavg"):  # p99s are scheduler-bound: say how busy the machine was
+        print(f"  cpus {os.cpu_count()}, load average {os.getloadavg()[0]:.2f} at start")
     for layout, label in ((None, "GameController API"), ("f310_xinput", "raw joystick, f310")):
         median, p99 = percentiles_us(stick_latency(env, layout, args.samples))
         verdict = "meets" if p99 < 1000.0 else "MISSES"

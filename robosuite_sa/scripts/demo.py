@@ -1,0 +1,163 @@
+"""robosuite-sa-demo: one assisted episode, headless, recorded with the belief overlay.
+
+The project's main job: it needs no gamepad and no display. A simulated operator runs a task
+(default Seasoning, mode aligned) under shared autonomy; the demo writes an mp4 of the
+offscreen camera with the HUD, a PNG of the last frame, and prints the episode's metrics.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from robosuite_sa.assist.config import MODES, PRESETS
+from robosuite_sa.scripts._common import CAMERAS, ROBOTS, headless_defaults, resolve_name
+
+__all__ = ["DemoConfig", "DemoResult", "main", "parse_args", "run_demo"]
+
+logger = logging.getLogger(__name__)
+
+TASKS = ("Seasoning", "Drink", "Utensil", "ReachCube")
+
+
+@dataclass(frozen=True, kw_only=True)
+class DemoConfig:
+    """What the demo runs; every name already checked against the allowed ones."""
+
+    task: str = "Seasoning"
+    mode: str = "aligned"
+    robot: str = "Panda"
+    seed: int = 0
+    preset: str = "paper"
+    camera: str = "frontview"
+    size: int = 256
+    out: Path = Path("out/demo")
+    horizon: int | None = None
+    """Control steps at most; None: the env's default horizon."""
+
+
+@dataclass(frozen=True)
+class DemoResult:
+    """What one demo episode did and where it wrote its files."""
+
+    success: bool
+    steps: int
+    task_time_s: float
+    operator_inputs: int
+    video: Path
+    last_frame: Path
+    wall_time_s: float
+
+
+def parse_args(argv: Sequence[str] | None = None) -> DemoConfig:
+    """Parse and check the command line; unknown names exit with the allowed values."""
+    parser = argparse.ArgumentParser(prog="robosuite-sa-demo", description=__doc__.split("\n")[0])
+    parser.add_argument("--task", default="Seasoning", help=f"one of {', '.join(TASKS)}")
+    parser.add_argument("--mode", default="aligned", help=f"one of {', '.join(MODES)}")
+    parser.add_argument("--robot", default="Panda", help=f"one of {', '.join(ROBOTS)}")
+    parser.add_argument("--seed", type=int, default=0, help="the env's seed (placements, intent)")
+    parser.add_argument("--preset", default="paper", help=f"one of {', '.join(PRESETS)}")
+    parser.add_argument("--camera", default="frontview", help=f"one of {', '.join(CAMERAS)}")
+    parser.add_argument("--size", type=int, default=256, help="frame width and height, pixels")
+    parser.add_argument("--out", type=Path, default=Path("out/demo"), help="output directory")
+    parser.add_argument("--horizon", type=int, default=None, help="control steps at most")
+    args = parser.parse_args(argv)
+    if not 64 <= args.size <= 2048:
+        parser.error(f"--size must be in the range [64, 2048], got {args.size}")
+    if args.horizon is not None and args.horizon < 1:
+        parser.error(f"--horizon must be at least 1, got {args.horizon}")
+    return DemoConfig(
+        task=resolve_name(parser, "task", args.task, TASKS),
+        mode=resolve_name(parser, "mode", args.mode, MODES),
+        robot=resolve_name(parser, "robot", args.robot, ROBOTS),
+        seed=args.seed,
+        preset=resolve_name(parser, "preset", args.preset, PRESETS),
+        camera=resolve_name(parser, "camera", args.camera, CAMERAS),
+        size=args.size,
+        out=args.out,
+        horizon=args.horizon,
+    )
+
+
+def run_demo(cfg: DemoConfig) -> DemoResult:
+    """Run one episode as ``cfg`` says and write its video and last frame."""
+    headless_defaults()
+    import numpy as np
+    import robosuite as suite
+
+    from robosuite_sa import AssistConfig, SharedAutonomyWrapper
+    from robosuite_sa.operators import ScriptedOperator
+    from robosuite_sa.render import VideoRecorder, save_png
+    from robosuite_sa.study.metrics import count_inputs
+
+    started = time.perf_counter()
+    make_kwargs: dict[str, object] = {}
+    if cfg.horizon is not None:
+        make_kwargs["horizon"] = cfg.horizon
+    env = suite.make(
+        cfg.task,
+        robots=cfg.robot,
+        has_renderer=False,
+        has_offscreen_renderer=True,
+        use_camera_obs=False,
+        seed=cfg.seed,
+        **make_kwargs,
+    )
+    assist = AssistConfig.preset(cfg.preset, cfg.mode)
+    wrapper = SharedAutonomyWrapper(env, assist)
+    wrapper.reset()
+    operator = ScriptedOperator(env)
+    operator.reset()
+    cfg.out.mkdir(parents=True, exist_ok=True)
+    stem = f"{cfg.task.lower()}_{cfg.mode}"
+    video_path = cfg.out / f"{stem}.mp4"
+    human: list[np.ndarray] = []
+    success = False
+    with VideoRecorder(video_path, fps=env.control_freq) as video:
+        frame = wrapper.render_frame(cfg.camera, cfg.size, cfg.size)
+        video.add_frame(frame)
+        for _ in range(env.horizon):
+            hud = wrapper.hud_state() if assist.shows_belief else None
+            action = operator.act(hud)
+            human.append(action[:6].copy())
+            _, _, done, _ = wrapper.step(action)
+            frame = wrapper.render_frame(cfg.camera, cfg.size, cfg.size)
+            video.add_frame(frame)
+            success = bool(env._check_success())
+            if success or done:
+                break
+    png_path = save_png(cfg.out / f"{stem}.png", frame)
+    env.close()
+    steps = len(human)
+    return DemoResult(
+        success=success,
+        steps=steps,
+        task_time_s=steps / env.control_freq,
+        operator_inputs=count_inputs(np.array(human), control_freq=env.control_freq),
+        video=video_path,
+        last_frame=png_path,
+        wall_time_s=time.perf_counter() - started,
+    )
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Console entry point: ``robosuite-sa-demo --help``."""
+    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    cfg = parse_args(argv)
+    print(f"robosuite-sa demo: {cfg.task} on {cfg.robot}, mode {cfg.mode}, preset {cfg.preset}")
+    result = run_demo(cfg)
+    print(f"success:          {result.success}")
+    print(f"task time:        {result.task_time_s:.2f} s ({result.steps} control steps)")
+    print(f"operator inputs:  {result.operator_inputs} (stick samples every 0.02 s)")
+    print(f"video:            {result.video}")
+    print(f"last frame:       {result.last_frame}")
+    print(f"wall time:        {result.wall_time_s:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -70,11 +70,11 @@ class KitchenEnv(SharedAutonomyEnv):
     NOMINAL_XY: ClassVar[dict[str, tuple[float, float]]] = {
         "plate": (0.06, 0.0),
         "mug": (0.15, -0.27),
-        "salt": (-0.13, 0.22),
-        "pepper": (-0.05, 0.22),
-        "can": (-0.10, -0.24),
-        "spoon": (-0.17, -0.08),
-        "fork": (-0.17, 0.08),
+        "salt": (-0.08, 0.22),
+        "pepper": (0.0, 0.22),
+        "can": (-0.05, -0.24),
+        "spoon": (-0.12, -0.08),
+        "fork": (-0.12, 0.08),
     }
     CLEARANCE: ClassVar[float] = 0.04  # m between a carried item's bottom and the place below
     SIDE_OFFSET: ClassVar[float] = 0.15  # m from the plate's centre to plate_left/plate_right
@@ -213,6 +213,11 @@ class KitchenEnv(SharedAutonomyEnv):
         near = np.linalg.norm(p[:2] - s[:2]) < self.ABOVE_RADIUS.get(place, 0.05)
         return bool(near and self._bottom_z(name) > s[2] + 0.005)
 
+    def _settling(self, name: str) -> bool:
+        """Whether item ``name`` still moves (faster than 1 cm/s or 0.2 rad/s)."""
+        qvel = self.sim.data.get_joint_qvel(self.items[name].obj.joints[0])
+        return bool(np.linalg.norm(qvel[:3]) > 0.01 or np.linalg.norm(qvel[3:]) > 0.2)
+
     def _upright(self, name: str) -> bool:
         return bool(self._body_mat(self.items[name].obj)[2, 2] > _UPRIGHT_COS)
 
@@ -238,6 +243,8 @@ class KitchenEnv(SharedAutonomyEnv):
         if self._check_success():
             return "done"
         if not self._held:
+            if self._phase in ("carry_to_target", "return") and self._settling(self.target):
+                return self._phase  # just let go: judge where it lands once it rests
             return "reach_item"
         if self.RETURNS and self._visited:
             return "return"

@@ -1,7 +1,8 @@
 """A scripted policy that completes every task from the simulation state.
 
-It reads only the public task API (``task_phase``, ``intended_goal``, ``goals()``,
-``eef_pos()``, ``eef_quat()``) and emits robosuite's default single-arm OSC_POSE action:
+It reads the task API (``task_phase``, ``intended_goal``, ``goals()``, ``eef_pos()``,
+``eef_quat()``) and, to put an item down, the kitchen's ``grasp_point``, ``place_surface``
+and ``clearance_above``; it emits robosuite's default single-arm OSC_POSE action:
 3 position deltas, 3 axis-angle deltas (both in ``[-1, 1]``, scaled by the controller to at
 most 0.05 m and 0.5 rad per step) and the gripper (``-1`` open, ``+1`` close).
 
@@ -118,14 +119,18 @@ class Oracle:
             if xy_err < 0.01 and abs(eef[2] - goal[2]) < 0.01:
                 self._switch("settle")
             return self._via_height(eef, goal, max(z_travel, goal[2])), 1.0
+        # Near the place, steer the item rather than the gripper: the grasp is rarely centred.
+        item_xy = self.env.grasp_point(self.env.target)[:2]
+        place_xy = self.env.place_surface(self.env.intended_goal)[:2]
+        centred = np.array([*(eef[:2] + place_xy - item_xy), 0.0])
         if self._mode == "settle":
             if self._steps > 10:  # still here: the item must be put down
                 self._switch("lower")
-            return goal, 1.0
+            return np.array([centred[0], centred[1], goal[2]]), 1.0
         if self._mode == "lower":
             if gap < 0.006 or self._stalled(min_steps=4):
                 self._switch("release")
-            return lowered, 1.0
+            return np.array([centred[0], centred[1], lowered[2]]), 1.0
         # release: open where the descent stopped, then back off upwards
         if self._steps == 1:
             self._release_at = eef.copy()
@@ -148,7 +153,10 @@ class Oracle:
     ) -> NDArray[np.float64]:
         action = np.zeros(self.env.action_dim)
         action[:3] = np.clip((target - eef) / _POS_SCALE, -1.0, 1.0)
-        rot_err = quat2axisangle(quat_multiply(self._quat_hold, quat_inverse(self.env.eef_quat())))
+        q_err = quat_multiply(self._quat_hold, quat_inverse(self.env.eef_quat()))
+        if q_err[3] < 0.0:  # same rotation, shorter way round
+            q_err = -q_err
+        rot_err = quat2axisangle(q_err)
         action[3:6] = np.clip(rot_err / _ROT_SCALE, -1.0, 1.0)
         action[-1] = grip
         return action

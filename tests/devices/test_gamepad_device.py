@@ -401,3 +401,32 @@ def test_levels_survive_another_consumer_draining_the_queue(lift_env: Any) -> No
         pygame.event.get()
         gamepad.poll()
         assert gamepad.grasp  # a press whose event was taken is still seen while held
+
+
+@pytest.mark.sim
+def test_dpad_switches_between_two_robots() -> None:
+    import robosuite as suite
+
+    env = suite.make(
+        "TwoArmLift",
+        robots=["Panda", "Panda"],
+        has_renderer=False,
+        has_offscreen_renderer=False,
+        use_camera_obs=False,
+    )
+    try:
+        with VirtualPad() as pad:
+            gamepad = make_gamepad(env)
+            pad.press("x")  # close robot 0's gripper
+            gamepad.poll()
+            pad.release("x")
+            pad.press("dpup")
+            gamepad.poll()
+            assert gamepad.active_robot == 1
+            assert gamepad.grasp_states == [[True], [False]]  # per-robot grasp, as robosuite keeps
+            pad.release("dpup")
+            pad.press("dpdown")
+            gamepad.poll()
+            assert gamepad.active_robot == 0
+    finally:
+        env.close()

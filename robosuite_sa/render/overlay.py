@@ -412,6 +412,7 @@ class _Metrics:
             2 * self.pad
             + header_lines * self.line_h
             + (n_rows + 1) * self.row_h
+            - self.row_gap  # none below the alpha gauge: the padding is enough
             + 2 * (2 * self.sep + self.rule)
         )
 

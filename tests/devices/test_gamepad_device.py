@@ -358,10 +358,29 @@ def test_virtual_pad_validates_and_detaches_once() -> None:
     with pytest.raises(ValueError, match="allowed: a, b, x"):
         pad.press("turbo")
     assert pad.attached
+    pad.press("a")
+    pad.set_trigger("left", 1.0)
+    pad.center()
+    assert pad.attached
     pad.detach()
     pad.detach()
     assert not pad.attached
     assert pygame.joystick.get_count() == 0
+
+
+@pytest.mark.parametrize("layout", LAYOUTS, ids=LAYOUT_IDS)
+def test_virtual_pad_center_releases_everything(lift_env: Any, layout: str | None) -> None:
+    with VirtualPad(layout) as pad:
+        gamepad = make_gamepad(lift_env)
+        pad.set_stick("left", 1.0, 0.0)
+        pad.press("leftshoulder")
+        pad.set_trigger("right", 1.0)
+        pad.set_hat(1, 1)
+        gamepad.poll()
+        assert gamepad.state.has_input and gamepad.state.rotation_mode
+        pad.center()
+        gamepad.poll()
+        assert not gamepad.state.has_input and not gamepad.state.rotation_mode
 
 
 def test_virtual_pad_survives_pygame_quit() -> None:

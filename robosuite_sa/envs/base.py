@@ -51,7 +51,7 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         reward_shaping: give a staged reward below the success reward before success.
         **kwargs: robosuite's usual arguments (``has_renderer``, ``has_offscreen_renderer``,
             ``use_camera_obs``, ``camera_names``, ``control_freq``, ``horizon``, ``seed``, ...),
-            passed on to :class:`~robosuite.environments.manipulation.manipulation_env.ManipulationEnv`.
+            passed on to robosuite's ``ManipulationEnv``.
     """
 
     _abstract = True
@@ -206,7 +206,9 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
     def _setup_references(self) -> None:
         super()._setup_references()
         m = self.sim.model
-        self._marker_geom_ids = [m.geom_name2id(f"goal_marker{i}_vis") for i in range(self.MAX_GOALS)]
+        self._marker_geom_ids = [
+            m.geom_name2id(f"goal_marker{i}_vis") for i in range(self.MAX_GOALS)
+        ]
         self._marker_mocap_ids = [
             int(m.body_mocapid[m.body_name2id(f"goal_marker{i}")]) for i in range(self.MAX_GOALS)
         ]
@@ -258,7 +260,8 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
             positions = goals.positions
         else:
             rgba, radius, positions = np.zeros((0, 4)), np.zeros(0), np.zeros((0, 3))
-        for i, (gid, mid) in enumerate(zip(self._marker_geom_ids, self._marker_mocap_ids)):
+        ids = zip(self._marker_geom_ids, self._marker_mocap_ids, strict=True)
+        for i, (gid, mid) in enumerate(ids):
             if i < len(radius):
                 m.geom_rgba[gid] = rgba[i]
                 m.geom_size[gid, 0] = radius[i]

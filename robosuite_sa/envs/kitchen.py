@@ -82,7 +82,11 @@ class KitchenEnv(SharedAutonomyEnv):
     RETURN_TOLERANCE: ClassVar[float] = 0.03  # m, "within 3 cm of its base position"
 
     def __init__(
-        self, robots: str | list[str], *, target: str | None = None, jitter: float = 0.015,
+        self,
+        robots: str | list[str],
+        *,
+        target: str | None = None,
+        jitter: float = 0.015,
         **kwargs: Any,
     ) -> None:
         if target is not None and target not in self.TARGETS:
@@ -251,7 +255,10 @@ class KitchenEnv(SharedAutonomyEnv):
         return "carry_to_target"
 
     def goals(self) -> GoalSet:
-        """Grasp points of :attr:`ITEMS` in ``reach_item``, else release points of :attr:`PLACES`."""
+        """Grasp points of the items in ``reach_item``, else release points of the places.
+
+        Names are :attr:`ITEMS` or :attr:`PLACES`; positions are world-frame metres.
+        """
         if self._phase == "reach_item":
             return GoalSet(self.ITEMS, [self.grasp_point(n) for n in self.ITEMS])
         return GoalSet(self.PLACES, [self.release_point(p) for p in self.PLACES])

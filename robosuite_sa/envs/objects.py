@@ -130,7 +130,8 @@ def make_utensil(name: str, kind: str, rgba: tuple[float, float, float, float]) 
         head = [("cylinder", (0.022, 0.006), (0.057, 0.0, -0.006))]
     elif kind == "fork":
         head = [("box", (0.012, 0.016, 0.006), (0.045, 0.0, -0.006))] + [
-            ("box", (0.012, 0.003, 0.005), (0.069, y, -0.007)) for y in (-0.013, -0.0045, 0.0045, 0.013)
+            ("box", (0.012, 0.003, 0.005), (0.069, y, -0.007))
+            for y in (-0.013, -0.0045, 0.0045, 0.013)
         ]
     else:
         raise ValueError(f"unknown utensil kind {kind!r}; allowed: spoon, fork")

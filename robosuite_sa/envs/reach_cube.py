@@ -16,7 +16,11 @@ from robosuite_sa.errors import unknown_name
 
 __all__ = ["ReachCube"]
 
-_RGBA = {"red": (0.85, 0.1, 0.1, 1.0), "blue": (0.1, 0.25, 0.9, 1.0), "green": (0.1, 0.75, 0.2, 1.0)}
+_RGBA = {
+    "red": (0.85, 0.1, 0.1, 1.0),
+    "blue": (0.1, 0.25, 0.9, 1.0),
+    "green": (0.1, 0.75, 0.2, 1.0),
+}
 
 
 class ReachCube(SharedAutonomyEnv):
@@ -47,7 +51,9 @@ class ReachCube(SharedAutonomyEnv):
     SUCCESS_DISTANCE: ClassVar[float] = 0.03  # m
     HALF_SIZE: ClassVar[float] = 0.02  # m, cube half edge
 
-    def __init__(self, robots: str | list[str], *, layout: int | None = None, **kwargs: Any) -> None:
+    def __init__(
+        self, robots: str | list[str], *, layout: int | None = None, **kwargs: Any
+    ) -> None:
         if layout is not None and layout not in range(len(self.LAYOUTS)):
             raise unknown_name("layout", layout, [*range(len(self.LAYOUTS)), None])
         self.layout = layout

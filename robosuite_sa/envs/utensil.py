@@ -34,6 +34,8 @@ class Utensil(KitchenEnv):
         plate = self._body_pos(self.items["plate"].obj)
         side = 1.0 if self.CARRY_PLACE[self.target] == "plate_left" else -1.0
         sideways = side * (pos[1] - plate[1])
-        on_side = self.SIDE_RANGE[0] < sideways < self.SIDE_RANGE[1] and abs(pos[0] - plate[0]) < 0.1
+        on_side = (
+            self.SIDE_RANGE[0] < sideways < self.SIDE_RANGE[1] and abs(pos[0] - plate[0]) < 0.1
+        )
         on_table = self._bottom_z(self.target) < self.table_offset[2] + 0.01
         return bool(on_side and on_table and np.isfinite(pos).all())

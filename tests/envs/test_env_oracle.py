@@ -44,7 +44,7 @@ def test_oracle_succeeds_within_the_default_horizon(run: tuple[Any, Trace]) -> N
 def test_success_only_once_the_last_phase_is_done(run: tuple[Any, Trace]) -> None:
     env, trace = run
     last = env.PHASES[-1]
-    for phase, success in zip(trace.phases, trace.success):
+    for phase, success in zip(trace.phases, trace.success, strict=True):
         assert success == (phase == last)
     assert trace.rewards[-1] == pytest.approx(1.0)
     assert all(r == 0.0 for r in trace.rewards[:-1])  # sparse by default
@@ -52,13 +52,12 @@ def test_success_only_once_the_last_phase_is_done(run: tuple[Any, Trace]) -> Non
 
 def test_oracle_goes_through_every_phase_in_order(run: tuple[Any, Trace]) -> None:
     env, trace = run
-    assert distinct(trace.phases) == list(env.PHASES[1:] if trace.phases[0] != env.PHASES[0]
-                                          else env.PHASES)
+    assert distinct(trace.phases) == list(env.PHASES)
 
 
 def test_intended_goal_is_always_a_candidate(run: tuple[Any, Trace]) -> None:
     _, trace = run
-    for names, intended in zip(trace.goal_names, trace.intended):
+    for names, intended in zip(trace.goal_names, trace.intended, strict=True):
         assert intended in names
 
 
@@ -74,6 +73,6 @@ def test_goals_and_intent_follow_the_phases(run: tuple[Any, Trace]) -> None:
         "return": "base",
         "done": "base" if env.RETURNS else env.CARRY_PLACE[env.target],
     }
-    for phase, names, intended in zip(trace.phases, trace.goal_names, trace.intended):
+    for phase, names, intended in zip(trace.phases, trace.goal_names, trace.intended, strict=True):
         assert names == (env.ITEMS if phase == "reach_item" else env.PLACES)
         assert intended == expected_intent[phase]

@@ -41,7 +41,11 @@ def probe() -> dict:
     """Import robosuite, then robosuite_sa (twice, plus a reload), in a fresh interpreter."""
     out = subprocess.run(
         [sys.executable, "-c", _PROBE],
-        capture_output=True, text=True, check=True, env=dict(os.environ), timeout=120,
+        capture_output=True,
+        text=True,
+        check=True,
+        env=dict(os.environ),
+        timeout=120,
     )
     return json.loads(out.stdout.strip().splitlines()[-1])
 
@@ -81,15 +85,21 @@ def test_a_clash_with_a_robosuite_name_raises_and_leaves_robosuite_alone() -> No
 @pytest.mark.parametrize(
     ("task", "option", "allowed"),
     [
-        pytest.param("Seasoning", {"target": "ketchup"}, ["salt", "pepper"], id="seasoning-ketchup"),
+        pytest.param(
+            "Seasoning", {"target": "ketchup"}, ["salt", "pepper"], id="seasoning-ketchup"
+        ),
         pytest.param("Drink", {"target": "salt"}, ["can"], id="drink-salt"),
         pytest.param("Utensil", {"target": "knife"}, ["spoon", "fork"], id="utensil-knife"),
         pytest.param("ReachCube", {"layout": 3}, ["0", "1", "2"], id="reachcube-layout3"),
     ],
 )
-def test_unknown_task_options_name_the_allowed_values(task: str, option: dict, allowed: list) -> None:
+def test_unknown_task_options_name_the_allowed_values(
+    task: str, option: dict, allowed: list
+) -> None:
     with pytest.raises(UnknownName) as info:
-        suite.make(task, robots="Panda", has_offscreen_renderer=False, use_camera_obs=False, **option)
+        suite.make(
+            task, robots="Panda", has_offscreen_renderer=False, use_camera_obs=False, **option
+        )
     assert isinstance(info.value, ValueError)
     for value in allowed:
         assert value in str(info.value)

@@ -11,7 +11,7 @@ export SDL_VIDEODRIVER ?= dummy
 export SDL_AUDIODRIVER ?= dummy
 export PYNPUT_BACKEND ?= dummy
 
-.PHONY: demo test lint bench install clean
+.PHONY: demo core-demo test lint bench install clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -22,6 +22,9 @@ $(VENV)/.installed: pyproject.toml
 install: $(VENV)/.installed
 
 demo: $(VENV)/.installed
+	$(VENV)/bin/robosuite-sa-demo
+
+core-demo: $(VENV)/.installed
 	$(VENV)/bin/robosuite-sa-core-demo
 
 lint: $(VENV)/.installed

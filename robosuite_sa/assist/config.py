@@ -9,6 +9,7 @@ from typing import Any, Literal
 from robosuite_sa.errors import InvalidConfig, unknown_name
 
 __all__ = [
+    "INTERFACE_MODES",
     "MODES",
     "NORMALIZERS",
     "TARGETS",
@@ -24,6 +25,8 @@ Target = Literal["expected", "argmax"]
 
 MODES: tuple[str, ...] = ("teleop", "learning", "communication", "aligned")
 """The paper's conditions plus plain teleoperation (DESIGN.md, Modes)."""
+INTERFACE_MODES: frozenset[str] = frozenset({"communication", "aligned"})
+"""The modes in which the operator sees the belief (overlay and in-scene markers)."""
 NORMALIZERS: tuple[str, ...] = ("exact", "none")
 TARGETS: tuple[str, ...] = ("expected", "argmax")
 PRESETS: tuple[str, ...] = ("paper", "reference")
@@ -118,7 +121,7 @@ class AssistConfig:
     @property
     def shows_belief(self) -> bool:
         """True in the modes whose interface communicates the belief to the operator."""
-        return self.mode in ("communication", "aligned")
+        return self.mode in INTERFACE_MODES
 
     @property
     def effort_weighted_by_belief(self) -> bool:

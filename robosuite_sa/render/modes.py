@@ -13,14 +13,10 @@ belief, and its own method, which shows it too (DESIGN.md, "Modes"):
 
 from __future__ import annotations
 
-from robosuite_sa.assist.config import MODES
+from robosuite_sa.assist.config import INTERFACE_MODES, MODES
 from robosuite_sa.errors import unknown_name
 
 __all__ = ["INTERFACE_MODES", "MODES", "check_mode", "shows_interface"]
-
-INTERFACE_MODES: frozenset[str] = frozenset({"communication", "aligned"})
-"""The modes in which the operator sees the belief (overlay and in-scene markers)."""
-
 
 def check_mode(mode: object) -> str:
     """Return ``mode`` as one of :data:`MODES`.

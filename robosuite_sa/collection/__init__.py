@@ -1,0 +1,72 @@
+"""Demonstration collection under shared autonomy, in robosuite's hdf5 layout, and playback.
+
+- :class:`Collector` runs a session: each finished episode is written durably to its own
+  file (:mod:`~robosuite_sa.collection.episode`) before the next starts, and
+  :func:`gather` assembles ``demo.hdf5`` from those files (:mod:`~.layout` describes it).
+- :func:`check_hdf5` checks a file against the layout, with errors naming what is missing.
+- :func:`playback_demo` restores or replays a demo and reports the largest state divergence.
+"""
+
+from robosuite_sa.collection.collector import (
+    DEVICES,
+    MANIFEST,
+    ActionSource,
+    CollectionReport,
+    CollectionSettings,
+    Collector,
+    EpisodeOutcome,
+    GamepadSource,
+    SimSource,
+    build_env,
+    keyboard_source,
+    load_settings,
+    make_sim_operator,
+)
+from robosuite_sa.collection.episode import Episode, EpisodeBuffer, list_episode_files
+from robosuite_sa.collection.gather import KEEP_POLICIES, GatherResult, gather
+from robosuite_sa.collection.layout import (
+    DATA_ATTRS,
+    DEMO_ATTRS,
+    DEMO_FILE,
+    EPISODES_DIR,
+    STEP_DATASETS,
+    DemoFileError,
+    DemoFileSummary,
+    check_hdf5,
+)
+from robosuite_sa.collection.playback import PlaybackResult, make_playback_env, playback_demo
+from robosuite_sa.collection.recording import RecordingWrapper
+
+__all__ = [
+    "DATA_ATTRS",
+    "DEMO_ATTRS",
+    "DEMO_FILE",
+    "DEVICES",
+    "EPISODES_DIR",
+    "KEEP_POLICIES",
+    "MANIFEST",
+    "STEP_DATASETS",
+    "ActionSource",
+    "CollectionReport",
+    "CollectionSettings",
+    "Collector",
+    "DemoFileError",
+    "DemoFileSummary",
+    "Episode",
+    "EpisodeBuffer",
+    "EpisodeOutcome",
+    "GamepadSource",
+    "GatherResult",
+    "PlaybackResult",
+    "RecordingWrapper",
+    "SimSource",
+    "build_env",
+    "check_hdf5",
+    "gather",
+    "keyboard_source",
+    "list_episode_files",
+    "load_settings",
+    "make_playback_env",
+    "make_sim_operator",
+    "playback_demo",
+]

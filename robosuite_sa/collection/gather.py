@@ -1,0 +1,211 @@
+"""Assemble ``DIR/demo.hdf5`` from the durable episode files in ``DIR/episodes``.
+
+The assembled file is always rebuilt from the episode files (never patched in place) and
+replaces the old one atomically (:func:`~robosuite_sa.collection.episode.atomic_write_hdf5`),
+so an interrupted gather leaves the previous ``demo.hdf5`` intact. An existing ``demo.hdf5``
+is replaced only if every demo it holds came from an episode file that the new one keeps;
+otherwise :class:`~robosuite_sa.collection.layout.DemoFileError` says which demos would be
+lost, and nothing is written.
+"""
+
+from __future__ import annotations
+
+import datetime
+import json
+import logging
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+from robosuite_sa.collection.episode import (
+    EPISODE_GROUP,
+    atomic_write_hdf5,
+    list_episode_files,
+    read_session_attrs,
+)
+from robosuite_sa.collection.layout import (
+    DEMO_FILE,
+    EPISODES_DIR,
+    DemoFileError,
+    check_hdf5,
+)
+from robosuite_sa.errors import unknown_name
+
+__all__ = [
+    "KEEP_POLICIES",
+    "GatherResult",
+    "Keep",
+    "check_keep",
+    "describe",
+    "gather",
+    "robomimic_env_args",
+]
+
+logger = logging.getLogger(__name__)
+
+Keep = Literal["success", "all"]
+KEEP_POLICIES: tuple[str, ...] = ("success", "all")
+"""Which finished episodes go into ``demo.hdf5``: successful ones (robosuite's rule) or all."""
+
+
+def check_keep(keep: str) -> Keep:
+    """``keep`` if it is one of :data:`KEEP_POLICIES`, else UnknownName listing them."""
+    if keep not in KEEP_POLICIES:
+        raise unknown_name("keep policy", keep, KEEP_POLICIES)
+    return keep  # type: ignore[return-value]
+
+
+@dataclass(frozen=True)
+class GatherResult:
+    """What a gather did."""
+
+    path: Path | None
+    """The written ``demo.hdf5``; None when no episode qualified (nothing written)."""
+    demos: int
+    """Demos in the file."""
+    episodes: int
+    """Readable episode files found."""
+    skipped_unsuccessful: int
+    """Episode files left out by the ``success`` policy."""
+    damaged: tuple[Path, ...]
+    """Episode files that could not be read (left on disk, left out of the file)."""
+    removed_partial: tuple[Path, ...]
+    """Temporary files of interrupted writes, removed."""
+
+
+def robomimic_env_args(env: str, env_info: str, repository_version: str) -> str:
+    """robomimic's ``env_args`` JSON (EnvType 1 = robosuite) for the session's env."""
+    kwargs = {k: v for k, v in json.loads(env_info).items() if k != "env_name"}
+    return json.dumps(
+        {"env_name": env, "env_version": repository_version, "type": 1, "env_kwargs": kwargs}
+    )
+
+
+def _remove_partials(directory: Path, episodes: Path) -> list[Path]:
+    removed = []
+    for folder in (directory, episodes):
+        if not folder.is_dir():
+            continue
+        for tmp in folder.glob(".*.hdf5.tmp"):
+            tmp.unlink(missing_ok=True)
+            removed.append(tmp)
+            logger.warning("removed %s, left by an interrupted write", tmp)
+    return removed
+
+
+def _existing_sources(path: Path) -> list[tuple[str, str | None]]:
+    """``(demo, episode file name or None)`` for every demo of an existing ``demo.hdf5``."""
+    import h5py
+
+    check_hdf5(path)  # a damaged or foreign file is never replaced silently
+    with h5py.File(path, "r") as f:
+        return [(name, f["data"][name].attrs.get("episode")) for name in f["data"]]
+
+
+def gather(directory: str | Path, keep: Keep = "success") -> GatherResult:
+    """Rebuild ``directory/demo.hdf5`` from ``directory/episodes/ep_*.hdf5``.
+
+    Args:
+        directory: the collection directory.
+        keep: ``success``: only successful episodes (robosuite's rule); ``all``: every one.
+
+    Returns:
+        What was written and skipped.
+
+    Raises:
+        DemoFileError: if the episode files disagree on the env, or an existing
+            ``demo.hdf5`` would lose demos (or is foreign or damaged); nothing is written then.
+        UnknownName: for an unknown ``keep``.
+    """
+    import h5py
+    import robosuite
+
+    keep = check_keep(keep)
+    directory = Path(directory)
+    episodes_dir = directory / EPISODES_DIR
+    if not directory.is_dir():
+        raise DemoFileError(f"{directory}: no such collection directory")
+    removed = _remove_partials(directory, episodes_dir)
+    readable: list[tuple[Path, dict[str, str], bool]] = []
+    damaged: list[Path] = []
+    for _, path in list_episode_files(episodes_dir):
+        try:
+            attrs = read_session_attrs(path)
+            with h5py.File(path, "r") as f:
+                success = bool(f[EPISODE_GROUP].attrs["success"])
+        except DemoFileError as exc:
+            logger.error("skipping damaged episode file: %s", exc)
+            damaged.append(path)
+            continue
+        readable.append((path, attrs, success))
+    envs = {(a["env"], a["env_info"]) for _, a, _ in readable}
+    if len(envs) > 1:
+        by_env: dict[str, list[str]] = {}
+        for path, attrs, _ in readable:
+            by_env.setdefault(attrs["env"], []).append(path.name)
+        raise DemoFileError(
+            f"the episode files in {episodes_dir} come from different envs or env settings "
+            f"({json.dumps(by_env)}); one demo.hdf5 holds one env: move the others away"
+        )
+    chosen = [(p, a) for p, a, ok in readable if ok or keep == "all"]
+    skipped = len(readable) - len(chosen)
+    out = directory / DEMO_FILE
+    if out.exists():
+        kept_names = {p.name for p, _ in chosen}
+        lost = [
+            f"{demo} ({source or 'no `episode` attribute'})"
+            for demo, source in _existing_sources(out)
+            if source not in kept_names
+        ]
+        if lost:
+            raise DemoFileError(
+                f"{out} exists and rebuilding it from {episodes_dir} with keep={keep!r} would "
+                f"drop {', '.join(lost)}; move it away or gather with --keep all"
+            )
+    if not chosen:
+        logger.warning("no episode in %s qualifies (keep=%s); nothing written", episodes_dir, keep)
+        return GatherResult(None, 0, len(readable), skipped, tuple(damaged), tuple(removed))
+    session = chosen[0][1]
+    version = session.get("repository_version", robosuite.__version__)
+
+    def fill(f: Any) -> None:
+        data = f.create_group("data")
+        total = 0
+        for number, (path, _) in enumerate(chosen, start=1):
+            with h5py.File(path, "r") as src:
+                name = f"demo_{number}"
+                src.copy(src[EPISODE_GROUP], data, name=name)
+                data[name].attrs["episode"] = path.name
+                total += int(data[name].attrs["num_samples"])
+        now = datetime.datetime.now()
+        data.attrs["date"] = f"{now.month}-{now.day}-{now.year}"
+        data.attrs["time"] = f"{now.hour}:{now.minute}:{now.second}"
+        data.attrs["repository_version"] = version
+        data.attrs["env"] = session["env"]
+        data.attrs["env_info"] = session["env_info"]
+        data.attrs["env_args"] = robomimic_env_args(session["env"], session["env_info"], version)
+        data.attrs["total"] = total
+
+    atomic_write_hdf5(out, fill)
+    logger.info("wrote %s: %d demos from %d episode files", out, len(chosen), len(readable))
+    return GatherResult(out, len(chosen), len(readable), skipped, tuple(damaged), tuple(removed))
+
+
+def describe(result: GatherResult) -> Sequence[str]:
+    """Lines for the user about a gather."""
+    lines = []
+    if result.path is None:
+        lines.append(f"no demo.hdf5 written: none of {result.episodes} episode(s) qualifies")
+    else:
+        lines.append(f"{result.path}: {result.demos} demo(s) from {result.episodes} episode(s)")
+    if result.skipped_unsuccessful:
+        lines.append(
+            f"{result.skipped_unsuccessful} unsuccessful episode(s) left out "
+            "(kept on disk; --keep all includes them)"
+        )
+    for path in result.damaged:
+        lines.append(f"damaged episode file left out: {path}")
+    for path in result.removed_partial:
+        lines.append(f"removed a partial write: {path}")
+    return lines

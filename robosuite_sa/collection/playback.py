@@ -1,0 +1,197 @@
+"""Play demos of a ``demo.hdf5`` back, headless, as robosuite's playback script does.
+
+For each demo: the env is reset from the demo's ``model_file`` (with its ``ep_meta``, so a
+task's intent is restored too), then either
+
+- **states** (default): every recorded state is restored in turn; the divergence reported is
+  the largest one-step error, from ``states[t]`` and ``actions[t]`` to ``states[t + 1]``;
+- **actions** (``use_actions``): ``states[0]`` is restored and the executed actions are
+  replayed open loop; the divergence is the largest error against the recorded states.
+
+Divergences are the largest absolute difference of any component of MuJoCo's flattened
+state (time, qpos, qvel). Frames for a video can be taken along the way, with the HUD rebuilt
+from the recorded belief, alpha, mode and phase.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from robosuite_sa.collection.layout import DemoFileError, check_demo_group
+
+__all__ = ["PlaybackResult", "hud_at", "make_playback_env", "playback_demo"]
+
+logger = logging.getLogger(__name__)
+
+FrameSink = Callable[[int, Any], None]
+"""Called with ``(t, env)`` once the sim shows ``states[t]`` (restored or replayed)."""
+
+
+@dataclass(frozen=True)
+class PlaybackResult:
+    """What playing one demo back found."""
+
+    demo: str
+    steps: int
+    use_actions: bool
+    max_divergence: float
+    """Largest absolute state difference (see the module docstring)."""
+    worst_step: int
+    """The step at which it occurred."""
+    recorded_success: bool
+    replayed_success: bool
+    """Whether the task reported success at any step of the played-back sim (as
+    ``recorded_success`` is whether it did at any step of the recording)."""
+
+
+def make_playback_env(data_attrs: Any, *, offscreen: bool = False) -> Any:
+    """``robosuite.make(**env_info, ...)`` with the headless flags of robosuite's playback.
+
+    Raises:
+        DemoFileError: if ``env_info`` is not JSON naming an env.
+    """
+    import robosuite
+
+    import robosuite_sa  # noqa: F401  (registers the tasks)
+
+    try:
+        env_info = json.loads(data_attrs["env_info"])
+    except (json.JSONDecodeError, TypeError) as exc:
+        raise DemoFileError(f"`data` attribute `env_info` is not JSON: {exc}") from exc
+    if not isinstance(env_info, dict) or "env_name" not in env_info:
+        raise DemoFileError("`data` attribute `env_info` does not name an env (`env_name`)")
+    return robosuite.make(
+        **env_info,
+        has_renderer=False,
+        has_offscreen_renderer=offscreen,
+        ignore_done=True,
+        use_camera_obs=False,
+        reward_shaping=True,
+        control_freq=20,
+    )
+
+
+def _reset_to_demo(env: Any, group: Any) -> None:
+    env.reset()
+    meta = json.loads(group.attrs.get("ep_meta", "{}"))
+    env.set_ep_meta(meta)
+    env.reset_from_xml_string(env.edit_model_xml(str(group.attrs["model_file"])))
+    env.sim.reset()
+
+
+def _set_state(env: Any, state: NDArray[np.float64]) -> None:
+    env.sim.set_state_from_flattened(state)
+    env.sim.forward()
+
+
+def hud_at(group: Any, t: int) -> Any:
+    """The HUD the operator saw while the sim showed ``states[t]``: the belief after step
+    ``t - 1`` (the uniform prior and ``alpha_start`` at ``t = 0``)."""
+    from robosuite_sa.render import HudState
+
+    mode = str(group.attrs["mode"])
+    phase = _text(group["phase"][t])
+    if t == 0:
+        names = [n for n in (_text(x) for x in group["goal_names"][0]) if n]
+        config = json.loads(group.attrs["assist_config"])
+        return HudState(
+            goal_names=names,
+            belief=np.full(len(names), 1.0 / max(len(names), 1)),
+            alpha=float(config.get("alpha_start", 0.0)),
+            mode=mode,
+            phase=phase,
+        )
+    names = [n for n in (_text(x) for x in group["goal_names"][t - 1]) if n]
+    belief = np.asarray(group["belief"][t - 1], dtype=np.float64)[: len(names)]
+    return HudState(
+        goal_names=names,
+        belief=np.clip(belief, 0.0, 1.0),
+        alpha=float(np.clip(group["alpha"][t - 1], 0.0, 1.0)),
+        mode=mode,
+        phase=phase,
+    )
+
+
+def _text(value: Any) -> str:
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
+def playback_demo(
+    env: Any,
+    group: Any,
+    *,
+    use_actions: bool = False,
+    frame_sink: FrameSink | None = None,
+    name: str = "demo",
+) -> PlaybackResult:
+    """Restore or replay one demo group (``f["data/demo_N"]``) in ``env``.
+
+    Args:
+        env: an env made from the file's ``env_info`` (:func:`make_playback_env`).
+        group: the open demo group.
+        use_actions: replay the actions open loop instead of restoring the states.
+        frame_sink: called after the sim shows each ``states[t]`` (for a video).
+        name: the demo's name, for the result and messages.
+
+    Raises:
+        DemoFileError: if the group lacks part of the layout, or its states or actions do
+            not fit the env (another robot or task).
+    """
+    steps = check_demo_group(group, name)
+    states = np.asarray(group["states"][()], dtype=np.float64)
+    actions = np.asarray(group["actions"][()], dtype=np.float64)
+    _reset_to_demo(env, group)
+    state_size = len(env.sim.get_state().flatten())
+    if states.shape[1] != state_size or actions.shape[1] != env.action_dim:
+        raise DemoFileError(
+            f"{name}: states of size {states.shape[1]} and actions of size {actions.shape[1]} "
+            f"do not fit the env from `env_info` (state {state_size}, action {env.action_dim})"
+        )
+    worst, worst_step = 0.0, 0
+    succeeded = False
+    if use_actions:
+        _set_state(env, states[0])
+        if frame_sink is not None:
+            frame_sink(0, env)
+        for t, action in enumerate(actions[:-1]):
+            env.step(action)
+            succeeded = succeeded or bool(env._check_success())
+            error = float(np.max(np.abs(env.sim.get_state().flatten() - states[t + 1])))
+            if error > worst:
+                worst, worst_step = error, t + 1
+            if frame_sink is not None:
+                frame_sink(t + 1, env)
+        env.step(actions[-1])  # the state after the last action is not recorded (robosuite)
+        succeeded = succeeded or bool(env._check_success())
+    else:
+        for t in range(steps):
+            _set_state(env, states[t])
+            if frame_sink is not None:
+                frame_sink(t, env)
+            if t + 1 < steps:
+                env.step(actions[t])
+                succeeded = succeeded or bool(env._check_success())
+                error = float(np.max(np.abs(env.sim.get_state().flatten() - states[t + 1])))
+                if error > worst:
+                    worst, worst_step = error, t + 1
+        _set_state(env, states[-1])
+        env.step(actions[-1])
+        succeeded = succeeded or bool(env._check_success())
+    if worst > 1e-6:
+        logger.warning("%s: playback diverged by %.3g at step %d", name, worst, worst_step)
+    return PlaybackResult(
+        demo=name,
+        steps=steps,
+        use_actions=use_actions,
+        max_divergence=worst,
+        worst_step=worst_step,
+        recorded_success=bool(group.attrs["success"]),
+        replayed_success=succeeded,
+    )

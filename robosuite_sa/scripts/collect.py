@@ -1,0 +1,233 @@
+"""robosuite-sa-collect: collect demonstrations under shared autonomy into DIR/demo.hdf5.
+
+Usage::
+
+    robosuite-sa-collect --task seasoning --mode aligned --device gamepad --directory DIR
+    robosuite-sa-collect --device sim --task reachcube --directory DIR --episodes 20
+    robosuite-sa-collect --directory DIR --resume [--episodes N]   # continue a session
+    robosuite-sa-collect gather DIR [--keep all]                   # rebuild demo.hdf5
+
+Every finished episode is durable in DIR/episodes/ before the next starts; a crash or
+``kill -9`` loses at most the episode in progress, and ``gather`` (or ``--resume``) rebuilds
+demo.hdf5 from the episode files. Gamepad: Back stops and saves the episode, Start discards
+it and restarts; keyboard (window): Enter saves, R discards, Esc quits. Ctrl-C ends the
+session, discarding the episode in progress.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import signal
+import sys
+from collections.abc import Sequence
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+from robosuite_sa.assist.config import MODES, PRESETS
+from robosuite_sa.scripts._common import CAMERAS, ROBOTS, headless_defaults, resolve_name
+from robosuite_sa.scripts.demo import TASKS
+
+__all__ = ["main", "parse_collect_args", "parse_gather_args"]
+
+logger = logging.getLogger(__name__)
+
+_DEVICES = ("gamepad", "keyboard", "sim")
+_KEEP = ("success", "all")
+
+
+def _collect_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="robosuite-sa-collect",
+        description=__doc__.split("\n")[0],
+        epilog="`robosuite-sa-collect gather DIR [--keep success|all]` rebuilds DIR/demo.hdf5 "
+        "from DIR/episodes.",
+    )
+    # None defaults: with --resume, unset flags come from the session's collection.json.
+    parser.add_argument("--directory", type=Path, required=True, help="collection directory")
+    parser.add_argument("--task", "--environment", dest="task", help=f"one of {', '.join(TASKS)}")
+    parser.add_argument("--mode", help=f"one of {', '.join(MODES)} (default aligned)")
+    parser.add_argument(
+        "--robots", nargs="+", help=f"robot, one of {', '.join(ROBOTS)} (default Panda)"
+    )
+    parser.add_argument("--controller", help="robosuite controller name or JSON file")
+    parser.add_argument("--preset", help=f"assistance preset, one of {', '.join(PRESETS)}")
+    parser.add_argument("--device", help="gamepad, keyboard or sim (default gamepad)")
+    parser.add_argument(
+        "--episodes", type=int, default=None, help="demos to keep (default: until you quit)"
+    )
+    parser.add_argument(
+        "--keep", help="success (default, robosuite's rule) or all: which episodes demo.hdf5 holds"
+    )
+    parser.add_argument("--max-attempts", type=int, default=None, help="episodes at most (sim)")
+    parser.add_argument("--seed", type=int, help="base seed of the env's placements (default 0)")
+    parser.add_argument("--horizon", type=int, help="control steps at most per episode")
+    parser.add_argument(
+        "--max_fr", type=float, help="steps per second (default 20 with a person, unpaced sim)"
+    )
+    parser.add_argument("--pos-sensitivity", type=float, help="scale of translation inputs")
+    parser.add_argument("--rot-sensitivity", type=float, help="scale of rotation inputs")
+    parser.add_argument("--camera", help=f"camera shown, one of {', '.join(CAMERAS)}")
+    parser.add_argument("--size", type=int, help="window width and height (default 512)")
+    parser.add_argument("--no-window", action="store_true", help="no window, even with a display")
+    parser.add_argument("--resume", action="store_true", help="continue the session in DIR")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    return parser
+
+
+def parse_collect_args(argv: Sequence[str] | None = None) -> tuple[Any, Any]:
+    """``(settings, args)`` for a collection run; names are matched case-insensitively.
+
+    With ``--resume``, flags not given come from the session's ``collection.json``.
+    """
+    from robosuite_sa.collection import CollectionSettings, DemoFileError, load_settings
+
+    parser = _collect_parser()
+    args = parser.parse_args(argv)
+    base = CollectionSettings(device="gamepad")
+    if args.resume:
+        try:
+            base = load_settings(args.directory)
+        except DemoFileError as exc:
+            parser.error(str(exc))
+    changes: dict[str, Any] = {}
+    names = {
+        "task": TASKS,
+        "mode": MODES,
+        "preset": PRESETS,
+        "device": _DEVICES,
+        "keep": _KEEP,
+        "camera": CAMERAS,
+    }
+    for key, allowed in names.items():
+        value = getattr(args, key)
+        if value is not None:
+            changes[key] = resolve_name(parser, key, value, allowed)
+    if args.robots is not None:
+        changes["robots"] = tuple(resolve_name(parser, "robot", r, ROBOTS) for r in args.robots)
+    for key in ("controller", "seed", "horizon", "max_fr", "pos_sensitivity", "rot_sensitivity"):
+        if getattr(args, key) is not None:
+            changes[key] = getattr(args, key)
+    if args.size is not None:
+        if not 64 <= args.size <= 2048:
+            parser.error(f"--size must be in the range [64, 2048], got {args.size}")
+        changes["size"] = args.size
+    if args.no_window:
+        changes["window"] = False
+    if args.episodes is not None and args.episodes < (0 if args.resume else 1):
+        parser.error(f"--episodes must be at least {0 if args.resume else 1}, got {args.episodes}")
+    if args.max_attempts is not None and args.max_attempts < 1:
+        parser.error(f"--max-attempts must be at least 1, got {args.max_attempts}")
+    try:
+        settings = replace(base, **changes)
+    except ValueError as exc:
+        parser.error(str(exc))
+    return settings, args
+
+
+def parse_gather_args(argv: Sequence[str]) -> argparse.Namespace:
+    """Arguments of ``robosuite-sa-collect gather DIR [--keep success|all]``."""
+    parser = argparse.ArgumentParser(
+        prog="robosuite-sa-collect gather",
+        description="Rebuild DIR/demo.hdf5 from the episode files in DIR/episodes.",
+    )
+    parser.add_argument("directory", type=Path, help="collection directory")
+    parser.add_argument("--keep", help="success or all (default: the session's policy)")
+    args = parser.parse_args(argv)
+    if args.keep is not None:
+        args.keep = resolve_name(parser, "keep", args.keep, _KEEP)
+    return args
+
+
+def _gather_main(argv: Sequence[str]) -> int:
+    from robosuite_sa.collection import DemoFileError, gather, load_settings
+    from robosuite_sa.collection.gather import describe
+
+    args = parse_gather_args(argv)
+    keep = args.keep
+    if keep is None:
+        try:
+            keep = load_settings(args.directory).keep
+        except DemoFileError:
+            keep = "success"
+    try:
+        result = gather(args.directory, keep)
+    except DemoFileError as exc:
+        print(f"robosuite-sa-collect gather: error: {exc}", file=sys.stderr)
+        return 2
+    for line in describe(result):
+        print(line)
+    return 0 if result.path is not None else 1
+
+
+def _terminate_as_interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Console entry point: ``robosuite-sa-collect --help``."""
+    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] == "gather":
+        return _gather_main(argv[1:])
+    settings, args = parse_collect_args(argv)
+    headless_defaults()
+    from robosuite_sa.collection import Collector, DemoFileError
+    from robosuite_sa.collection.gather import describe
+    from robosuite_sa.errors import InvalidConfig
+
+    not_found: tuple[type[BaseException], ...] = ()
+    if settings.device == "gamepad":
+        from robosuite_sa.devices import GamepadNotFound
+
+        not_found = (GamepadNotFound,)
+    try:
+        collector = Collector(args.directory, settings, resume=args.resume)
+    except (DemoFileError, InvalidConfig) as exc:
+        print(f"robosuite-sa-collect: error: {exc}", file=sys.stderr)
+        return 2
+    except not_found as exc:  # its message lists what SDL sees
+        print(f"robosuite-sa-collect: {exc}\nUse --device keyboard or sim.", file=sys.stderr)
+        return 4
+    print(
+        f"robosuite-sa collect: {settings.task} on {', '.join(settings.robots)}, mode "
+        f"{settings.mode}, device {settings.device}, keep {settings.keep} -> {args.directory}"
+    )
+    if settings.device != "sim":
+        hints = {
+            "gamepad": "Back: stop and save; Start: discard and restart; Ctrl-C: quit",
+            "keyboard": "Enter: stop and save; R: discard and restart; Esc: quit",
+        }
+        print(hints[settings.device])
+    previous = signal.signal(signal.SIGTERM, _terminate_as_interrupt)
+    max_attempts = args.max_attempts
+    if max_attempts is None and settings.device == "sim" and args.episodes is not None:
+        max_attempts = 3 * args.episodes  # a failing simulated operator must not loop forever
+    try:
+        report = collector.run(
+            args.episodes,
+            max_attempts=max_attempts,
+            progress=settings.device == "sim" and not args.quiet,
+        )
+    except DemoFileError as exc:
+        print(f"robosuite-sa-collect: error: {exc}", file=sys.stderr)
+        return 2
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+        collector.close()
+    print(
+        f"{report.attempts} episode(s), {report.successes} successful, {len(report.saved)} saved "
+        f"to {collector.episodes_dir}, {report.kept} kept"
+    )
+    if report.gathered is not None:
+        for line in describe(report.gathered):
+            print(line)
+    if report.interrupted:
+        print("interrupted: the episode in progress was discarded")
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,146 @@
+"""robosuite-sa-playback: play the demos of a demo.hdf5 back, headless, and check them.
+
+Usage::
+
+    robosuite-sa-playback DIR/demo.hdf5 [--demo N] [--use-actions] [--video out.mp4]
+
+Each demo is restored from its ``model_file`` and ``states`` (or, with ``--use-actions``, its
+executed actions are replayed open loop from the first state); the largest state divergence
+is reported per demo. ``--video`` writes the offscreen camera with the HUD rebuilt from the
+recorded belief, alpha, mode and phase (all chosen demos, one after the other).
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from robosuite_sa.scripts._common import CAMERAS, headless_defaults, resolve_name
+
+__all__ = ["main", "parse_args", "run_playback"]
+
+logger = logging.getLogger(__name__)
+
+#: Divergence above which playback exits with status 1: far above MuJoCo's round-off, far
+#: below anything a person would see.
+TOLERANCE = 1e-6
+
+
+def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
+    """Parse the command line."""
+    parser = argparse.ArgumentParser(
+        prog="robosuite-sa-playback", description=__doc__.split("\n")[0]
+    )
+    parser.add_argument("file", type=Path, help="a demo.hdf5 (or the directory holding one)")
+    parser.add_argument("--demo", type=int, default=None, help="only demo_N (default: all)")
+    parser.add_argument(
+        "--use-actions", action="store_true", help="replay the actions instead of the states"
+    )
+    parser.add_argument("--video", type=Path, default=None, help="write an mp4 here")
+    parser.add_argument("--camera", default="frontview", help=f"one of {', '.join(CAMERAS)}")
+    parser.add_argument("--size", type=int, default=256, help="video width and height")
+    parser.add_argument("--no-overlay", action="store_true", help="video without the HUD")
+    args = parser.parse_args(argv)
+    args.camera = resolve_name(parser, "camera", args.camera, CAMERAS)
+    if not 64 <= args.size <= 2048:
+        parser.error(f"--size must be in the range [64, 2048], got {args.size}")
+    if args.demo is not None and args.demo < 1:
+        parser.error(f"--demo must be at least 1, got {args.demo}")
+    if args.file.is_dir():
+        args.file = args.file / "demo.hdf5"
+    return args
+
+
+def run_playback(args: argparse.Namespace) -> list[Any]:
+    """Play back what ``args`` chose; returns one PlaybackResult per demo.
+
+    Raises:
+        DemoFileError: for a corrupt or foreign file, or a ``--demo`` it does not hold.
+    """
+    import h5py
+
+    from robosuite_sa.collection import DemoFileError, check_hdf5
+    from robosuite_sa.collection.playback import hud_at, make_playback_env, playback_demo
+
+    summary = check_hdf5(args.file)
+    demos = list(summary.demos)
+    if args.demo is not None:
+        name = f"demo_{args.demo}"
+        if name not in demos:
+            raise DemoFileError(f"{args.file} has no {name}; it holds {', '.join(demos)}")
+        demos = [name]
+    results = []
+    with h5py.File(args.file, "r") as f:
+        env = make_playback_env(f["data"].attrs, offscreen=args.video is not None)
+        video = None
+        try:
+            sink = None
+            if args.video is not None:
+                from robosuite_sa.render import BeliefOverlay, VideoRecorder
+
+                video = VideoRecorder(args.video, fps=env.control_freq)
+                overlay = None if args.no_overlay else BeliefOverlay()
+
+                def sink(t: int, sim_env: Any, group: Any = None) -> None:
+                    frame = sim_env.sim.render(
+                        width=args.size, height=args.size, camera_name=args.camera
+                    )[::-1].copy()
+                    if overlay is not None:
+                        overlay.draw_into(frame, hud_at(current["group"], t))
+                    video.add_frame(frame)
+
+            current: dict[str, Any] = {}
+            for name in demos:
+                current["group"] = f["data"][name]
+                results.append(
+                    playback_demo(
+                        env,
+                        f["data"][name],
+                        use_actions=args.use_actions,
+                        frame_sink=sink,
+                        name=name,
+                    )
+                )
+        finally:
+            if video is not None:
+                video.close()
+            env.close()
+    return results
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Console entry point: ``robosuite-sa-playback --help``.
+
+    Exit status: 0 if every demo played back within the tolerance, 1 if one diverged, 2 for
+    a corrupt or foreign file.
+    """
+    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    args = parse_args(argv)
+    headless_defaults()
+    from robosuite_sa.collection import DemoFileError
+
+    try:
+        results = run_playback(args)
+    except DemoFileError as exc:
+        print(f"robosuite-sa-playback: error: {exc}", file=sys.stderr)
+        return 2
+    how = "actions replayed" if args.use_actions else "states restored"
+    print(f"{args.file}: {len(results)} demo(s), {how}")
+    for r in results:
+        print(
+            f"{r.demo}: {r.steps} steps, largest state divergence {r.max_divergence:.3g} "
+            f"(step {r.worst_step}), success recorded {r.recorded_success}, "
+            f"replayed {r.replayed_success}"
+        )
+    if args.video is not None:
+        print(f"video: {args.video}")
+    worst = max(r.max_divergence for r in results)
+    return 0 if worst <= TOLERANCE else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -25,6 +25,10 @@ BeliefListener = Callable[[NDArray[np.float64]], Any]
 
 #: Rotation commands with every component below this count as "no rotation".
 ROTATION_DEADBAND = 1e-6
+#: The hold asks OSC for this multiple of the orientation error. With 1 the goal is exactly the
+#: held orientation, but OSC lags it while the arm accelerates (UR5e: 2.7 degrees within 200
+#: steps of assisted motion); 2 keeps Panda and UR5e within 1.8 degrees, 3 within 1.4.
+HOLD_GAIN = 2.0
 _SA_API = ("goals", "task_phase", "intended_goal", "eef_pos", "set_goal_markers")
 
 
@@ -148,8 +152,9 @@ class SharedAutonomyWrapper(Wrapper):
     def reset(self) -> Any:
         """Reset the env, the belief (from the uniform prior), alpha and the held orientation."""
         obs = self.env.reset()
+        self._check_robot()  # robosuite builds new robot and controller objects on reset
         self.assist.reset(self._base.goals())
-        self._held_ori = None
+        self._held_ori = self._eef_mat()  # hold from the very first step
         self._last = None
         self._base.set_goal_markers(self.assist.belief if self.config.shows_belief else None)
         return obs
@@ -211,10 +216,9 @@ class SharedAutonomyWrapper(Wrapper):
         current = self._eef_mat()
         if self._held_ori is None:
             self._held_ori = current
-            return
         error_world = T.quat2axisangle(T.mat2quat(self._held_ori @ current.T))
         error_base = self._base_rotation().T @ error_world
-        executed[self._rot] = np.clip(error_base / self._rot_scale, -1.0, 1.0)
+        executed[self._rot] = np.clip(HOLD_GAIN * error_base / self._rot_scale, -1.0, 1.0)
 
     # ----------------------------------------------------------------------------- render
     def hud_state(self) -> HudState:

@@ -102,6 +102,8 @@ def test_teleop_reproduces_the_raw_env_exactly() -> None:
 
 def angle_deg(q1: np.ndarray, q2: np.ndarray) -> float:
     rel = T.quat_multiply(q1, T.quat_inverse(q2))
+    if rel[3] < 0:  # the same rotation, the short way round
+        rel = -rel
     return float(np.degrees(np.linalg.norm(T.quat2axisangle(rel))))
 
 
@@ -254,3 +256,15 @@ def test_two_arm_robots_are_refused() -> None:
     )
     with pytest.raises(InvalidConfig, match=r"one single-arm robot .* \[2\] arm"):
         SharedAutonomyWrapper(fake)
+
+
+def test_reset_follows_robosuites_new_robot_objects() -> None:
+    # robosuite builds new Robot and controller objects on every reset; a wrapper holding the
+    # old ones would read a stale controller (frame, scale, goal-update mode).
+    wrapper = SharedAutonomyWrapper(make_env(), AssistConfig.paper("aligned"))
+    wrapper.reset()
+    before = wrapper.env.robots[0].composite_controller.part_controllers["right"]
+    wrapper.reset()
+    after = wrapper.env.robots[0].composite_controller.part_controllers["right"]
+    assert after is not before
+    assert wrapper._ctrl is after

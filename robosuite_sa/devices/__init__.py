@@ -18,6 +18,7 @@ from robosuite_sa.devices.gamepad import (  # noqa: E402
     map_sticks,
     radial_deadzone,
 )
+from robosuite_sa.devices.keyboard import KeyboardInput, device_action_vector  # noqa: E402
 from robosuite_sa.devices.profiles import (  # noqa: E402
     BUILTIN_PROFILES,
     PROFILE_NAMES,
@@ -37,8 +38,10 @@ __all__ = [
     "GamepadNotFound",
     "GamepadProfile",
     "GamepadState",
+    "KeyboardInput",
     "VirtualPad",
     "VirtualPadError",
+    "device_action_vector",
     "get_profile",
     "load_profile",
     "map_sticks",

@@ -5,15 +5,25 @@ from __future__ import annotations
 import argparse
 import os
 from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
 
+from robosuite_sa.assist.config import MODES, PRESETS
 from robosuite_sa.errors import unknown_name
 
 __all__ = [
     "CAMERAS",
     "ROBOTS",
+    "TASKS",
+    "SessionConfig",
+    "add_session_arguments",
     "headless_defaults",
     "resolve_name",
+    "session_from_args",
 ]
+
+#: The tasks robosuite-sa registers with robosuite.
+TASKS = ("Seasoning", "Drink", "Utensil", "ReachCube")
 
 #: Cameras of robosuite's table arena, plus the robot's own.
 CAMERAS = (
@@ -26,6 +36,22 @@ CAMERAS = (
 )
 #: Single-arm robots the shared-autonomy wrapper supports, as robosuite names them.
 ROBOTS = ("Panda", "UR5e", "IIWA", "Jaco", "Kinova3", "Sawyer", "XArm7")
+
+
+@dataclass(frozen=True, kw_only=True)
+class SessionConfig:
+    """What every app runs: every name already checked against the allowed ones."""
+
+    task: str = "Seasoning"
+    mode: str = "aligned"
+    robot: str = "Panda"
+    seed: int = 0
+    """The env's seed: placements and the task's intent."""
+    preset: str = "paper"
+    """`paper` or `reference` (AssistConfig presets)."""
+    camera: str = "frontview"
+    size: int = 256
+    """Frame width and height, pixels."""
 
 
 def headless_defaults() -> None:
@@ -44,3 +70,29 @@ def resolve_name(
             return name
     parser.error(str(unknown_name(kind, value, allowed)))
     raise AssertionError("unreachable")  # parser.error exits
+
+
+def add_session_arguments(parser: argparse.ArgumentParser, *, size: int) -> None:
+    """The options every app shares: task, mode, robot, seed, preset, camera and size."""
+    parser.add_argument("--task", default="Seasoning", help=f"one of {', '.join(TASKS)}")
+    parser.add_argument("--mode", default="aligned", help=f"one of {', '.join(MODES)}")
+    parser.add_argument("--robot", default="Panda", help=f"one of {', '.join(ROBOTS)}")
+    parser.add_argument("--seed", type=int, default=0, help="the env's seed (placements, intent)")
+    parser.add_argument("--preset", default="paper", help=f"one of {', '.join(PRESETS)}")
+    parser.add_argument("--camera", default="frontview", help=f"one of {', '.join(CAMERAS)}")
+    parser.add_argument("--size", type=int, default=size, help="frame width and height, pixels")
+
+
+def session_from_args(parser: argparse.ArgumentParser, args: argparse.Namespace) -> dict[str, Any]:
+    """The options of :func:`add_session_arguments`, checked; names matched case-insensitively."""
+    if not 64 <= args.size <= 2048:
+        parser.error(f"--size must be in the range [64, 2048], got {args.size}")
+    return {
+        "task": resolve_name(parser, "task", args.task, TASKS),
+        "mode": resolve_name(parser, "mode", args.mode, MODES),
+        "robot": resolve_name(parser, "robot", args.robot, ROBOTS),
+        "seed": args.seed,
+        "preset": resolve_name(parser, "preset", args.preset, PRESETS),
+        "camera": resolve_name(parser, "camera", args.camera, CAMERAS),
+        "size": args.size,
+    }

@@ -14,27 +14,23 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from robosuite_sa.assist.config import MODES, PRESETS
-from robosuite_sa.scripts._common import CAMERAS, ROBOTS, headless_defaults, resolve_name
+from robosuite_sa.scripts._common import (
+    TASKS,
+    SessionConfig,
+    add_session_arguments,
+    headless_defaults,
+    session_from_args,
+)
 
-__all__ = ["DemoConfig", "DemoResult", "main", "parse_args", "run_demo"]
+__all__ = ["TASKS", "DemoConfig", "DemoResult", "main", "parse_args", "run_demo"]
 
 logger = logging.getLogger(__name__)
 
-TASKS = ("Seasoning", "Drink", "Utensil", "ReachCube")
-
 
 @dataclass(frozen=True, kw_only=True)
-class DemoConfig:
-    """What the demo runs; every name already checked against the allowed ones."""
+class DemoConfig(SessionConfig):
+    """What the demo runs: the shared options plus where to write and for how long."""
 
-    task: str = "Seasoning"
-    mode: str = "aligned"
-    robot: str = "Panda"
-    seed: int = 0
-    preset: str = "paper"
-    camera: str = "frontview"
-    size: int = 256
     out: Path = Path("out/demo")
     horizon: int | None = None
     """Control steps at most; None: the env's default horizon."""
@@ -56,31 +52,13 @@ class DemoResult:
 def parse_args(argv: Sequence[str] | None = None) -> DemoConfig:
     """Parse and check the command line; unknown names exit with the allowed values."""
     parser = argparse.ArgumentParser(prog="robosuite-sa-demo", description=__doc__.split("\n")[0])
-    parser.add_argument("--task", default="Seasoning", help=f"one of {', '.join(TASKS)}")
-    parser.add_argument("--mode", default="aligned", help=f"one of {', '.join(MODES)}")
-    parser.add_argument("--robot", default="Panda", help=f"one of {', '.join(ROBOTS)}")
-    parser.add_argument("--seed", type=int, default=0, help="the env's seed (placements, intent)")
-    parser.add_argument("--preset", default="paper", help=f"one of {', '.join(PRESETS)}")
-    parser.add_argument("--camera", default="frontview", help=f"one of {', '.join(CAMERAS)}")
-    parser.add_argument("--size", type=int, default=256, help="frame width and height, pixels")
+    add_session_arguments(parser, size=256)
     parser.add_argument("--out", type=Path, default=Path("out/demo"), help="output directory")
     parser.add_argument("--horizon", type=int, default=None, help="control steps at most")
     args = parser.parse_args(argv)
-    if not 64 <= args.size <= 2048:
-        parser.error(f"--size must be in the range [64, 2048], got {args.size}")
     if args.horizon is not None and args.horizon < 1:
         parser.error(f"--horizon must be at least 1, got {args.horizon}")
-    return DemoConfig(
-        task=resolve_name(parser, "task", args.task, TASKS),
-        mode=resolve_name(parser, "mode", args.mode, MODES),
-        robot=resolve_name(parser, "robot", args.robot, ROBOTS),
-        seed=args.seed,
-        preset=resolve_name(parser, "preset", args.preset, PRESETS),
-        camera=resolve_name(parser, "camera", args.camera, CAMERAS),
-        size=args.size,
-        out=args.out,
-        horizon=args.horizon,
-    )
+    return DemoConfig(**session_from_args(parser, args), out=args.out, horizon=args.horizon)
 
 
 def run_demo(cfg: DemoConfig) -> DemoResult:

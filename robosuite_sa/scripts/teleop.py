@@ -20,9 +20,14 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from robosuite_sa.assist.config import MODES, PRESETS
-from robosuite_sa.scripts._common import CAMERAS, ROBOTS, headless_defaults, resolve_name
-from robosuite_sa.scripts.demo import TASKS
+from robosuite_sa.devices.keyboard import KeyboardInput, device_action_vector
+from robosuite_sa.scripts._common import (
+    SessionConfig,
+    add_session_arguments,
+    headless_defaults,
+    resolve_name,
+    session_from_args,
+)
 
 __all__ = [
     "InputSource",
@@ -38,17 +43,12 @@ logger = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True, kw_only=True)
-class TeleopConfig:
-    """What the teleop app runs."""
+class TeleopConfig(SessionConfig):
+    """What the teleop app runs: the shared options plus the input device."""
 
-    task: str = "Seasoning"
-    mode: str = "aligned"
-    robot: str = "Panda"
-    seed: int = 0
-    preset: str = "paper"
-    camera: str = "frontview"
     size: int = 512
     device: str = "gamepad"
+    """`gamepad` or `keyboard`."""
 
 
 @dataclass(frozen=True)
@@ -100,78 +100,6 @@ class GamepadInput:
             self._quit = bool(self.gamepad.episode_end_requested)
             return None
         return device_action_vector(self.env, action_dict)
-
-    @property
-    def quit_requested(self) -> bool:
-        return self._quit
-
-
-def device_action_vector(env: Any, action_dict: dict[str, Any]) -> NDArray[np.float64]:
-    """robosuite's flat env action from a device's action dict (single robot, delta input)."""
-    robot = env.robots[0]
-    full = dict(action_dict)
-    for arm in robot.arms:
-        full[arm] = action_dict[f"{arm}_delta"]
-    return np.asarray(robot.create_action_vector(full), dtype=np.float64)
-
-
-class KeyboardInput:
-    """Keyboard fallback in the pygame window (see the module docstring for the keys)."""
-
-    def __init__(self, action_dim: int, *, speed: float = 0.8) -> None:
-        import pygame
-
-        self._pg = pygame
-        self.action_dim = action_dim
-        self.speed = speed
-        self._held: set[int] = set()
-        self._grip = -1.0
-        self._reset = False
-        self._quit = False
-        k = pygame
-        self._axes = {
-            k.K_UP: (0, 1.0),
-            k.K_DOWN: (0, -1.0),
-            k.K_LEFT: (1, 1.0),
-            k.K_RIGHT: (1, -1.0),
-            k.K_w: (2, 1.0),
-            k.K_s: (2, -1.0),
-            k.K_q: (5, 1.0),
-            k.K_e: (5, -1.0),
-        }
-
-    def start(self) -> None:
-        self._reset = False
-
-    def process_event(self, event: Any) -> None:
-        """Update from one pygame event (testable with constructed events)."""
-        pg = self._pg
-        if event.type == pg.QUIT:
-            self._quit = True
-        elif event.type == pg.KEYDOWN:
-            if event.key == pg.K_ESCAPE:
-                self._quit = True
-            elif event.key == pg.K_r:
-                self._reset = True
-            elif event.key == pg.K_SPACE:
-                self._grip = -self._grip
-            else:
-                self._held.add(event.key)
-        elif event.type == pg.KEYUP:
-            self._held.discard(event.key)
-
-    def action(self) -> NDArray[np.float64] | None:
-        for event in self._pg.event.get((self._pg.KEYDOWN, self._pg.KEYUP, self._pg.QUIT)):
-            self.process_event(event)
-        if self._reset or self._quit:
-            return None
-        action = np.zeros(self.action_dim)
-        for key in self._held:
-            if key in self._axes:
-                index, sign = self._axes[key]
-                action[index] += sign * self.speed
-        action[-1] = self._grip
-        return np.clip(action, -1.0, 1.0)
 
     @property
     def quit_requested(self) -> bool:
@@ -243,27 +171,11 @@ def run_loop(
 def parse_args(argv: Sequence[str] | None = None) -> TeleopConfig:
     """Parse and check the command line; unknown names exit with the allowed values."""
     parser = argparse.ArgumentParser(prog="robosuite-sa-teleop", description=__doc__.split("\n")[0])
-    parser.add_argument("--task", default="Seasoning", help=f"one of {', '.join(TASKS)}")
-    parser.add_argument("--mode", default="aligned", help=f"one of {', '.join(MODES)}")
-    parser.add_argument("--robot", default="Panda", help=f"one of {', '.join(ROBOTS)}")
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--preset", default="paper", help=f"one of {', '.join(PRESETS)}")
-    parser.add_argument("--camera", default="frontview", help=f"one of {', '.join(CAMERAS)}")
-    parser.add_argument("--size", type=int, default=512, help="window width and height")
+    add_session_arguments(parser, size=512)
     parser.add_argument("--device", default="gamepad", help="gamepad or keyboard")
     args = parser.parse_args(argv)
-    if not 64 <= args.size <= 2048:
-        parser.error(f"--size must be in the range [64, 2048], got {args.size}")
-    return TeleopConfig(
-        task=resolve_name(parser, "task", args.task, TASKS),
-        mode=resolve_name(parser, "mode", args.mode, MODES),
-        robot=resolve_name(parser, "robot", args.robot, ROBOTS),
-        seed=args.seed,
-        preset=resolve_name(parser, "preset", args.preset, PRESETS),
-        camera=resolve_name(parser, "camera", args.camera, CAMERAS),
-        size=args.size,
-        device=resolve_name(parser, "device", args.device, ("gamepad", "keyboard")),
-    )
+    device = resolve_name(parser, "device", args.device, ("gamepad", "keyboard"))
+    return TeleopConfig(**session_from_args(parser, args), device=device)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

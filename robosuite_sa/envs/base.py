@@ -167,8 +167,7 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
             marker_style(b)  # validates before anything changes
             self._markers_shown = True
             self._marker_belief = b.copy()
-        self._update_markers()
-        self.sim.forward()  # so that a render right now shows the change
+        self._update_markers(now=True)
 
     # ----------------------------------------------------------------- robosuite hooks
     def _load_model(self) -> None:
@@ -250,7 +249,13 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         info["success"] = bool(self._check_success())
         return reward, done, info
 
-    def _update_markers(self) -> None:
+    def _update_markers(self, now: bool = False) -> None:
+        """Move and colour the marker geoms from the current goals and belief.
+
+        Args:
+            now: also write the geoms' world positions, so that a render before the next
+                physics step shows them (cheaper than a full ``mj_forward``).
+        """
         m, d = self.sim.model, self.sim.data
         if self._markers_shown and self._marker_belief is not None:
             goals = self.goals()
@@ -269,6 +274,8 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
             else:
                 m.geom_rgba[gid, 3] = 0.0
                 d.mocap_pos[mid] = _HIDDEN_MARKER_POS
+            if now:  # the marker geom sits at its mocap body's origin
+                d.geom_xpos[gid] = d.mocap_pos[mid]
 
     def _setup_observables(self) -> OrderedDict[str, Observable]:
         observables = super()._setup_observables()

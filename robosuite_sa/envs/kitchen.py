@@ -1,10 +1,12 @@
 """The kitchen scene shared by Seasoning, Drink and Utensil, and their common task logic.
 
-Layout (world frame, x away from the robot, y to the robot's left, table top at z = 0.8 m):
-the plate of food in the middle; the salt and pepper shakers side by side (8 cm apart,
-ambiguous on purpose) at the back left; the fork and the spoon in front, either side of the
-plate's axis; the soda can at the back right; the mug beyond the plate on the right. Each
-object is jittered by up to ``jitter`` metres from its nominal spot by robosuite's
+Layout (world frame, x away from the robot, y to the robot's left, table top at z = 0.8 m;
+nominal spots in :attr:`KitchenEnv.NOMINAL_XY`): the plate of food in the middle; on the
+robot's left the salt and pepper shakers, one behind the other 8 cm apart (ambiguous goals
+on purpose, lined up along x because the fingers open along y); nearest the robot the fork
+(left) and the spoon (right), lying along x; on the right the soda can and, farther out,
+the mug. The plate and the mug are fixtures. Each object is jittered by up to ``jitter``
+metres from its nominal spot by robosuite's
 :class:`~robosuite.utils.placement_samplers.UniformRandomSampler` with the env's
 ``self.rng``.
 
@@ -31,7 +33,7 @@ from robosuite.utils.placement_samplers import UniformRandomSampler
 from robosuite_sa.assist.goals import GoalSet
 from robosuite_sa.envs import objects as kobj
 from robosuite_sa.envs.base import SharedAutonomyEnv
-from robosuite_sa.errors import unknown_name
+from robosuite_sa.errors import InvalidConfig, unknown_name
 
 __all__ = ["KitchenEnv"]
 
@@ -54,6 +56,7 @@ class KitchenEnv(SharedAutonomyEnv):
 
     Raises:
         UnknownName: for a ``target`` not in :attr:`TARGETS`.
+        InvalidConfig: for a ``jitter`` outside ``[0, MAX_JITTER]``.
     """
 
     _abstract = True
@@ -80,6 +83,7 @@ class KitchenEnv(SharedAutonomyEnv):
     SIDE_OFFSET: ClassVar[float] = 0.15  # m from the plate's centre to plate_left/plate_right
     ABOVE_RADIUS: ClassVar[dict[str, float]] = {"plate": 0.07, "mug": 0.05}
     RETURN_TOLERANCE: ClassVar[float] = 0.03  # m, "within 3 cm of its base position"
+    MAX_JITTER: ClassVar[float] = 0.03  # m; more and neighbouring items could overlap
 
     def __init__(
         self,
@@ -91,6 +95,8 @@ class KitchenEnv(SharedAutonomyEnv):
     ) -> None:
         if target is not None and target not in self.TARGETS:
             raise unknown_name("target", target, self.TARGETS)
+        if not 0.0 <= jitter <= self.MAX_JITTER:
+            raise InvalidConfig(f"`jitter` must be in [0, {self.MAX_JITTER}] m, got {jitter}")
         self._fixed_target = target
         self.target = target if target is not None else self.TARGETS[0]
         self.jitter = float(jitter)
@@ -136,7 +142,12 @@ class KitchenEnv(SharedAutonomyEnv):
                 # robosuite's bottom_offset is off for the can mesh: rest each item 1 mm above
                 # the table from its measured base height, so the base pose is where it settles.
                 z = self.table_offset[2] + by_obj[obj.name].base_height + 0.001
-                self._set_free_pose(obj, (pos[0], pos[1], z), quat)
+                if obj.joints:
+                    self._set_free_pose(obj, (pos[0], pos[1], z), quat)
+                else:  # a fixture: move its body in the model (saved with the model's XML)
+                    bid = self.sim.model.body_name2id(obj.root_body)
+                    self.sim.model.body_pos[bid] = (pos[0], pos[1], z - 0.001)
+                    self.sim.model.body_quat[bid] = quat
         self.sim.forward()
         self.base_pos = {name: self._body_pos(self.items[name].obj) for name in self.ITEMS}
 
@@ -226,9 +237,38 @@ class KitchenEnv(SharedAutonomyEnv):
         return bool(self._body_mat(self.items[name].obj)[2, 2] > _UPRIGHT_COS)
 
     # ----------------------------------------------------------------- phases and goals
-    def _update_hold(self) -> None:
+    def _grasped(self, name: str) -> bool:
+        """Both finger pads touch item ``name`` (robosuite's ``_check_grasp``, on geom ids).
+
+        robosuite's check compares geom names contact by contact in Python; this does the
+        same with integer ids and numpy, which matters when it runs every control step.
+        """
+        d = self.sim.data
+        if d.ncon == 0:
+            return False
+        g1, g2 = d.contact.geom1[: d.ncon], d.contact.geom2[: d.ncon]
+        item = self._geom_ids[name]
+        for pad in self._pad_geom_ids:
+            hit = (np.isin(g1, pad) & np.isin(g2, item)) | (np.isin(g2, pad) & np.isin(g1, item))
+            if not hit.any():
+                return False
+        return True
+
+    def _setup_references(self) -> None:
+        super()._setup_references()
+        m = self.sim.model
         gripper = self.robots[0].gripper[self.robots[0].arms[0]]
-        if self._check_grasp(gripper=gripper, object_geoms=self.items[self.target].obj):
+        self._pad_geom_ids = [
+            np.array([m.geom_name2id(g) for g in gripper.important_geoms[k]])
+            for k in ("left_fingerpad", "right_fingerpad")
+        ]
+        self._geom_ids = {
+            name: np.array([m.geom_name2id(g) for g in item.obj.contact_geoms])
+            for name, item in self.items.items()
+        }
+
+    def _update_hold(self) -> None:
+        if self._grasped(self.target):
             self._held, self._misses = True, 0
         else:
             self._misses += 1

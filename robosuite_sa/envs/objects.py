@@ -1,8 +1,10 @@
 """Kitchen objects built from robosuite's own object classes.
 
 Sizes are chosen for a parallel gripper that opens to about 8 cm (Panda): every graspable
-item is at most 4 cm across where it is grasped. Items are light and grippy; the plate and
-the mug are heavy so that a carried item brushing them does not push them away.
+item is at most 5 cm across where it is grasped. Items are light and grippy. The plate and
+the mug are fixtures (no joint, placed by moving their body in the model): nothing in the
+tasks moves them, and twelve fewer degrees of freedom and their table contacts make the
+scene's physics about 10 % cheaper per step.
 """
 
 from __future__ import annotations
@@ -71,7 +73,7 @@ def make_can(name: str = "can") -> KitchenItem:
 
 
 def make_plate(name: str = "plate") -> KitchenItem:
-    """A heavy plate 17 cm across with food on it (a steak and some peas)."""
+    """A plate 17 cm across with food on it (a steak and some peas); a fixture."""
     obj = CompositeObject(
         name=name,
         total_size=[0.085, 0.085, 0.02],
@@ -91,6 +93,8 @@ def make_plate(name: str = "plate") -> KitchenItem:
             (-0.03, -0.03, -0.003),
         ],
         geom_names=["dish", "rim", "steak", "pea0", "pea1"],
+        # Only the dish collides: fewer contacts, and nothing needs to touch the food.
+        obj_types=["all", "visual", "visual", "visual", "visual"],
         geom_rgbas=[
             (0.95, 0.95, 0.92, 1.0),
             (0.85, 0.85, 0.82, 1.0),
@@ -101,20 +105,42 @@ def make_plate(name: str = "plate") -> KitchenItem:
         density=3000.0,
         locations_relative_to_center=True,
         solref=(0.01, 1.0),
+        joints=None,
     )
     return KitchenItem(obj, np.zeros(3), grasp_height=0.0, top_height=0.03, base_height=0.02)
 
 
 def make_mug(name: str = "mug") -> KitchenItem:
-    """A heavy open mug 9 cm across and 10 cm tall (a hollow cylinder)."""
-    obj = HollowCylinderObject(
+    """A mug 9 cm across and 10 cm tall, with a handle; a fixture.
+
+    It looks like robosuite's :class:`HollowCylinderObject` (a ring of boxes) but collides as
+    one solid cylinder: nothing goes into it in these tasks, and a ring of 12 boxes resting on
+    the table costs 48 contacts.
+    """
+    ring = HollowCylinderObject(
+        name=f"{name}_ring", outer_radius=0.045, inner_radius=0.038, height=0.05, ngeoms=12
+    )
+    n = len(ring.geom_types)
+    rgba = (0.2, 0.45, 0.75, 1.0)
+    obj = CompositeObject(
         name=name,
-        outer_radius=0.045,
-        inner_radius=0.037,
-        height=0.05,
-        ngeoms=12,
-        rgba=(0.2, 0.45, 0.75, 1.0),
+        total_size=[0.045, 0.045, 0.05],
+        geom_types=[*ring.geom_types, "cylinder", "cylinder", "box"],
+        geom_sizes=[*ring.geom_sizes, (0.045, 0.05), (0.04, 0.004), (0.008, 0.02, 0.03)],
+        geom_locations=[
+            *[tuple(loc) for loc in ring.geom_locations],
+            (0.0, 0.0, 0.0),
+            (0.0, 0.0, -0.045),
+            (0.0, -0.055, 0.005),
+        ],
+        geom_quats=[*ring.geom_quats, None, None, None],
+        geom_names=[*(f"ring{i}" for i in range(n)), "body", "bottom", "handle"],
+        geom_rgbas=[rgba] * (n + 3),
+        obj_types=["visual"] * n + ["collision", "visual", "visual"],
         density=3000.0,
+        locations_relative_to_center=True,
+        solref=(0.01, 1.0),
+        joints=None,
     )
     return KitchenItem(obj, np.zeros(3), grasp_height=0.05, top_height=0.1, base_height=0.05)
 
@@ -136,6 +162,8 @@ def make_utensil(name: str, kind: str, rgba: tuple[float, float, float, float]) 
     else:
         raise ValueError(f"unknown utensil kind {kind!r}; allowed: spoon, fork")
     parts = [handle, *head]
+    # The tines are for show: four more boxes on the table would cost 16 contacts.
+    kinds = ["all", "all"] + ["visual"] * (len(parts) - 2)
     obj = CompositeObject(
         name=name,
         total_size=[0.08, 0.022, 0.012],
@@ -145,6 +173,7 @@ def make_utensil(name: str, kind: str, rgba: tuple[float, float, float, float]) 
         geom_names=[f"part{i}" for i in range(len(parts))],
         geom_rgbas=[rgba] * len(parts),
         geom_frictions=[_GRIP_FRICTION] * len(parts),
+        obj_types=kinds,
         density=500.0,
         locations_relative_to_center=True,
         solref=(0.01, 1.0),

@@ -12,13 +12,10 @@ from ._helpers import make_env
 pytestmark = pytest.mark.sim
 
 
-def _object_qpos(env: Any) -> np.ndarray:
-    items = (
-        env.items.values()
-        if hasattr(env, "items")
-        else [type("I", (), {"obj": c}) for c in env.cubes.values()]
-    )
-    return np.concatenate([env.sim.data.get_joint_qpos(i.obj.joints[0]) for i in items])
+def _object_pos(env: Any) -> np.ndarray:
+    """World positions of every object of the scene (movable items and fixtures)."""
+    objs = [i.obj for i in env.items.values()] if hasattr(env, "items") else env.cubes.values()
+    return np.concatenate([env._body_pos(o) for o in objs])
 
 
 @pytest.fixture(scope="module")
@@ -44,7 +41,7 @@ def test_same_seed_same_xml_and_initial_state(seasoning_envs: dict[str, Any]) ->
 
 def test_different_seeds_differ_in_placement(seasoning_envs: dict[str, Any]) -> None:
     a, c = seasoning_envs["a"], seasoning_envs["c"]
-    assert np.abs(_object_qpos(a) - _object_qpos(c)).max() > 1e-3
+    assert np.abs(_object_pos(a) - _object_pos(c)).max() > 1e-3
 
 
 def test_same_seed_same_episodes_after_resets(seasoning_envs: dict[str, Any]) -> None:
@@ -53,7 +50,7 @@ def test_same_seed_same_episodes_after_resets(seasoning_envs: dict[str, Any]) ->
     for _ in range(4):
         a.reset()
         b.reset()
-        np.testing.assert_array_equal(_object_qpos(a), _object_qpos(b))
+        np.testing.assert_array_equal(_object_pos(a), _object_pos(b))
         assert a.target == b.target
         targets.append(a.target)
     assert set(targets) <= {"salt", "pepper"}

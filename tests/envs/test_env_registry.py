@@ -14,7 +14,7 @@ from robosuite.environments.base import REGISTERED_ENVS
 
 import robosuite_sa  # noqa: F401
 from robosuite_sa.envs import TASKS, EnvNameClash, SharedAutonomyEnv, registered_task_names
-from robosuite_sa.errors import UnknownName
+from robosuite_sa.errors import InvalidConfig, UnknownName
 
 _PROBE = """
 import importlib, json
@@ -103,3 +103,8 @@ def test_unknown_task_options_name_the_allowed_values(
     assert isinstance(info.value, ValueError)
     for value in allowed:
         assert value in str(info.value)
+
+
+def test_out_of_range_jitter_is_refused() -> None:
+    with pytest.raises(InvalidConfig, match="jitter"):
+        suite.make("Drink", robots="Panda", has_offscreen_renderer=False, jitter=0.2)

@@ -1,0 +1,209 @@
+"""What collecting demonstrations costs: per-step overhead and making an episode durable.
+
+Run: ``python benchmarks/bench_collect.py`` (prints figures; no assertions).
+Options: ``--task``, ``--steps`` (steps per episode), ``--reps``, ``--episodes``.
+
+1. Per-step overhead, in one run: the same recorded operator actions are stepped through
+   ``SharedAutonomyWrapper(env)`` (plain) and through the collection stack
+   ``SharedAutonomyWrapper(RecordingWrapper(env))`` plus the stream buffer (collect),
+   alternating episode by episode so that load on the machine hits both alike, and each
+   episode from the same placements (the env's rng reseeded), so that both simulate the same
+   contacts. The ratio of the median per-step times is the overhead. Resets are timed apart
+   (the recording reset reloads the model from its XML, as robosuite's DataCollectionWrapper
+   does).
+2. Durability: the time to write one finished episode to its own file with fsync and rename
+   (what happens between two episodes), and to assemble ``demo.hdf5`` from N episode files.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
+os.environ.setdefault("PYNPUT_BACKEND", "dummy")
+
+import numpy as np
+
+from robosuite_sa import AssistConfig, SharedAutonomyWrapper
+from robosuite_sa.collection import (
+    CollectionSettings,
+    EpisodeBuffer,
+    RecordingWrapper,
+    build_env,
+    gather,
+    make_sim_operator,
+)
+from robosuite_sa.collection.episode import episode_path, write_episode
+
+SEED = 7  # every episode of both stacks starts from the same placements
+
+
+def operator_actions(env: object, steps: int) -> list[np.ndarray]:
+    """The sim operator's actions for one episode, recorded once, to replay in both stacks."""
+    wrapper = SharedAutonomyWrapper(env, AssistConfig.paper("aligned"))
+    env.rng = np.random.default_rng(SEED)  # type: ignore[attr-defined]
+    wrapper.reset()
+    operator = make_sim_operator(env)
+    operator.reset()
+    actions = []
+    for _ in range(steps):
+        action = operator.act(wrapper.hud_state())
+        wrapper.step(action)
+        actions.append(action)
+    return actions
+
+
+def run_plain(
+    wrapper: SharedAutonomyWrapper, env: object, actions: list[np.ndarray]
+) -> tuple[float, float]:
+    env.rng = np.random.default_rng(SEED)  # type: ignore[attr-defined]
+    started = time.perf_counter()
+    wrapper.reset()
+    reset_s = time.perf_counter() - started
+    started = time.perf_counter()
+    for action in actions:
+        wrapper.step(action)
+    return reset_s, (time.perf_counter() - started) / len(actions)
+
+
+def run_collect(
+    wrapper: SharedAutonomyWrapper, env: object, actions: list[np.ndarray]
+) -> tuple[float, float, EpisodeBuffer]:
+    env.rng = np.random.default_rng(SEED)  # type: ignore[attr-defined]
+    started = time.perf_counter()
+    wrapper.reset()
+    reset_s = time.perf_counter() - started
+    buffer = EpisodeBuffer()
+    started = time.perf_counter()
+    for action in actions:
+        phase, intended = env.task_phase, env.intended_goal  # type: ignore[attr-defined]
+        _, reward, _, info = wrapper.step(action)
+        buffer.record(action, phase, intended, reward, info)
+    return reset_s, (time.perf_counter() - started) / len(actions), buffer
+
+
+def recording_work_s(env: object, buffer: EpisodeBuffer, reps: int = 5) -> float:
+    """Seconds per step of what recording adds, in isolation: robosuite's wrapper's state
+    copy, action copy and success check, and the stream buffer's record of the step."""
+    sim = env.sim  # type: ignore[attr-defined]
+    infos = [
+        {
+            "assist": {
+                "goal_names": names,
+                "belief": dict(zip(names, belief, strict=True)),
+                "robot_action": robot,
+                "executed_action": executed,
+                "alpha": alpha,
+            }
+        }
+        for (names, belief), robot, executed, alpha in zip(
+            buffer.beliefs, buffer.robot_actions, buffer.executed, buffer.alpha, strict=True
+        )
+    ]
+    best = float("inf")
+    for _ in range(reps):
+        sink = EpisodeBuffer()
+        started = time.perf_counter()
+        for info, action in zip(infos, buffer.human_actions, strict=True):
+            sim.get_state().flatten()
+            np.array(action)
+            env._check_success()  # type: ignore[attr-defined]
+            sink.record(action, "phase", "goal", 0.0, info)
+        best = min(best, (time.perf_counter() - started) / len(infos))
+    return best
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--task", default="Seasoning")
+    parser.add_argument("--steps", type=int, default=200, help="steps per episode")
+    parser.add_argument("--reps", type=int, default=10, help="episodes per stack")
+    parser.add_argument("--episodes", type=int, default=20, help="episode files to gather")
+    args = parser.parse_args()
+    print(f"CPUs: {os.cpu_count()}, load average: {', '.join(f'{x:.2f}' for x in os.getloadavg())}")
+
+    settings = CollectionSettings(task=args.task, device="sim")
+    env, env_info = build_env(settings)
+    actions = operator_actions(env, args.steps)
+    config = AssistConfig.paper("aligned")
+    plain = SharedAutonomyWrapper(env, config)
+    with tempfile.TemporaryDirectory() as tmp:
+        recorder = RecordingWrapper(env, tmp)
+        collect = SharedAutonomyWrapper(recorder, config)
+        plain_step, collect_step, plain_reset, collect_reset = [], [], [], []
+        buffer = None
+        run_plain(plain, env, actions[:10])  # warm up both paths
+        run_collect(collect, env, actions[:10])
+        for _ in range(args.reps):
+            r, s = run_plain(plain, env, actions)
+            plain_reset.append(r)
+            plain_step.append(s)
+            r, s, buffer = run_collect(collect, env, actions)
+            collect_reset.append(r)
+            collect_step.append(s)
+        assert buffer is not None
+        work_s = recording_work_s(env, buffer)
+        episode = buffer.finish(
+            states=recorder.recorded_states(),
+            actions=recorder.recorded_actions(),
+            model_file=recorder.model_xml,
+            ep_meta=recorder.ep_meta,
+            mode=config.mode,
+            assist_config=config.to_dict(),
+            success=True,
+            operator="sim",
+            seed=0,
+        )
+        session = {"env": args.task, "env_info": env_info, "repository_version": "bench"}
+        directory = Path(tmp) / "demos"
+        episodes = directory / "episodes"
+        episodes.mkdir(parents=True)
+        write_s = []
+        for index in range(1, args.episodes + 1):
+            started = time.perf_counter()
+            path = write_episode(episode_path(episodes, index), episode, session)
+            write_s.append(time.perf_counter() - started)
+        size_kb = path.stat().st_size / 1024
+        started = time.perf_counter()
+        gather(directory, "all")
+        gather_s = time.perf_counter() - started
+        demo_mb = (directory / "demo.hdf5").stat().st_size / 2**20
+    env.close()
+
+    p, c = statistics.median(plain_step), statistics.median(collect_step)
+    p_min, c_min = min(plain_step), min(collect_step)
+    print(f"\n{args.task}, {args.steps} steps per episode, {args.reps} episodes per stack")
+    print(f"plain wrapped step:      {p * 1e3:7.3f} ms median, {p_min * 1e3:.3f} ms best episode")
+    print(f"collection step:         {c * 1e3:7.3f} ms median, {c_min * 1e3:.3f} ms best episode")
+    print(
+        f"per-step overhead ratio: {c / p:7.3f} median, {c_min / p_min:.3f} best"
+        "  (collect / plain, same run)"
+    )
+    print(
+        f"recording work alone:    {work_s * 1e6:7.1f} us per step "
+        f"({100 * work_s / p_min:.2f} % of the best plain step)"
+    )
+    print(
+        f"reset plain / recording: {statistics.median(plain_reset) * 1e3:7.1f} ms / "
+        f"{statistics.median(collect_reset) * 1e3:.1f} ms (XML reload)"
+    )
+    w = np.array(write_s) * 1e3
+    print(f"\nepisode durable (write + fsync + rename), {args.steps} steps, {size_kb:.0f} kB:")
+    print(
+        f"  median {np.median(w):.1f} ms, p90 {np.percentile(w, 90):.1f} ms, max {w.max():.1f} ms"
+        f" over {len(w)} episodes"
+    )
+    print(
+        f"gather of {args.episodes} episodes into demo.hdf5 ({demo_mb:.1f} MB): "
+        f"{gather_s * 1e3:.0f} ms"
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -22,6 +22,7 @@ from robosuite.models.objects import MujocoObject
 from robosuite.models.tasks import ManipulationTask
 from robosuite.utils.mjcf_utils import new_body, new_geom
 from robosuite.utils.observables import Observable, sensor
+from robosuite.utils.transform_utils import mat2quat
 
 from robosuite_sa.assist.goals import GoalSet
 from robosuite_sa.envs._registry import SAEnvMeta
@@ -137,8 +138,6 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
 
     def eef_quat(self) -> NDArray[np.float64]:
         """The end-effector orientation as a world-frame quaternion ``(x, y, z, w)``."""
-        from robosuite.utils.transform_utils import mat2quat
-
         site = self.robots[0].eef_site_id[self.robots[0].arms[0]]
         return mat2quat(np.array(self.sim.data.site_xmat[site]).reshape(3, 3))
 
@@ -147,7 +146,9 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
 
         The spheres are visual only (geom group 1, no collision) and follow the goals as they
         move (updated every control step). Colour and size come from
-        :func:`~robosuite_sa.envs.markers.marker_style`.
+        :func:`~robosuite_sa.envs.markers.marker_style`. When the phase changes, and with it
+        the goal set, the shown markers switch to a uniform belief over the new goals until
+        the next call; a reset hides them.
 
         Args:
             belief: ``(len(goals()),)`` belief over the current goals, or ``None``.

@@ -47,6 +47,10 @@ class KitchenEnv(SharedAutonomyEnv):
     A task sets :attr:`TARGETS` (the items it may want), :attr:`CARRY_PLACE` (where each goes
     first) and :attr:`RETURNS` (whether it must then go back to its base position).
 
+    On UR5e pass ``gripper_types="Robotiq140Gripper"``: robosuite 1.5.2's default UR5e
+    gripper, the Robotiq85, stalls about 6 cm open (its finger links collide with its
+    knuckles), too wide to hold the 4-5 cm items.
+
     Args:
         robots: robosuite robot name(s); one single-arm robot.
         target: the item the task wants, one of :attr:`TARGETS`; ``None`` draws it from the

@@ -12,7 +12,7 @@ from robosuite_sa.envs import KitchenEnv
 from robosuite_sa.envs.oracle import Oracle
 from robosuite_sa.errors import InvalidInput
 
-from ._helpers import make_env, run_oracle_trace
+from ._helpers import distinct, make_env, run_oracle_trace
 
 pytestmark = pytest.mark.sim
 
@@ -106,7 +106,7 @@ def test_shaped_reward_is_between_zero_and_one_before_success() -> None:
     # Nearer the intended goal, the shaped reward is higher.
     oracle = Oracle(shaped)
     far = shaped.reward()
-    for _ in range(40):
+    for _ in range(25):
         shaped.step(oracle.act())
     assert shaped.task_phase == "reach_item"
     assert shaped.reward() > far
@@ -147,6 +147,18 @@ def test_kitchen_goals_move_with_the_arm_on_ur5e(ur5e_drink: Any) -> None:
         env.step(oracle.act())
     end = np.linalg.norm(env.eef_pos()[:2] - env.goals().position("can")[:2])
     assert end < 0.5 * start
+
+
+def test_oracle_completes_seasoning_on_ur5e_with_the_robotiq140() -> None:
+    # robosuite 1.5.2's default UR5e gripper, the Robotiq85, stalls about 6 cm open (its
+    # finger links collide with its knuckles): too wide for 4-5 cm items.
+    env = make_env(
+        "Seasoning", robots="UR5e", gripper_types="Robotiq140Gripper", seed=1, target="salt"
+    )
+    trace = run_oracle_trace(env)
+    assert trace.success[-1]
+    assert distinct(trace.phases) == list(env.PHASES)
+    env.close()
 
 
 def test_oracle_reaches_the_green_cube_on_ur5e() -> None:

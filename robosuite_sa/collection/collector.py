@@ -381,6 +381,8 @@ class Collector:
         self.episodes_dir.mkdir(parents=True, exist_ok=True)
         self._display: Any = None
         want_window = settings.device != "sim" and settings.window and _has_display()
+        if settings.device == "gamepad" and settings.window and not want_window:
+            logger.warning("no display (DISPLAY, WAYLAND_DISPLAY): collecting without a window")
         if env is None:
             env, env_info = build_env(settings, offscreen=want_window)
         elif env_info is None:

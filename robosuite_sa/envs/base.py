@@ -2,10 +2,10 @@
 
 A task says which candidate goals exist in each phase (:meth:`SharedAutonomyEnv.goals`),
 which one it wants (:attr:`SharedAutonomyEnv.intended_goal`) and how the phase follows from
-the simulation state (:meth:`SharedAutonomyEnv._phase_from_state`). This base turns that into
-observables (``goal_pos``, ``phase_index``), a sparse or staged reward, and one visual-only
-marker sphere per candidate goal that :meth:`SharedAutonomyEnv.set_goal_markers` colours from
-a belief.
+the simulation state (:meth:`SharedAutonomyEnv._phase_from_state`). This base turns that
+into observables (``goal_pos``, ``phase_index``, ``object_pos``), a sparse or staged
+reward, and one visual-only marker sphere per candidate goal that
+:meth:`SharedAutonomyEnv.set_goal_markers` colours from a belief.
 """
 
 from __future__ import annotations
@@ -212,6 +212,9 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         self._marker_mocap_ids = [
             int(m.body_mocapid[m.body_name2id(f"goal_marker{i}")]) for i in range(self.MAX_GOALS)
         ]
+        self._observed_body_ids = [
+            m.body_name2id(obj.root_body) for obj in self._observed_objects().values()
+        ]
 
     def _reset_internal(self) -> None:
         super()._reset_internal()
@@ -295,15 +298,26 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         def phase_index(obs_cache: dict[str, Any]) -> NDArray[np.float64]:
             return np.array([float(self.phase_index)])
 
-        for s in (goal_pos, phase_index, *self._object_sensors(modality)):
+        @sensor(modality=modality)
+        def object_pos(obs_cache: dict[str, Any]) -> NDArray[np.float64]:
+            return np.array(self.sim.data.body_xpos[self._observed_body_ids]).ravel()
+
+        # One observable for all objects: robosuite updates every observable at every
+        # physics substep, so one per object would cost more than the sensors themselves.
+        for s in (goal_pos, phase_index, object_pos):
             observables[s.__name__] = Observable(
                 name=s.__name__, sensor=s, sampling_rate=self.control_freq
             )
         return observables
 
-    def _object_sensors(self, modality: str) -> list[Any]:
-        """Extra object sensors of the task (positions of its items)."""
-        return []
+    def _observed_objects(self) -> dict[str, MujocoObject]:
+        """The objects whose positions make up the ``object_pos`` observable, in order."""
+        return {}
+
+    @property
+    def object_names(self) -> tuple[str, ...]:
+        """Names of the objects in ``object_pos`` (3 values each, world frame, m)."""
+        return tuple(self._observed_objects())
 
     def reward(self, action: NDArray[np.float64] | None = None) -> float:
         """1.0 on success; with shaping, a staged reward below 1.0 before it.

@@ -27,7 +27,6 @@ from typing import Any, ClassVar
 import numpy as np
 from numpy.typing import NDArray
 from robosuite.models.objects import MujocoObject
-from robosuite.utils.observables import sensor
 from robosuite.utils.placement_samplers import UniformRandomSampler
 
 from robosuite_sa.assist.goals import GoalSet
@@ -181,16 +180,8 @@ class KitchenEnv(SharedAutonomyEnv):
         self._misses = 0
         self._visited = False
 
-    def _object_sensors(self, modality: str) -> list[Any]:
-        def make(name: str) -> Any:
-            @sensor(modality=modality)
-            def fn(obs_cache: dict[str, Any]) -> NDArray[np.float64]:
-                return self._body_pos(self.items[name].obj)
-
-            fn.__name__ = f"{name}_pos"
-            return fn
-
-        return [make(name) for name in self.items]
+    def _observed_objects(self) -> dict[str, MujocoObject]:
+        return {name: item.obj for name, item in self.items.items()}
 
     # ----------------------------------------------------------------- geometry
     def grasp_point(self, name: str) -> NDArray[np.float64]:

@@ -5,9 +5,7 @@ from __future__ import annotations
 from typing import Any, ClassVar
 
 import numpy as np
-from numpy.typing import NDArray
 from robosuite.models.objects import BoxObject, MujocoObject
-from robosuite.utils.observables import sensor
 from robosuite.utils.placement_samplers import UniformRandomSampler
 
 from robosuite_sa.assist.goals import GoalSet
@@ -54,7 +52,8 @@ class ReachCube(SharedAutonomyEnv):
     def __init__(
         self, robots: str | list[str], *, layout: int | None = None, **kwargs: Any
     ) -> None:
-        if layout is not None and layout not in range(len(self.LAYOUTS)):
+        valid = isinstance(layout, int) and not isinstance(layout, bool)
+        if layout is not None and not (valid and 0 <= layout < len(self.LAYOUTS)):
             raise unknown_name("layout", layout, [*range(len(self.LAYOUTS)), None])
         self.layout = layout
         self.cubes: dict[str, BoxObject] = {}
@@ -91,16 +90,8 @@ class ReachCube(SharedAutonomyEnv):
     def _draw_intent(self) -> None:
         """The intent is fixed: the green cube."""
 
-    def _object_sensors(self, modality: str) -> list[Any]:
-        def make(c: str) -> Any:
-            @sensor(modality=modality)
-            def fn(obs_cache: dict[str, Any]) -> NDArray[np.float64]:
-                return self._body_pos(self.cubes[c])
-
-            fn.__name__ = f"{c}_cube_pos"
-            return fn
-
-        return [make(c) for c in self.CUBES]
+    def _observed_objects(self) -> dict[str, MujocoObject]:
+        return dict(self.cubes)
 
     def goals(self) -> GoalSet:
         """The three cube centres."""

@@ -91,6 +91,7 @@ def test_a_clash_with_a_robosuite_name_raises_and_leaves_robosuite_alone() -> No
         pytest.param("Drink", {"target": "salt"}, ["can"], id="drink-salt"),
         pytest.param("Utensil", {"target": "knife"}, ["spoon", "fork"], id="utensil-knife"),
         pytest.param("ReachCube", {"layout": 3}, ["0", "1", "2"], id="reachcube-layout3"),
+        pytest.param("ReachCube", {"layout": 1.0}, ["0", "1", "2"], id="reachcube-layout-float"),
     ],
 )
 def test_unknown_task_options_name_the_allowed_values(

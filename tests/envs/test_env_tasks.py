@@ -53,6 +53,9 @@ def test_goal_and_phase_observables(env: Any) -> None:
     expected[: len(goals)] = goals.positions
     np.testing.assert_allclose(obs["goal_pos"], expected.ravel(), atol=1e-9)
     assert float(np.squeeze(obs["phase_index"])) == env.PHASES.index(env.task_phase)
+    assert obs["object_pos"].shape == (3 * len(env.object_names),)
+    first = env.sim.model.body_name2id(env._observed_objects()[env.object_names[0]].root_body)
+    np.testing.assert_allclose(obs["object_pos"][:3], env.sim.data.body_xpos[first])
 
 
 def test_eef_pos_is_robosuites_eef_observation(env: Any) -> None:
@@ -165,4 +168,24 @@ def test_oracle_reaches_the_green_cube_on_ur5e() -> None:
     env = make_env("ReachCube", robots="UR5e", seed=5, layout=1)
     trace = run_oracle_trace(env)
     assert trace.success[-1]
+    env.close()
+
+
+def test_dropping_the_item_goes_back_to_reach_item() -> None:
+    """Phases follow the state both ways: let go mid-carry and the item is a goal again."""
+    env = make_env("Seasoning", seed=3, target="pepper")
+    env.reset()
+    oracle = Oracle(env)
+    for _ in range(env.horizon):
+        env.step(oracle.act())
+        if env.task_phase == "carry_to_target":
+            break
+    assert env.task_phase == "carry_to_target"
+    for _ in range(10):  # lift a little higher, then let go
+        env.step(np.array([0, 0, 0.5, 0, 0, 0, 1.0]))
+    for _ in range(40):
+        env.step(np.array([0, 0, 0, 0, 0, 0, -1.0]))
+    assert env.task_phase == "reach_item"
+    assert env.intended_goal == "pepper" and env.goals().names == env.ITEMS
+    assert not env._check_success()
     env.close()

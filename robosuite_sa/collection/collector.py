@@ -408,6 +408,8 @@ class Collector:
         existing = list_episode_files(self.episodes_dir)
         self.next_index = (existing[-1][0] + 1) if existing else 1
         self.next_attempt = self._next_attempt(existing)
+        self.last_save_s = 0.0
+        """Seconds the last :meth:`save` took to make its episode durable."""
 
     # ------------------------------------------------------------------ set-up
     def _check_directory(self, resume: bool) -> None:
@@ -584,9 +586,11 @@ class Collector:
 
     def save(self, episode: Episode) -> Path:
         """Write ``episode`` durably as the next episode file."""
+        started = time.perf_counter()
         path = write_episode(
             episode_path(self.episodes_dir, self.next_index), episode, self.session_attrs
         )
+        self.last_save_s = time.perf_counter() - started
         self.next_index += 1
         return path
 
@@ -617,13 +621,12 @@ class Collector:
             for _ in self._attempts(max_attempts):
                 if episodes is not None and report.kept >= episodes:
                     break
-                before = time.perf_counter()
                 outcome = self.run_episode()
                 report.attempts += 1
                 report.successes += outcome.success
                 if outcome.path is not None:
                     report.saved.append(outcome.path)
-                    report.durable_s.append(time.perf_counter() - before)
+                    report.durable_s.append(self.last_save_s)
                 if self.kept(outcome):
                     report.kept += 1
                     if bar is not None:

@@ -220,6 +220,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"{report.attempts} episode(s), {report.successes} successful, {len(report.saved)} saved "
         f"to {collector.episodes_dir}, {report.kept} kept"
     )
+    if report.durable_s:
+        slowest = max(report.durable_s) * 1e3
+        print(f"each episode durable before the next began (slowest write {slowest:.0f} ms)")
     if report.gathered is not None:
         for line in describe(report.gathered):
             print(line)

@@ -27,6 +27,7 @@ def test_two_sim_episodes_are_kept_and_gathered(sim_collection: tuple[Path, Any]
     assert report.kept == 2
     assert [p.name for p in report.saved] == ["ep_000001.hdf5", "ep_000002.hdf5"]
     assert report.gathered.demos == 2
+    assert len(report.durable_s) == 2 and all(s > 0 for s in report.durable_s)
     summary = check_hdf5(directory / "demo.hdf5")
     assert summary.demos == ("demo_1", "demo_2")
     assert summary.env == "ReachCube"

@@ -225,7 +225,7 @@ class GamepadSource:
         self.gamepad.start_control()
 
     def action(self, hud: Any) -> NDArray[np.float64] | None:
-        from robosuite_sa.scripts.teleop import device_action_vector
+        from robosuite_sa.devices import device_action_vector
 
         action_dict = self.gamepad.input2action()
         if action_dict is None:
@@ -244,7 +244,7 @@ def keyboard_source(action_dim: int, *, speed: float = 0.8) -> Any:
     """
     import pygame
 
-    from robosuite_sa.scripts.teleop import KeyboardInput
+    from robosuite_sa.devices import KeyboardInput
 
     class KeyboardSource(KeyboardInput):
         operator = "keyboard"

@@ -26,8 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from robosuite_sa.assist.config import MODES, PRESETS
-from robosuite_sa.scripts._common import CAMERAS, ROBOTS, headless_defaults, resolve_name
-from robosuite_sa.scripts.demo import TASKS
+from robosuite_sa.scripts._common import CAMERAS, ROBOTS, TASKS, headless_defaults, resolve_name
 
 __all__ = ["main", "parse_collect_args", "parse_gather_args"]
 

@@ -1,12 +1,16 @@
 """Env steps per second of the tasks against robosuite's Lift/Panda, and reset times.
 
 Every env is built headless without cameras (Panda, default OSC_POSE controller) and driven
-with the same seeded random actions. Envs are measured in interleaved rounds, so that load
-from other processes hits all of them alike; the figure per env is its best round. The
-ratio column is the task's steps/s over Lift's, measured in this same run (target >= 0.8).
+with the same seeded random actions. Time is the process's CPU time (``time.process_time``),
+so that other processes sharing the CPU slow the figures less than wall time would. Envs are
+measured in rounds; in each round Lift is measured right before every task. Printed per env:
+the best round (like ``timeit``: the least disturbed by other processes) and its ratio to
+Lift's best round; as a check on drift, the median over rounds of the ratio of adjacent
+Lift/task measurements; the ratio with ``set_goal_markers`` called every step; the median
+reset time; and the cost of one ``goals()`` call. Target: ratio >= 0.8.
 
 Usage:
-    MUJOCO_GL=egl python benchmarks/bench_envs.py [--steps 300] [--rounds 3] [--resets 5]
+    MUJOCO_GL=egl python benchmarks/bench_envs.py [--steps 150] [--rounds 5] [--resets 5]
 """
 
 from __future__ import annotations
@@ -47,6 +51,7 @@ def make(name: str, options: dict[str, Any]) -> Any:
 
 
 def steps_per_second(env: Any, actions: np.ndarray, markers: bool = False) -> float:
+    """CPU-time steps/s over ``actions`` from a fresh reset, optionally showing markers."""
     env.reset()
     belief = None
     if markers:
@@ -55,12 +60,13 @@ def steps_per_second(env: Any, actions: np.ndarray, markers: bool = False) -> fl
     start = time.process_time()
     for a in actions:
         env.step(a)
-        if markers:
+        if belief is not None:
             env.set_goal_markers(belief)
     return len(actions) / (time.process_time() - start)
 
 
 def reset_seconds(env: Any, n: int) -> float:
+    """Median CPU seconds of ``env.reset()`` (a hard reset: the model is rebuilt)."""
     times = []
     for _ in range(n):
         start = time.process_time()
@@ -69,61 +75,55 @@ def reset_seconds(env: Any, n: int) -> float:
     return float(np.median(times))
 
 
+def goals_microseconds(env: Any, n: int = 2000) -> float:
+    env.reset()
+    start = time.process_time()
+    for _ in range(n):
+        env.goals()
+    return (time.process_time() - start) / n * 1e6
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=150, help="env steps per measurement")
-    parser.add_argument("--rounds", type=int, default=4, help="rounds per task")
+    parser.add_argument("--rounds", type=int, default=5, help="rounds per task")
     parser.add_argument("--resets", type=int, default=5, help="resets timed per env")
     args = parser.parse_args()
 
     rng = np.random.default_rng(0)
     actions = rng.uniform(-1.0, 1.0, size=(args.steps, 7)) * np.array([0.3] * 6 + [1.0])
     envs = {name: make(name, opts) for name, opts in ENVS}
-    lift_env = envs["Lift"]
+    tasks = [name for name in envs if name != "Lift"]
     sps: dict[str, list[float]] = {name: [] for name in envs}
-    ratio: dict[str, list[float]] = {name: [] for name in envs}
-    ratio_markers: dict[str, list[float]] = {name: [] for name in envs}
+    sps_markers: dict[str, list[float]] = {name: [] for name in tasks}
+    paired: dict[str, list[float]] = {name: [] for name in tasks}
     for _ in range(args.rounds):
-        for name, env in envs.items():
-            if name == "Lift":
-                continue
-            lift = steps_per_second(lift_env, actions)
-            task = steps_per_second(env, actions)
-            with_markers = steps_per_second(env, actions, markers=True)
+        for name in tasks:
+            lift = steps_per_second(envs["Lift"], actions)
+            task = steps_per_second(envs[name], actions)
             sps["Lift"].append(lift)
             sps[name].append(task)
-            ratio[name].append(task / lift)
-            ratio_markers[name].append(with_markers / lift)
+            paired[name].append(task / lift)
+            sps_markers[name].append(steps_per_second(envs[name], actions, markers=True))
     resets = {name: reset_seconds(env, args.resets) for name, env in envs.items()}
-    goal_us = {}
-    for name, env in envs.items():
-        if name == "Lift":
-            continue
-        env.reset()
-        start = time.process_time()
-        for _ in range(2000):
-            env.goals()
-        goal_us[name] = (time.process_time() - start) / 2000 * 1e6
+    goal_us = {name: goals_microseconds(envs[name]) for name in tasks}
 
+    best = {name: max(v) for name, v in sps.items()}
     print(f"cpu count {os.cpu_count()}, load average {os.getloadavg()[0]:.2f}")
+    print(f"{args.steps} steps per measurement, {args.rounds} rounds, CPU seconds")
     print(
-        f"{args.steps} steps, {args.rounds} rounds (medians), {args.resets} resets (median), "
-        "CPU seconds"
+        f"{'env':<10} {'steps/s':>8} {'vs Lift':>8} {'paired':>7} {'markers':>8} "
+        f"{'reset s':>8} {'goals() us':>10}"
     )
-    print(
-        f"{'env':<10} {'steps/s':>8} {'vs Lift':>8} {'markers':>8} {'reset s':>8} "
-        f"{'goals() us':>10}"
-    )
-    med = {name: float(np.median(v)) if v else 1.0 for name, v in ratio.items()}
-    med_m = {name: float(np.median(v)) if v else float("nan") for name, v in ratio_markers.items()}
     for name in envs:
-        markers = "-" if name == "Lift" else f"{med_m[name]:.2f}"
-        goals = "-" if name == "Lift" else f"{goal_us[name]:.1f}"
+        is_task = name != "Lift"
+        pair = f"{np.median(paired[name]):.2f}" if is_task else "-"
+        markers = f"{max(sps_markers[name]) / best['Lift']:.2f}" if is_task else "-"
+        goals = f"{goal_us[name]:.1f}" if is_task else "-"
         print(
-            f"{name:<10} {np.median(sps[name]):8.1f} {med[name]:8.2f} {markers:>8} "
-            f"{resets[name]:8.2f} {goals:>10}"
+            f"{name:<10} {best[name]:8.1f} {best[name] / best['Lift']:8.2f} {pair:>7} "
+            f"{markers:>8} {resets[name]:8.2f} {goals:>10}"
         )
-    print("vs Lift: task steps/s over Lift's; markers: the same with set_goal_markers every step")
     for env in envs.values():
         env.close()
 

@@ -9,7 +9,7 @@ import pytest
 
 from robosuite_sa.assist.goals import GoalSet
 from robosuite_sa.envs import KitchenEnv
-from robosuite_sa.envs.oracle import Oracle
+from robosuite_sa.envs.oracle import Oracle, run_oracle
 from robosuite_sa.errors import InvalidInput
 
 from ._helpers import distinct, make_env, run_oracle_trace
@@ -188,4 +188,11 @@ def test_dropping_the_item_goes_back_to_reach_item() -> None:
     assert env.task_phase == "reach_item"
     assert env.intended_goal == "pepper" and env.goals().names == env.ITEMS
     assert not env._check_success()
+    env.close()
+
+
+def test_run_oracle_returns_the_phases_up_to_done() -> None:
+    env = make_env("ReachCube", seed=0, layout=2)
+    phases = run_oracle(env)
+    assert phases[-1] == "done" and set(phases[:-1]) == {"reach"}
     env.close()

@@ -285,7 +285,7 @@ def build_env(settings: CollectionSettings, *, offscreen: bool = False) -> tuple
     import robosuite as suite
     from robosuite.controllers import load_composite_controller_config
 
-    import robosuite_sa  # noqa: F401  (registers the tasks)
+    from robosuite_sa.envs import robot_options
 
     controller = load_composite_controller_config(
         controller=settings.controller, robot=settings.robots[0]
@@ -294,6 +294,7 @@ def build_env(settings: CollectionSettings, *, offscreen: bool = False) -> tuple
         "env_name": settings.task,
         "robots": list(settings.robots),
         "controller_configs": controller,
+        **robot_options(settings.robots[0]),
     }
     env = suite.make(
         **config,

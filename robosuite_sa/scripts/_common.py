@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from robosuite_sa.assist.config import MODES, PRESETS
+from robosuite_sa.envs import TASKS
 from robosuite_sa.errors import unknown_name
 
 __all__ = [
@@ -22,8 +23,6 @@ __all__ = [
     "session_from_args",
 ]
 
-#: The tasks robosuite-sa registers with robosuite.
-TASKS = ("Seasoning", "Drink", "Utensil", "ReachCube")
 
 #: Cameras of robosuite's table arena, plus the robot's own.
 CAMERAS = (

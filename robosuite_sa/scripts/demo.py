@@ -68,6 +68,7 @@ def run_demo(cfg: DemoConfig) -> DemoResult:
     import robosuite as suite
 
     from robosuite_sa import AssistConfig, SharedAutonomyWrapper
+    from robosuite_sa.envs import robot_options
     from robosuite_sa.operators import ScriptedOperator
     from robosuite_sa.render import VideoRecorder, save_png
     from robosuite_sa.study.metrics import count_inputs
@@ -83,6 +84,7 @@ def run_demo(cfg: DemoConfig) -> DemoResult:
         has_offscreen_renderer=True,
         use_camera_obs=False,
         seed=cfg.seed,
+        **robot_options(cfg.robot),
         **make_kwargs,
     )
     assist = AssistConfig.preset(cfg.preset, cfg.mode)

@@ -194,6 +194,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     import robosuite as suite
 
     from robosuite_sa import AssistConfig, SharedAutonomyWrapper
+    from robosuite_sa.envs import robot_options
 
     env = suite.make(
         cfg.task,
@@ -202,6 +203,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         has_offscreen_renderer=True,
         use_camera_obs=False,
         seed=cfg.seed,
+        **robot_options(cfg.robot),
         ignore_done=True,
     )
     pygame.init()

@@ -1,5 +1,7 @@
 """Simulated operators: what a person at the gamepad would do, from what they can perceive."""
 
+from robosuite_sa.operators.model import OperatorParams, ParticipantDistribution
 from robosuite_sa.operators.scripted import ScriptedOperator
+from robosuite_sa.operators.simulated import SimulatedOperator
 
-__all__ = ["ScriptedOperator"]
+__all__ = ["OperatorParams", "ParticipantDistribution", "ScriptedOperator", "SimulatedOperator"]

@@ -1,0 +1,328 @@
+"""The simulated operator's parameters, their distributions, and its pure building blocks.
+
+A simulated participant is one :class:`OperatorParams`, drawn by
+:meth:`ParticipantDistribution.sample` from an explicit :class:`numpy.random.Generator`. The
+functions here are the parts of the model that need no simulator: noisy-rational aiming
+(:func:`sample_direction`), the thumb on a gamepad stick (:func:`thumb_to_stick`), and the
+decision rules of the paper's first study (:func:`interface_decision`,
+:func:`motion_decision`). :class:`~robosuite_sa.operators.simulated.SimulatedOperator` puts
+them together around a robosuite env.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from robosuite_sa.errors import InvalidConfig
+
+__all__ = [
+    "DECISIONS",
+    "Decision",
+    "OperatorParams",
+    "ParticipantDistribution",
+    "interface_decision",
+    "motion_decision",
+    "radial_deadzone",
+    "sample_direction",
+    "saturate",
+    "thumb_to_stick",
+]
+
+Decision = Literal["steer", "release", "intervene", "take_over"]
+DECISIONS: tuple[str, ...] = ("steer", "release", "intervene", "take_over")
+"""What the operator does with the stick this step (see :func:`interface_decision`)."""
+
+FloatArray = NDArray[np.float64]
+
+
+def _check(name: str, value: float, lo: float, hi: float) -> None:
+    if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
+        raise InvalidConfig(f"`{name}` must be a finite number, got {value!r}")
+    if not lo <= value <= hi:
+        raise InvalidConfig(f"`{name}` must be in the range [{lo}, {hi}], got {value!r}")
+
+
+@dataclass(frozen=True, kw_only=True)
+class OperatorParams:
+    """One simulated participant: how they aim, how fast they react, when they let go.
+
+    Every field is checked in ``__post_init__``; a bad value raises
+    :class:`~robosuite_sa.errors.InvalidConfig` naming its range.
+    """
+
+    rationality: float = 20.0
+    """kappa, concentration of the Boltzmann distribution over stick directions (1/rad^2
+    scale: the RMS aiming error is about sqrt(2 / kappa) rad); [0.5, 1000]."""
+    reaction_delay_s: float = 0.25
+    """Seconds between the world changing and the operator acting on it; [0, 1]."""
+    effort: float = 0.75
+    """Stick deflection used to travel (fraction of full deflection); [0.2, 1]."""
+    slow_radius: float = 0.09
+    """m from a waypoint within which the push shrinks in proportion to the distance; the
+    operator's own position gain is k / slow_radius per step; [0.03, 0.3]."""
+    deadzone_compensation: float = 0.8
+    """Fraction of the pad's deadzone the thumb adds to any intended push (people learn to
+    push past it); [0, 1]."""
+    smoothing_s: float = 0.1
+    """Time constant of the thumb (first-order lag on the stick); [0, 1] s."""
+    release_threshold: float = 0.6
+    """Interface shown: let go while the displayed top goal is one's own with at least this
+    belief; [0, 1]."""
+    intervene_margin: float = 0.05
+    """Interface shown: a wrong goal leading one's own by at least this counts as "the robot
+    is wrong"; [0, 1]."""
+    intervene_gain: float = 1.6
+    """Interface shown and the robot wrong: the push is multiplied by this (then saturates);
+    [1, 5]."""
+    take_over_distance: float = 0.06
+    """m from the intended goal within which the operator steers the precise part (grasp,
+    put down) themself, whatever the robot shows; [0, 0.5]."""
+    motion_trust: float = 0.9
+    """No interface: let go while the robot's observed motion points at one's own goal with
+    at least this cosine; [-1, 1]."""
+    motion_margin: float = 0.08
+    """No interface: and leads every other goal's cosine by at least this (close goals are
+    hard to tell apart by motion); [0, 2]."""
+    motion_window_s: float = 0.3
+    """Seconds of motion the operator averages to judge where the robot goes; [0.05, 2]."""
+
+    def __post_init__(self) -> None:
+        _check("rationality", self.rationality, 0.5, 1000.0)
+        _check("reaction_delay_s", self.reaction_delay_s, 0.0, 1.0)
+        _check("effort", self.effort, 0.2, 1.0)
+        _check("slow_radius", self.slow_radius, 0.03, 0.3)
+        _check("deadzone_compensation", self.deadzone_compensation, 0.0, 1.0)
+        _check("smoothing_s", self.smoothing_s, 0.0, 1.0)
+        _check("release_threshold", self.release_threshold, 0.0, 1.0)
+        _check("intervene_margin", self.intervene_margin, 0.0, 1.0)
+        _check("intervene_gain", self.intervene_gain, 1.0, 5.0)
+        _check("take_over_distance", self.take_over_distance, 0.0, 0.5)
+        _check("motion_trust", self.motion_trust, -1.0, 1.0)
+        _check("motion_margin", self.motion_margin, 0.0, 2.0)
+        _check("motion_window_s", self.motion_window_s, 0.05, 2.0)
+
+    def to_dict(self) -> dict[str, float]:
+        """Every field as a plain dict (JSON-serialisable)."""
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> OperatorParams:
+        """Inverse of :meth:`to_dict`; unknown keys raise InvalidConfig naming them."""
+        names = {f.name for f in fields(cls)}
+        extra = sorted(set(data) - names)
+        if extra:
+            raise InvalidConfig(f"unknown OperatorParams field(s): {', '.join(extra)}")
+        return cls(**data)
+
+    def replace(self, **changes: Any) -> OperatorParams:
+        """A copy with ``changes`` applied (and validated)."""
+        return OperatorParams.from_dict({**self.to_dict(), **changes})
+
+
+@dataclass(frozen=True, kw_only=True)
+class ParticipantDistribution:
+    """Where simulated participants' parameters come from; every draw is documented here.
+
+    ``U(a, b)`` is uniform, ``logN(m, s)`` draws ``exp(N(log m, s))`` (median ``m``),
+    clipped to the field's range.
+
+    ============================ ========================== ===================================
+    field                        distribution               why
+    ============================ ========================== ===================================
+    rationality                  logN(20, 0.4), [4, 100]    RMS aiming error ~ 10-35 degrees
+    reaction_delay_s             U(0.15, 0.35)              human simple reaction times
+    effort                       U(0.55, 0.95)              people rarely push a stick fully
+    slow_radius                  U(0.07, 0.12)              stable under the delay (see doc)
+    deadzone_compensation        U(0.6, 1.0)                practice time with the pad
+    smoothing_s                  U(0.05, 0.15)              thumb bandwidth ~ 1-3 Hz
+    release_threshold            U(0.45, 0.80)              "confident enough" differs by user
+    intervene_margin             U(0.02, 0.10)              how soon a wrong lead is noticed
+    intervene_gain               U(1.3, 2.0)                "stronger input" when wrong
+    take_over_distance           U(0.04, 0.08)              the last few cm are done by hand
+    motion_trust                 U(0.88, 0.97)              strict: motion is an indirect cue
+    motion_margin                U(0.05, 0.15)              close goals look alike in motion
+    motion_window_s              U(0.2, 0.5)                how long one watches the arm
+    ============================ ========================== ===================================
+
+    ``fixed`` pins fields to one value for every participant (the sensitivity sweep).
+    """
+
+    fixed: tuple[tuple[str, float], ...] = ()
+
+    def __post_init__(self) -> None:
+        names = {f.name for f in fields(OperatorParams)}
+        for name, _ in self.fixed:
+            if name not in names:
+                raise InvalidConfig(
+                    f"unknown OperatorParams field {name!r}; allowed: {', '.join(sorted(names))}"
+                )
+
+    @classmethod
+    def with_fixed(cls, **values: float) -> ParticipantDistribution:
+        """The default distribution with ``values`` pinned for everyone."""
+        return cls(fixed=tuple(sorted(values.items())))
+
+    def sample(self, rng: np.random.Generator) -> OperatorParams:
+        """Draw one participant. Draws happen in a fixed order, so a seed fixes them all."""
+        u = rng.uniform
+        kappa = float(np.clip(math.exp(rng.normal(math.log(20.0), 0.4)), 4.0, 100.0))
+        drawn: dict[str, float] = {
+            "rationality": kappa,
+            "reaction_delay_s": float(u(0.15, 0.35)),
+            "effort": float(u(0.55, 0.95)),
+            "slow_radius": float(u(0.07, 0.12)),
+            "deadzone_compensation": float(u(0.6, 1.0)),
+            "smoothing_s": float(u(0.05, 0.15)),
+            "release_threshold": float(u(0.45, 0.80)),
+            "intervene_margin": float(u(0.02, 0.10)),
+            "intervene_gain": float(u(1.3, 2.0)),
+            "take_over_distance": float(u(0.04, 0.08)),
+            "motion_trust": float(u(0.88, 0.97)),
+            "motion_margin": float(u(0.05, 0.15)),
+            "motion_window_s": float(u(0.2, 0.5)),
+        }
+        drawn.update(dict(self.fixed))
+        return OperatorParams(**drawn)
+
+
+# ------------------------------------------------------------------------------ aiming
+
+
+def sample_direction(mean: ArrayLike, kappa: float, rng: np.random.Generator) -> FloatArray:
+    """A unit direction from the Boltzmann (von Mises-Fisher) distribution around ``mean``.
+
+    The operator's cost of pushing at unit speed in direction ``x`` toward a goal in direction
+    ``mu`` is, to first order, the paper's ``Q = d(s + u, theta) - d(s, theta) + |u| =
+    |u| (1 - cos angle(x, mu))``; the Boltzmann policy ``p(x) ~ exp(-beta Q)`` over directions
+    is then ``p(x) ~ exp(kappa mu . x)`` with ``kappa = beta |u|`` (here a parameter of its
+    own, the rationality). On the sphere in 3-D the cosine ``w = mu . x`` has the closed-form
+    inverse CDF ``w = 1 + log(xi + (1 - xi) e^{-2 kappa}) / kappa`` (``xi ~ U(0, 1)``), and
+    the rest of ``x`` is uniform on the circle orthogonal to ``mu``.
+
+    Args:
+        mean: ``(3,)`` the direction the operator means (need not be unit; zero: uniform).
+        kappa: concentration, > 0.
+        rng: the participant's generator.
+
+    Returns:
+        ``(3,)`` unit vector.
+    """
+    mu = np.asarray(mean, dtype=np.float64)
+    norm = float(np.linalg.norm(mu))
+    if norm < 1e-12:
+        v = rng.normal(size=3)
+        return v / np.linalg.norm(v)
+    mu = mu / norm
+    xi = float(rng.uniform())
+    w = 1.0 + math.log(xi + (1.0 - xi) * math.exp(-2.0 * kappa)) / kappa
+    w = min(max(w, -1.0), 1.0)
+    # a random unit vector orthogonal to mu
+    v = rng.normal(size=3)
+    v -= (v @ mu) * mu
+    vn = float(np.linalg.norm(v))
+    if vn < 1e-12:
+        return mu
+    return w * mu + math.sqrt(max(0.0, 1.0 - w * w)) * (v / vn)
+
+
+def saturate(stick: ArrayLike) -> FloatArray:
+    """The stick's gate: the deflection's norm is at most 1, and each axis within [-1, 1]."""
+    s = np.asarray(stick, dtype=np.float64)
+    n = float(np.linalg.norm(s))
+    if n > 1.0:
+        s = s / n
+    return np.clip(s, -1.0, 1.0)
+
+
+def radial_deadzone(stick: ArrayLike, deadzone: float) -> FloatArray:
+    """The pad's scaled radial deadzone, as :func:`robosuite_sa.devices.gamepad.radial_deadzone`.
+
+    With ``r = |x|``: zero if ``r <= deadzone``; otherwise the direction is kept and the
+    magnitude becomes ``min(1, (r - deadzone) / (1 - deadzone))``.
+    """
+    x = np.asarray(stick, dtype=np.float64)
+    r = float(np.linalg.norm(x))
+    if r <= deadzone or r == 0.0:
+        return np.zeros_like(x)
+    return x * (min(1.0, (r - deadzone) / (1.0 - deadzone)) / r)
+
+
+def thumb_to_stick(intended: ArrayLike, deadzone: float, compensation: float) -> FloatArray:
+    """Raw stick deflection for an intended (post-deadzone) command.
+
+    People learn to push past a pad's deadzone: the thumb adds ``compensation * deadzone`` to
+    the magnitude of any push it means, ``r = m + c * dz`` (``m = |intended|``, 0 stays 0).
+    With ``c < 1`` the smallest intended pushes still land inside the deadzone and read zero.
+    """
+    x = np.asarray(intended, dtype=np.float64)
+    m = float(np.linalg.norm(x))
+    if m < 1e-9:
+        return np.zeros_like(x)
+    return x * ((m + compensation * deadzone) / m)
+
+
+# ------------------------------------------------------------------------------ decisions
+
+
+def interface_decision(
+    goal_names: tuple[str, ...],
+    belief: ArrayLike,
+    own_goal: str,
+    params: OperatorParams,
+) -> Decision:
+    """What the first study found people do when the interface shows the belief.
+
+    - ``release`` (let go) while the displayed most likely goal is the operator's own and its
+      belief is at least ``release_threshold``;
+    - ``intervene`` (push harder, by ``intervene_gain``) while another goal leads the
+      operator's own by at least ``intervene_margin``;
+    - ``steer`` otherwise (the robot is unsure, or right but not confident enough).
+    """
+    b = np.asarray(belief, dtype=np.float64)
+    if own_goal not in goal_names or b.size == 0:
+        return "steer"
+    own = goal_names.index(own_goal)
+    top = int(np.argmax(b))
+    if top == own and b[own] >= params.release_threshold:
+        return "release"
+    if b[top] - b[own] >= params.intervene_margin:
+        return "intervene"
+    return "steer"
+
+
+def motion_decision(
+    velocity: ArrayLike,
+    eef: ArrayLike,
+    goal_positions: ArrayLike,
+    own_index: int,
+    params: OperatorParams,
+    *,
+    min_speed: float = 0.02,
+) -> Decision:
+    """Without the interface: judge the robot's intent from its motion alone.
+
+    The operator watches the end effector's velocity ``v`` (averaged over
+    ``motion_window_s``) and the cosine ``c_i = v . (theta_i - s) / (|v| |theta_i - s|)`` to
+    every goal it can see. It lets go (``release``) only while the motion clearly heads for
+    its own goal: ``c_own >= motion_trust`` and ``c_own - max_{i != own} c_i >=
+    motion_margin``, at a speed of at least ``min_speed`` m/s. Otherwise it ``steer``s: it
+    has no evidence that a wrong guess is being made, so it never pushes harder.
+    """
+    v = np.asarray(velocity, dtype=np.float64)
+    speed = float(np.linalg.norm(v))
+    if speed < min_speed:
+        return "steer"
+    to_goals = np.asarray(goal_positions, dtype=np.float64) - np.asarray(eef, dtype=np.float64)
+    dist = np.linalg.norm(to_goals, axis=1)
+    cos = (to_goals @ v) / (np.maximum(dist, 1e-9) * speed)
+    own = float(cos[own_index])
+    others = np.delete(cos, own_index)
+    lead = own - float(others.max()) if others.size else 2.0
+    if own >= params.motion_trust and lead >= params.motion_margin:
+        return "release"
+    return "steer"

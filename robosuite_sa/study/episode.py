@@ -1,0 +1,183 @@
+"""One episode of a simulated participant in one condition, and what it recorded.
+
+An episode builds (or reuses, per process) the task's env without cameras, wraps it in
+:class:`~robosuite_sa.wrappers.SharedAutonomyWrapper` with the condition's mode, and lets a
+:class:`~robosuite_sa.operators.SimulatedOperator` drive it until success or the horizon. The
+operator sees ``wrapper.hud_state()`` only in the modes whose interface shows the belief.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from robosuite_sa.operators.model import OperatorParams
+from robosuite_sa.study import metrics
+
+__all__ = ["EpisodeSpec", "EpisodeTrace", "make_env", "run_episode", "summarise"]
+
+logger = logging.getLogger(__name__)
+
+_ENV_CACHE: dict[tuple[str, tuple[tuple[str, Any], ...], int], Any] = {}
+
+
+@dataclass(frozen=True, kw_only=True)
+class EpisodeSpec:
+    """Everything that determines one episode (picklable, for worker processes).
+
+    Attributes:
+        participant: participant index.
+        task: env name (``Seasoning``, ``Drink``, ``Utensil``, ``ReachCube``).
+        condition: the condition's label within the study (e.g. ``ReachCube/1``).
+        env_options: extra ``suite.make`` keywords (e.g. ``{"layout": 1}``).
+        mode: assistance mode.
+        order: position of this condition in the participant's randomised order.
+        env_seed: the env's seed (placements, intent): the same for every mode of a
+            participant and condition, so that the pairs compare like with like.
+        operator_seed: seed of the operator's aiming noise (also shared across modes).
+        params: the participant's operator parameters.
+        horizon: control steps at most.
+        preset: the AssistConfig preset name.
+    """
+
+    participant: int
+    task: str
+    condition: str
+    env_options: tuple[tuple[str, Any], ...] = ()
+    mode: str
+    order: int = 0
+    env_seed: int
+    operator_seed: int
+    params: OperatorParams
+    horizon: int = 1000
+    preset: str = "paper"
+
+
+@dataclass
+class EpisodeTrace:
+    """Per-step records of one episode (kept in memory for the figures, not in the CSV)."""
+
+    human: list[NDArray[np.float64]] = field(default_factory=list)
+    alpha: list[float] = field(default_factory=list)
+    belief_intended: list[float] = field(default_factory=list)
+    top_is_intended: list[bool] = field(default_factory=list)
+    eef: list[NDArray[np.float64]] = field(default_factory=list)
+
+
+def make_env(task: str, env_options: tuple[tuple[str, Any], ...], horizon: int) -> Any:
+    """A camera-less env for ``task``, cached per process (building one costs ~0.5 s)."""
+    key = (task, env_options, horizon)
+    env = _ENV_CACHE.get(key)
+    if env is None:
+        import robosuite as suite
+
+        import robosuite_sa  # noqa: F401  (registers the tasks)
+
+        env = suite.make(
+            task,
+            robots="Panda",
+            has_renderer=False,
+            has_offscreen_renderer=False,
+            use_camera_obs=False,
+            horizon=horizon,
+            **dict(env_options),
+        )
+        _ENV_CACHE[key] = env
+    return env
+
+
+def run_episode(spec: EpisodeSpec) -> tuple[dict[str, Any], EpisodeTrace]:
+    """Run ``spec`` and return its CSV row and its trace.
+
+    The env is re-seeded from ``spec.env_seed`` before the reset (robosuite draws placements
+    and intent from ``env.rng``), so the episode depends on the spec alone, not on what the
+    process ran before.
+    """
+    from robosuite_sa.assist import AssistConfig
+    from robosuite_sa.operators.simulated import SimulatedOperator
+    from robosuite_sa.wrappers import SharedAutonomyWrapper
+
+    started = time.perf_counter()
+    env = make_env(spec.task, spec.env_options, spec.horizon)
+    env.rng = np.random.default_rng(spec.env_seed)
+    _reseed_samplers(env)
+    config = AssistConfig.preset(spec.preset, spec.mode)
+    wrapper = SharedAutonomyWrapper(env, config)
+    wrapper.reset()
+    operator = SimulatedOperator(
+        env, spec.params, np.random.default_rng(spec.operator_seed), assisted=config.assists
+    )
+    operator.reset()
+    trace = EpisodeTrace()
+    success = False
+    target = str(getattr(env, "target", env.intended_goal))
+    for _ in range(spec.horizon):
+        hud = wrapper.hud_state() if config.shows_belief else None
+        action = operator.act(hud)
+        trace.eef.append(env.eef_pos())
+        _, _, done, info = wrapper.step(action)
+        step = info["assist"]
+        trace.human.append(np.asarray(action[:6], dtype=np.float64))
+        trace.alpha.append(float(step["alpha"]))
+        belief = step["belief"]
+        intended = str(step["intended_goal"])
+        trace.belief_intended.append(float(belief.get(intended, 0.0)))
+        trace.top_is_intended.append(max(belief, key=belief.get) == intended)
+        success = bool(env._check_success())
+        if success or done:
+            break
+    trace.eef.append(env.eef_pos())
+    freq = float(env.control_freq)
+    human = np.array(trace.human)
+    decisions = operator.decisions
+    n = max(1, sum(decisions.values()))
+    row: dict[str, Any] = {
+        "participant": spec.participant,
+        "task": spec.task,
+        "condition": spec.condition,
+        "mode": spec.mode,
+        "order": spec.order,
+        "target": target,
+        "success": success,
+        "steps": len(trace.human),
+        "task_time_s": metrics.task_time(len(trace.human), control_freq=freq),
+        "total_inputs": metrics.count_inputs(human, control_freq=freq),
+        "input_magnitude": metrics.input_magnitude(human),
+        "path_length_m": metrics.path_length(np.array(trace.eef)),
+        "robot_led_share": metrics.robot_led_share(trace.alpha),
+        "mean_alpha": metrics.mean_alpha(trace.alpha),
+        "belief_accuracy": metrics.belief_accuracy(trace.belief_intended),
+        "top_goal_accuracy": metrics.top_goal_accuracy(trace.top_is_intended),
+        "release_share": decisions["release"] / n,
+        "intervene_share": decisions["intervene"] / n,
+        "env_seed": spec.env_seed,
+        "operator_seed": spec.operator_seed,
+        "wall_time_s": time.perf_counter() - started,
+    }
+    return row, trace
+
+
+def _reseed_samplers(env: Any) -> None:
+    """Point the env's placement samplers at its (new) generator."""
+    samplers = list(getattr(env, "_samplers", []))
+    if getattr(env, "_sampler", None) is not None:
+        samplers.append(env._sampler)
+    for sampler in samplers:
+        if hasattr(sampler, "rng"):
+            sampler.rng = env.rng
+
+
+def summarise(rows: list[dict[str, Any]]) -> dict[str, float]:
+    """Success rate and mean inputs of a list of rows (for logs and quick checks)."""
+    if not rows:
+        return {"episodes": 0, "success_rate": float("nan"), "mean_inputs": float("nan")}
+    return {
+        "episodes": len(rows),
+        "success_rate": float(np.mean([r["success"] for r in rows])),
+        "mean_inputs": float(np.mean([r["total_inputs"] for r in rows])),
+    }

@@ -1,0 +1,237 @@
+"""The study runner: a paired design over simulated participants, in worker processes.
+
+Every participant runs every condition (task variant x mode) once, in an order shuffled per
+participant. A participant's episodes of one task variant share the env seed (same
+placements and intent: salt or pepper, spoon or fork) and the operator's noise seed across
+modes, so the pairs compare like with like (common random numbers). Everything follows from
+``StudySpec.seed`` through :class:`numpy.random.SeedSequence`, so the same seed gives the same
+rows in any number of workers; rows are sorted by participant, condition and mode.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from robosuite_sa.assist.config import MODES
+from robosuite_sa.errors import InvalidConfig, unknown_name
+from robosuite_sa.operators.model import OperatorParams, ParticipantDistribution
+from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace, run_episode
+
+__all__ = [
+    "STUDIES",
+    "Condition",
+    "StudyResult",
+    "StudySpec",
+    "build_episodes",
+    "run_study",
+    "study_preset",
+]
+
+logger = logging.getLogger(__name__)
+
+KITCHEN_TASKS = ("Seasoning", "Drink", "Utensil")
+STUDIES = ("study1", "study2")
+
+
+@dataclass(frozen=True)
+class Condition:
+    """One task variant: the env and its options (e.g. ReachCube layout 1)."""
+
+    label: str
+    task: str
+    env_options: tuple[tuple[str, Any], ...] = ()
+
+
+@dataclass(frozen=True, kw_only=True)
+class StudySpec:
+    """A study: conditions, modes, participants and how they are drawn.
+
+    Attributes:
+        name: label in the outputs.
+        conditions: the task variants every participant runs.
+        modes: the assistance modes every participant runs on every variant.
+        participants: number of simulated participants.
+        seed: the master seed.
+        horizon: control steps per episode at most.
+        preset: AssistConfig preset.
+        distribution: where the participants' parameters come from.
+    """
+
+    name: str
+    conditions: tuple[Condition, ...]
+    modes: tuple[str, ...]
+    participants: int
+    seed: int = 0
+    horizon: int = 1000
+    preset: str = "paper"
+    distribution: ParticipantDistribution = field(default_factory=ParticipantDistribution)
+
+    def __post_init__(self) -> None:
+        if self.participants < 1:
+            raise InvalidConfig(f"`participants` must be at least 1, got {self.participants}")
+        if not self.conditions or not self.modes:
+            raise InvalidConfig("a study needs at least one condition and one mode")
+        for mode in self.modes:
+            if mode not in MODES:
+                raise unknown_name("mode", mode, MODES)
+        if self.horizon < 1:
+            raise InvalidConfig(f"`horizon` must be at least 1, got {self.horizon}")
+
+
+def study_preset(
+    name: str,
+    *,
+    participants: int | None = None,
+    tasks: Sequence[str] | None = None,
+    modes: Sequence[str] | None = None,
+    **kwargs: Any,
+) -> StudySpec:
+    """The paper's studies.
+
+    - ``study1``: ReachCube in its three layouts, ``learning`` (no interface) against
+      ``communication`` (interface), 10 participants (the in-person study).
+    - ``study2``: Seasoning, Drink and Utensil in ``learning``, ``communication`` and
+      ``aligned``, 12 participants.
+
+    ``tasks`` filters the conditions by task name (or condition label, e.g. ``ReachCube/1``).
+    """
+    if name == "study1":
+        conditions = tuple(
+            Condition(f"ReachCube/{i}", "ReachCube", (("layout", i),)) for i in range(3)
+        )
+        default_modes, default_n = ("learning", "communication"), 10
+    elif name == "study2":
+        conditions = tuple(Condition(t, t) for t in KITCHEN_TASKS)
+        default_modes, default_n = ("learning", "communication", "aligned"), 12
+    else:
+        raise unknown_name("study", name, STUDIES)
+    if tasks:
+        wanted = {t.lower() for t in tasks}
+        conditions = tuple(
+            c for c in conditions if c.task.lower() in wanted or c.label.lower() in wanted
+        )
+        if not conditions:
+            raise InvalidConfig(f"no condition of {name} matches tasks {list(tasks)}")
+    return StudySpec(
+        name=name,
+        conditions=conditions,
+        modes=tuple(modes) if modes else default_modes,
+        participants=participants if participants is not None else default_n,
+        **kwargs,
+    )
+
+
+def build_episodes(spec: StudySpec) -> list[EpisodeSpec]:
+    """Every participant x condition x mode, with seeds and the participant's order.
+
+    Participant ``p`` draws its parameters from ``SeedSequence(seed, spawn_key=(p, 0))`` and
+    its condition order from ``(p, 1)``; the env and operator seeds of condition ``c`` come
+    from ``(p, 2, c)`` and do not depend on the mode.
+    """
+    episodes: list[EpisodeSpec] = []
+    cells = [(c, m) for c in range(len(spec.conditions)) for m in spec.modes]
+    for p in range(spec.participants):
+        params_rng = np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(p, 0)))
+        params = spec.distribution.sample(params_rng)
+        order_rng = np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(p, 1)))
+        order = order_rng.permutation(len(cells))
+        position = {int(cell): i for i, cell in enumerate(order)}
+        for idx, (c, mode) in enumerate(cells):
+            cond = spec.conditions[c]
+            seeds = np.random.SeedSequence(spec.seed, spawn_key=(p, 2, c)).generate_state(2)
+            episodes.append(
+                EpisodeSpec(
+                    participant=p,
+                    task=cond.task,
+                    condition=cond.label,
+                    env_options=cond.env_options,
+                    mode=mode,
+                    order=position[idx],
+                    env_seed=int(seeds[0]),
+                    operator_seed=int(seeds[1]),
+                    params=params,
+                    horizon=spec.horizon,
+                    preset=spec.preset,
+                )
+            )
+    return episodes
+
+
+@dataclass
+class StudyResult:
+    """Rows (one per episode, sorted), traces (same order), participants and timing."""
+
+    spec: StudySpec
+    rows: list[dict[str, Any]]
+    traces: list[EpisodeTrace]
+    participants: list[OperatorParams]
+    wall_time_s: float
+    workers: int
+
+
+def _sort_key(row: dict[str, Any], spec: StudySpec) -> tuple[int, int, int]:
+    labels = [c.label for c in spec.conditions]
+    return (row["participant"], labels.index(row["condition"]), spec.modes.index(row["mode"]))
+
+
+def run_study(
+    spec: StudySpec,
+    *,
+    workers: int = 1,
+    progress: bool = True,
+    on_episode: Callable[[dict[str, Any]], None] | None = None,
+) -> StudyResult:
+    """Run every episode of ``spec``, in ``workers`` processes (1: in this process).
+
+    Episodes are submitted in the participants' randomised orders; each worker keeps one env
+    per task. A tqdm bar counts finished episodes unless ``progress`` is False.
+    """
+    if workers < 1:
+        raise InvalidConfig(f"`workers` must be at least 1, got {workers}")
+    from tqdm import tqdm
+
+    episodes = sorted(build_episodes(spec), key=lambda e: (e.order, e.participant))
+    started = time.perf_counter()
+    results: list[tuple[dict[str, Any], EpisodeTrace]] = []
+    bar = tqdm(total=len(episodes), desc=spec.name, unit="ep", disable=not progress)
+    try:
+        if workers == 1:
+            for ep in episodes:
+                results.append(run_episode(ep))
+                if on_episode is not None:
+                    on_episode(results[-1][0])
+                bar.update()
+        else:
+            with ProcessPoolExecutor(max_workers=workers) as pool:
+                futures = [pool.submit(run_episode, ep) for ep in episodes]
+                for fut in as_completed(futures):
+                    results.append(fut.result())
+                    if on_episode is not None:
+                        on_episode(results[-1][0])
+                    bar.update()
+    finally:
+        bar.close()
+    results.sort(key=lambda rt: _sort_key(rt[0], spec))
+    params = [
+        spec.distribution.sample(
+            np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(p, 0)))
+        )
+        for p in range(spec.participants)
+    ]
+    wall = time.perf_counter() - started
+    logger.info("%s: %d episodes in %.1f s", spec.name, len(results), wall)
+    return StudyResult(
+        spec=spec,
+        rows=[r for r, _ in results],
+        traces=[t for _, t in results],
+        participants=params,
+        wall_time_s=wall,
+        workers=workers,
+    )

@@ -1,0 +1,90 @@
+"""Paired statistics of a study: t-tests per task and pair of methods."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy import stats
+
+from robosuite_sa.errors import InvalidInput
+
+__all__ = ["paired_tests", "paired_ttest", "pivot"]
+
+
+def paired_ttest(a: ArrayLike, b: ArrayLike) -> dict[str, float]:
+    """Paired-sample t-test of ``a`` against ``b`` (``scipy.stats.ttest_rel``), two-sided.
+
+    With differences ``d_j = a_j - b_j`` over ``n`` pairs: ``t = mean(d) / (sd(d) / sqrt(n))``,
+    ``df = n - 1``, and the effect size is Cohen's ``d_z = mean(d) / sd(d)`` (``sd`` with
+    ``ddof = 1``). A positive ``t`` means ``a`` is larger. With ``n < 2`` or no variance in the
+    differences, ``t``, ``p`` and ``d_z`` are NaN (or +-inf for a constant non-zero
+    difference, where scipy says so).
+
+    Returns:
+        ``n``, ``df``, ``mean_a``, ``mean_b``, ``mean_diff``, ``t``, ``p``, ``cohens_dz``.
+    """
+    x = np.asarray(a, dtype=np.float64)
+    y = np.asarray(b, dtype=np.float64)
+    if x.shape != y.shape or x.ndim != 1:
+        raise InvalidInput(f"paired samples must be equal-length 1-D arrays: {x.shape}, {y.shape}")
+    n = int(x.size)
+    d = x - y
+    out: dict[str, float] = {
+        "n": n,
+        "df": n - 1,
+        "mean_a": float(x.mean()) if n else math.nan,
+        "mean_b": float(y.mean()) if n else math.nan,
+        "mean_diff": float(d.mean()) if n else math.nan,
+        "t": math.nan,
+        "p": math.nan,
+        "cohens_dz": math.nan,
+    }
+    if n < 2:
+        return out
+    sd = float(d.std(ddof=1))
+    if sd > 0:
+        res = stats.ttest_rel(x, y)
+        out["t"], out["p"] = float(res.statistic), float(res.pvalue)
+        out["cohens_dz"] = float(d.mean()) / sd
+    return out
+
+
+def pivot(
+    rows: Sequence[dict[str, Any]], metric: str, group: str, key: Sequence[str] = ("participant",)
+) -> dict[str, dict[str, dict[tuple[Any, ...], float]]]:
+    """``{group value: {mode: {pairing key: metric}}}`` from episode rows."""
+    out: dict[str, dict[str, dict[tuple[Any, ...], float]]] = {}
+    for r in rows:
+        k = tuple(r[f] for f in key)
+        out.setdefault(str(r[group]), {}).setdefault(str(r["mode"]), {})[k] = float(r[metric])
+    return out
+
+
+def paired_tests(
+    rows: Sequence[dict[str, Any]],
+    *,
+    metric: str = "total_inputs",
+    group: str = "task",
+    key: Sequence[str] = ("participant",),
+    modes: Sequence[str] | None = None,
+) -> list[dict[str, Any]]:
+    """Paired t-tests of ``metric`` for every ``group`` value and pair of modes.
+
+    Pairs are matched on ``key`` (the participant, plus the condition when a group holds
+    several, e.g. the three ReachCube layouts of Study 1). In each pair of modes ``(a, b)``
+    the order follows ``modes``; ``t > 0`` means more of ``metric`` under ``a``.
+    """
+    table = pivot(rows, metric, group, key)
+    tests: list[dict[str, Any]] = []
+    for g, by_mode in table.items():
+        present = [m for m in (modes or list(by_mode)) if m in by_mode]
+        for a, b in itertools.combinations(present, 2):
+            common = sorted(set(by_mode[a]) & set(by_mode[b]))
+            res = paired_ttest([by_mode[a][k] for k in common], [by_mode[b][k] for k in common])
+            tests.append({group: g, "metric": metric, "a": a, "b": b, **res})
+    return tests

@@ -1,0 +1,145 @@
+"""Sensitivity sweep: where the aligned method's advantage holds, over operator parameters.
+
+On a grid of two :class:`~robosuite_sa.operators.OperatorParams` fields (default: the
+release threshold and the rationality), every simulated participant gets those two values
+pinned and the rest drawn as usual; each cell runs a paired study and records the mean
+difference in total inputs between the modes (the last mode minus the first, e.g. aligned
+minus communication: negative means the aligned method needs fewer) and its paired t-test.
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import json
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from robosuite_sa.operators.model import ParticipantDistribution
+from robosuite_sa.study.runner import Condition, StudySpec, run_study
+from robosuite_sa.study.stats import paired_ttest
+
+__all__ = ["DEFAULT_GRID", "plot_sweep", "run_sweep"]
+
+DEFAULT_GRID: dict[str, tuple[float, ...]] = {
+    "release_threshold": (0.4, 0.6, 0.8),
+    "rationality": (5.0, 20.0, 80.0),
+}
+
+
+def run_sweep(
+    grid: dict[str, Sequence[float]],
+    *,
+    out: Path,
+    participants: int = 4,
+    tasks: Sequence[str] = ("Utensil",),
+    modes: Sequence[str] = ("communication", "aligned"),
+    seed: int = 0,
+    horizon: int = 1000,
+    preset: str = "paper",
+    workers: int = 1,
+    progress: bool = True,
+) -> dict[str, Path]:
+    """Run the grid, write ``sweep.csv``, ``sweep.json``, ``sweep.png`` and ``sweep.md``."""
+    out.mkdir(parents=True, exist_ok=True)
+    names = list(grid)
+    cells: list[dict[str, Any]] = []
+    for values in itertools.product(*(grid[n] for n in names)):
+        fixed = dict(zip(names, (float(v) for v in values), strict=True))
+        spec = StudySpec(
+            name="sweep " + ", ".join(f"{k}={v:g}" for k, v in fixed.items()),
+            conditions=tuple(Condition(t, t) for t in tasks),
+            modes=tuple(modes),
+            participants=participants,
+            seed=seed,
+            horizon=horizon,
+            preset=preset,
+            distribution=ParticipantDistribution.with_fixed(**fixed),
+        )
+        result = run_study(spec, workers=workers, progress=progress)
+        first, last = modes[0], modes[-1]
+        by = {(r["participant"], r["condition"], r["mode"]): r for r in result.rows}
+        keys = sorted({(r["participant"], r["condition"]) for r in result.rows})
+        a = [by[(*k, last)]["total_inputs"] for k in keys]
+        b = [by[(*k, first)]["total_inputs"] for k in keys]
+        test = paired_ttest(a, b)
+        cells.append(
+            {
+                **fixed,
+                "a": last,
+                "b": first,
+                **test,
+                "success_a": float(np.mean([by[(*k, last)]["success"] for k in keys])),
+                "success_b": float(np.mean([by[(*k, first)]["success"] for k in keys])),
+                "wall_time_s": result.wall_time_s,
+            }
+        )
+    paths = {"csv": out / "sweep.csv", "json": out / "sweep.json"}
+    with paths["csv"].open("w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(cells[0]), lineterminator="\n")
+        writer.writeheader()
+        for c in cells:
+            writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in c.items()})
+    paths["json"].write_text(json.dumps({"grid": grid, "cells": cells}, indent=1) + "\n")
+    if len(names) == 2:
+        paths["png"] = plot_sweep(cells, names, out / "sweep.png")
+    paths["md"] = out / "sweep.md"
+    lines = [
+        f"# Sensitivity sweep over {' x '.join(names)}",
+        "",
+        f"{participants} participants per cell, tasks {', '.join(tasks)}, {modes[-1]} vs "
+        f"{modes[0]}; difference = {modes[-1]} minus {modes[0]} in total inputs "
+        "(negative: fewer with " + modes[-1] + ").",
+        "",
+        "| "
+        + " | ".join(names)
+        + " | mean diff | t | p | success "
+        + modes[-1]
+        + " | success "
+        + modes[0]
+        + " |",
+        "|" + "---|" * (len(names) + 5),
+    ]
+    for c in cells:
+        lines.append(
+            "| "
+            + " | ".join(f"{c[n]:g}" for n in names)
+            + f" | {c['mean_diff']:.0f} | {c['t']:.2f} | {c['p']:.3g} | {c['success_a']:.0%} | "
+            f"{c['success_b']:.0%} |"
+        )
+    paths["md"].write_text("\n".join(lines) + "\n")
+    return paths
+
+
+def plot_sweep(cells: list[dict[str, Any]], names: list[str], path: Path) -> Path:
+    """Heat map of the mean difference in total inputs over the 2-D grid, p in each cell."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    xs = sorted({c[names[1]] for c in cells})
+    ys = sorted({c[names[0]] for c in cells})
+    z = np.full((len(ys), len(xs)), np.nan)
+    pv = np.full_like(z, np.nan)
+    for c in cells:
+        i, j = ys.index(c[names[0]]), xs.index(c[names[1]])
+        z[i, j], pv[i, j] = c["mean_diff"], c["p"]
+    lim = float(np.nanmax(np.abs(z))) if np.isfinite(z).any() else 1.0
+    fig, ax = plt.subplots(figsize=(4.6, 3.6), dpi=120)
+    im = ax.imshow(z, cmap="RdBu_r", vmin=-lim, vmax=lim, origin="lower", aspect="auto")
+    for i in range(len(ys)):
+        for j in range(len(xs)):
+            ax.text(j, i, f"{z[i, j]:.0f}\np={pv[i, j]:.2g}", ha="center", va="center", fontsize=7)
+    ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs])
+    ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys])
+    ax.set_xlabel(names[1])
+    ax.set_ylabel(names[0])
+    fig.colorbar(im, ax=ax, label=f"{cells[0]['a']} - {cells[0]['b']} total inputs")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path

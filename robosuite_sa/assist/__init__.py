@@ -3,8 +3,8 @@
 Nothing here imports robosuite or mujoco, so every function is unit-testable in microseconds.
 """
 
-from robosuite_sa.assist.config import MODES, AssistConfig
-from robosuite_sa.assist.goals import GoalSet
-from robosuite_sa.assist.shared_autonomy import AssistStep, SharedAutonomy
+from .config import MODES, AssistConfig
+from .goals import GoalSet
+from .shared_autonomy import AssistStep, SharedAutonomy
 
 __all__ = ["MODES", "AssistConfig", "AssistStep", "GoalSet", "SharedAutonomy"]

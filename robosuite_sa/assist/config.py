@@ -6,7 +6,7 @@ import math
 from dataclasses import asdict, dataclass, replace
 from typing import Any, Literal
 
-from robosuite_sa.errors import InvalidConfig, unknown_name
+from ..errors import InvalidConfig, unknown_name
 
 __all__ = [
     "INTERFACE_MODES",

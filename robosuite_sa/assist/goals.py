@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from robosuite_sa.errors import InvalidInput
+from ..errors import InvalidInput
 
 __all__ = ["GoalSet"]
 

@@ -8,10 +8,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from robosuite_sa.assist import model
-from robosuite_sa.assist.config import AssistConfig
-from robosuite_sa.assist.goals import GoalSet
-from robosuite_sa.errors import InvalidInput
+from ..errors import InvalidInput
+from . import model
+from .config import AssistConfig
+from .goals import GoalSet
 
 __all__ = ["AssistStep", "SharedAutonomy", "as_vector"]
 

@@ -69,6 +69,9 @@ PLAN_HOVER = 0.12
 GRASP_TOLERANCE = 0.012
 #: m sideways from the place within which the operator presses "open" to put an item down.
 PLACE_TOLERANCE = 0.015
+#: Plan steps done carefully (descending onto an item, lowering it) at FINE_EFFORT x effort.
+FINE_MODES = ("descend", "close", "lower", "release")
+FINE_EFFORT = 0.5
 #: m from the grasp point within which the operator descends onto it directly.
 DIRECT_APPROACH = 0.05
 #: m sideways from a waypoint within which the operator heads straight for it.
@@ -280,7 +283,10 @@ class SimulatedOperator:
             self._thumb[:] = 0.0  # the stick springs back to centre
         else:
             push = (waypoint - seen.eef) / self.params.slow_radius
-            m = min(self.params.effort, float(np.linalg.norm(push)))
+            effort = self.params.effort
+            if self._planner._mode in FINE_MODES:
+                effort *= FINE_EFFORT  # the careful part: slower, so the noise moves less
+            m = min(effort, float(np.linalg.norm(push)))
             if decision == "intervene":
                 m *= self.params.intervene_gain
             intended = np.zeros(3)

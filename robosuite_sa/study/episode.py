@@ -67,6 +67,7 @@ class EpisodeTrace:
     belief_intended: list[float] = field(default_factory=list)
     top_is_intended: list[bool] = field(default_factory=list)
     eef: list[NDArray[np.float64]] = field(default_factory=list)
+    wall_time_s: float = 0.0
 
 
 def make_env(task: str, env_options: tuple[tuple[str, Any], ...], horizon: int) -> Any:
@@ -157,8 +158,8 @@ def run_episode(spec: EpisodeSpec) -> tuple[dict[str, Any], EpisodeTrace]:
         "intervene_share": decisions["intervene"] / n,
         "env_seed": spec.env_seed,
         "operator_seed": spec.operator_seed,
-        "wall_time_s": time.perf_counter() - started,
     }
+    trace.wall_time_s = time.perf_counter() - started  # not in the row: the CSV is reproducible
     return row, trace
 
 

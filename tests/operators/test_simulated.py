@@ -1,0 +1,110 @@
+"""The simulated operator on a real env: pad-shaped actions, the delay, teleop success."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+from robosuite_sa.assist import AssistConfig
+from robosuite_sa.operators import OperatorParams, ParticipantDistribution, SimulatedOperator
+from robosuite_sa.render import HudState
+from robosuite_sa.study.episode import EpisodeSpec, make_env, run_episode
+
+pytestmark = pytest.mark.sim
+
+
+@pytest.fixture(scope="module")
+def reach_env() -> Any:
+    env = make_env("ReachCube", (("layout", 0),), 200)
+    yield env
+
+
+def test_actions_are_what_a_pad_produces(reach_env: Any) -> None:
+    reach_env.reset()
+    op = SimulatedOperator(reach_env, OperatorParams(), np.random.default_rng(0), assisted=False)
+    op.reset()
+    for _ in range(20):
+        a = op.act(None)
+        assert a.shape == (reach_env.action_dim,)
+        assert np.all(np.abs(a[:6]) <= 1.0)
+        assert np.linalg.norm(a[:3]) <= 1.0 + 1e-9
+        assert a[-1] in (-1.0, 1.0)
+        reach_env.step(a)
+
+
+def test_the_operator_reacts_to_the_interface_after_its_delay(reach_env: Any) -> None:
+    reach_env.reset()
+    params = OperatorParams(reaction_delay_s=0.25, take_over_distance=0.0, release_threshold=0.6)
+    op = SimulatedOperator(reach_env, params, np.random.default_rng(0), assisted=True)
+    op.reset()
+    names = reach_env.goals().names
+    hud = HudState(
+        goal_names=names,
+        belief=[0.99 if n == "green" else 0.005 for n in names],
+        alpha=0.25,
+        mode="communication",
+        phase=reach_env.task_phase,
+    )
+    decisions = []
+    for _ in range(op.delay_steps + 2):
+        action = op.act(hud)
+        decisions.append(op.last_decision)
+        reach_env.step(action)
+    assert op.delay_steps == 5
+    assert "release" not in decisions[: op.delay_steps]
+    assert decisions[op.delay_steps] == "release"
+    assert np.all(action[:3] == 0.0)  # let go of the stick
+
+
+def test_same_seed_same_actions(reach_env: Any) -> None:
+    runs = []
+    for _ in range(2):
+        reach_env.rng = np.random.default_rng(5)
+        reach_env.reset()
+        rng = np.random.default_rng(9)
+        op = SimulatedOperator(reach_env, OperatorParams(), rng, assisted=False)
+        op.reset()
+        seq = []
+        for _ in range(15):
+            a = op.act(None)
+            seq.append(a)
+            reach_env.step(a)
+        runs.append(np.array(seq))
+    np.testing.assert_array_equal(runs[0], runs[1])
+
+
+TASKS = [
+    pytest.param("ReachCube", (("layout", 0),), id="reachcube"),
+    pytest.param("Utensil", (), id="utensil"),
+    pytest.param("Drink", (), id="drink"),
+    pytest.param("Seasoning", (), id="seasoning"),
+]
+
+
+@pytest.mark.parametrize(("task", "options"), TASKS)
+def test_the_operator_completes_the_task_in_teleop_in_most_episodes(task, options) -> None:
+    # Five participants from the default distribution (about a minute for all tasks); a run
+    # over 10 per task is in docs/study.md.
+    dist = ParticipantDistribution()
+    successes = 0
+    for p in range(5):
+        spec = EpisodeSpec(
+            participant=p,
+            task=task,
+            condition=task,
+            env_options=options,
+            mode="teleop",
+            env_seed=p,
+            operator_seed=100 + p,
+            params=dist.sample(np.random.default_rng(1000 + p)),
+        )
+        row, _ = run_episode(spec)
+        successes += bool(row["success"])
+    assert successes >= 4, f"{successes}/5 teleop successes on {task}"
+
+
+def test_the_hud_is_only_read_in_modes_that_show_it() -> None:
+    assert not AssistConfig.paper("learning").shows_belief
+    assert AssistConfig.paper("aligned").shows_belief

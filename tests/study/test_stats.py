@@ -1,0 +1,39 @@
+"""Paired t-tests: scipy's ttest_rel, df, effect size, and grouping by task and mode."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from robosuite_sa.study.stats import paired_tests, paired_ttest
+
+
+def test_paired_ttest_matches_the_formula() -> None:
+    a = np.array([10.0, 12.0, 9.0, 14.0, 11.0])
+    b = np.array([12.0, 15.0, 10.0, 18.0, 12.0])
+    d = a - b  # -2, -3, -1, -4, -1
+    res = paired_ttest(a, b)
+    sd = d.std(ddof=1)
+    assert res["df"] == 4 and res["n"] == 5
+    assert res["t"] == pytest.approx(d.mean() / (sd / math.sqrt(5)))
+    assert res["cohens_dz"] == pytest.approx(d.mean() / sd)
+    assert res["mean_diff"] == pytest.approx(-2.2)
+    assert 0.0 < res["p"] < 0.05
+
+
+def test_degenerate_pairs_give_nan_not_an_error() -> None:
+    assert math.isnan(paired_ttest([1.0], [2.0])["t"])
+    assert math.isnan(paired_ttest([1.0, 2.0], [1.0, 2.0])["p"])
+
+
+def test_paired_tests_pair_by_participant_per_task() -> None:
+    rows = [
+        {"participant": p, "task": "T", "mode": m, "total_inputs": v}
+        for p, (x, y) in enumerate([(5, 9), (6, 8), (4, 9)])
+        for m, v in (("aligned", x), ("learning", y))
+    ]
+    (test,) = paired_tests(rows, modes=["aligned", "learning"])
+    assert (test["task"], test["a"], test["b"], test["df"]) == ("T", "aligned", "learning", 2)
+    assert test["t"] < 0  # fewer inputs with the first mode

@@ -1,0 +1,64 @@
+"""A short study end to end: every output written, and the same seed gives the same CSV."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from robosuite_sa.scripts import study
+from robosuite_sa.study.runner import build_episodes, study_preset
+
+pytestmark = pytest.mark.sim
+
+ARGS = ["study2", "--participants", "2", "--tasks", "Utensil", "--horizon", "40", "--no-progress"]
+
+
+@pytest.fixture(scope="module")
+def first_run(tmp_path_factory: pytest.TempPathFactory):
+    out = tmp_path_factory.mktemp("study_a")
+    assert study.main([*ARGS, "--out", str(out)]) == 0
+    return out
+
+
+def test_a_short_study_writes_every_output(first_run) -> None:
+    for name in (
+        "episodes.csv",
+        "summary.json",
+        "total_inputs.png",
+        "input_magnitude_over_time.png",
+        "report.md",
+    ):
+        assert (first_run / name).stat().st_size > 0, name
+    lines = (first_run / "episodes.csv").read_text().splitlines()
+    assert len(lines) == 1 + 2 * 3  # header, 2 participants x 3 modes
+    summary = json.loads((first_run / "summary.json").read_text())
+    assert {t["df"] for t in summary["tests"]} == {1}
+    assert len(summary["tests"]) == 3  # three pairs of methods for one task
+    report = (first_run / "report.md").read_text()
+    assert "t(11) = 9.636" in report and "Utensil" in report
+
+
+def test_the_same_seed_gives_the_same_csv_with_two_workers(first_run, tmp_path) -> None:
+    assert study.main([*ARGS, "--out", str(tmp_path), "--workers", "2"]) == 0
+    assert (tmp_path / "episodes.csv").read_text() == (first_run / "episodes.csv").read_text()
+
+
+def test_the_design_is_paired_and_the_order_randomised() -> None:
+    spec = study_preset("study1", participants=4)
+    episodes = build_episodes(spec)
+    assert len(episodes) == 4 * 3 * 2
+    for p in range(4):
+        mine = [e for e in episodes if e.participant == p]
+        assert sorted(e.order for e in mine) == list(range(6))
+        for cond in {e.condition for e in mine}:
+            pair = [e for e in mine if e.condition == cond]
+            assert len({(e.env_seed, e.operator_seed) for e in pair}) == 1  # same seeds
+    orders = {tuple(e.order for e in episodes if e.participant == p) for p in range(4)}
+    assert len(orders) > 1
+
+
+def test_unknown_modes_fail_before_any_simulation(capsys) -> None:
+    with pytest.raises(SystemExit):
+        study.parse_args(["study2", "--modes", "auto"])
+    assert "auto" in capsys.readouterr().err

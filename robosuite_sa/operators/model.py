@@ -90,6 +90,10 @@ class OperatorParams:
     hard to tell apart by motion); [0, 2]."""
     motion_window_s: float = 0.3
     """Seconds of motion the operator averages to judge where the robot goes; [0.05, 2]."""
+    motion_attribution: float = 0.8
+    """No interface: share of its own push the operator subtracts from the arm's motion before
+    reading the rest as the robot's intent (1: knows its own contribution exactly; 0: takes
+    all motion, its own included, for the robot's); [0, 1]."""
 
     def __post_init__(self) -> None:
         _check("rationality", self.rationality, 0.5, 1000.0)
@@ -105,6 +109,7 @@ class OperatorParams:
         _check("motion_trust", self.motion_trust, -1.0, 1.0)
         _check("motion_margin", self.motion_margin, 0.0, 2.0)
         _check("motion_window_s", self.motion_window_s, 0.05, 2.0)
+        _check("motion_attribution", self.motion_attribution, 0.0, 1.0)
 
     def to_dict(self) -> dict[str, float]:
         """Every field as a plain dict (JSON-serialisable)."""
@@ -147,6 +152,7 @@ class ParticipantDistribution:
     motion_trust                 U(0.88, 0.97)              strict: motion is an indirect cue
     motion_margin                U(0.05, 0.15)              close goals look alike in motion
     motion_window_s              U(0.2, 0.5)                how long one watches the arm
+    motion_attribution           U(0.6, 1.0)                one knows what one pushed
     ============================ ========================== ===================================
 
     ``fixed`` pins fields to one value for every participant (the sensitivity sweep).
@@ -185,6 +191,7 @@ class ParticipantDistribution:
             "motion_trust": float(u(0.88, 0.97)),
             "motion_margin": float(u(0.05, 0.15)),
             "motion_window_s": float(u(0.2, 0.5)),
+            "motion_attribution": float(u(0.6, 1.0)),
         }
         drawn.update(dict(self.fixed))
         return OperatorParams(**drawn)
@@ -306,9 +313,11 @@ def motion_decision(
 ) -> Decision:
     """Without the interface: judge the robot's intent from its motion alone.
 
-    The operator watches the end effector's velocity ``v`` (averaged over
-    ``motion_window_s``) and the cosine ``c_i = v . (theta_i - s) / (|v| |theta_i - s|)`` to
-    every goal it can see. It lets go (``release``) only while the motion clearly heads for
+    The operator watches the end effector's velocity over ``motion_window_s`` and takes away
+    what its own pushes explain (``v = v_observed - v_per_unit * mean(own stick)``): ``v`` is
+    the robot's share of the motion (all of it while released). With the cosine
+    ``c_i = v . (theta_i - s) / (|v| |theta_i - s|)`` to every goal it can see, it lets go
+    (``release``) only while the motion clearly heads for
     its own goal: ``c_own >= motion_trust`` and ``c_own - max_{i != own} c_i >=
     motion_margin``, at a speed of at least ``min_speed`` m/s. Otherwise it ``steer``s: it
     has no evidence that a wrong guess is being made, so it never pushes harder.

@@ -72,6 +72,9 @@ PLACE_TOLERANCE = 0.015
 #: Plan steps done carefully (descending onto an item, lowering it) at FINE_EFFORT x effort.
 FINE_MODES = ("descend", "close", "lower", "release")
 FINE_EFFORT = 0.5
+#: m/s of end-effector speed per unit of stick, as a practised operator expects it (the
+#: measured 0.256 m/s per unit action of robosuite's Panda OSC_POSE at 20 Hz, DESIGN.md).
+ARM_SPEED = 0.256
 #: m from the grasp point within which the operator descends onto it directly.
 DIRECT_APPROACH = 0.05
 #: m sideways from a waypoint within which the operator heads straight for it.
@@ -239,6 +242,9 @@ class SimulatedOperator:
         tau = self.params.smoothing_s
         self._lag = 1.0 if tau <= 0.0 else 1.0 - math.exp(-self.dt / tau)
         self._buffer: deque[_Snapshot] = deque(maxlen=self.delay_steps + self.window_steps + 1)
+        self._pushed: deque[NDArray[np.float64]] = deque(
+            maxlen=self.delay_steps + self.window_steps + 1
+        )
         self._percept: _Percept | None = None
         self._planner: _Planner | None = None
         self._thumb = np.zeros(3)
@@ -249,6 +255,7 @@ class SimulatedOperator:
     def reset(self) -> None:
         """Forget the episode: call after ``env.reset()`` (and the wrapper's reset)."""
         self._buffer.clear()
+        self._pushed.clear()
         snap = self._snapshot(None)
         self._buffer.append(snap)
         self._percept = _Percept(self.env, snap)
@@ -297,6 +304,7 @@ class SimulatedOperator:
             action[:3] = radial_deadzone(saturate(self._thumb), self.deadzone)
         action[3:6] = radial_deadzone(saturate(plan[3:6]), self.deadzone)
         action[-1] = 1.0 if grip > 0 else -1.0
+        self._pushed.append(action[:3].copy())
         return action
 
     # ------------------------------------------------------------------------- parts
@@ -348,6 +356,14 @@ class SimulatedOperator:
         past = self._seen(self.delay_steps + self.window_steps)
         if past.phase != seen.phase or past is seen:
             return "steer"
-        velocity = (seen.eef - past.eef) / (self.window_steps * self.dt)
+        d, w = self.delay_steps, self.window_steps
+        if len(self._pushed) < d + w:
+            return "steer"
+        observed = (seen.eef - past.eef) / (w * self.dt)
+        # The operator knows what it pushed and how fast the arm answers a push: what the
+        # arm did beyond that is the robot's doing, the only cue to its intent.
+        pushed = list(self._pushed)[len(self._pushed) - d - w : len(self._pushed) - d]
+        own = p.motion_attribution * ARM_SPEED * np.mean(pushed, axis=0)
+        robot_velocity = observed - own
         own_index = seen.goals.index(seen.intended)
-        return motion_decision(velocity, seen.eef, seen.goals.positions, own_index, p)
+        return motion_decision(robot_velocity, seen.eef, seen.goals.positions, own_index, p)

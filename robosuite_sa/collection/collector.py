@@ -183,15 +183,17 @@ class ActionSource(Protocol):
         """After :meth:`action` returned None: save, discard or quit."""
 
 
-def make_sim_operator(env: Any) -> Any:
+def make_sim_operator(env: Any, *, seed: int = 0, assisted: bool = True) -> Any:
     """The simulated operator of ``--device sim`` for the (unwrapped) env.
 
-    The one seam to change when a richer operator with the same ``reset()`` /
-    ``act(hud)`` interface exists.
+    A :class:`~robosuite_sa.operators.SimulatedOperator` with the default (median) participant
+    parameters and its noise seeded by ``seed``; ``assisted`` is False in `teleop`.
     """
-    from robosuite_sa.operators import ScriptedOperator
+    import numpy as np
 
-    return ScriptedOperator(env)
+    from robosuite_sa.operators import SimulatedOperator
+
+    return SimulatedOperator(env, rng=np.random.default_rng(seed), assisted=assisted)
 
 
 class SimSource:
@@ -487,7 +489,10 @@ class Collector:
     def _make_source(self, listeners: list[Any]) -> ActionSource:
         device = self.settings.device
         if device == "sim":
-            return SimSource(make_sim_operator(self.env))
+            assisted = self.settings.mode != "teleop"
+            return SimSource(
+                make_sim_operator(self.env, seed=self.settings.seed, assisted=assisted)
+            )
         if device == "gamepad":
             from robosuite_sa.devices import Gamepad, GamepadConfig
 

@@ -1,8 +1,10 @@
 """robosuite-sa-demo: one assisted episode, headless, recorded with the belief overlay.
 
-The project's main job: it needs no gamepad and no display. A simulated operator runs a task
-(default Seasoning, mode aligned) under shared autonomy; the demo writes an mp4 of the
-offscreen camera with the HUD, a PNG of the last frame, and prints the episode's metrics.
+The project's main job: it needs no gamepad and no display. A simulated operator
+(:class:`~robosuite_sa.operators.SimulatedOperator`, the median participant, its noise seeded by
+``--seed``) runs a task (default Seasoning, mode aligned) under shared autonomy; the demo
+writes an mp4 of the offscreen camera with the HUD, a PNG of the last frame, and prints the
+episode's metrics.
 """
 
 from __future__ import annotations
@@ -69,7 +71,7 @@ def run_demo(cfg: DemoConfig) -> DemoResult:
 
     from robosuite_sa import AssistConfig, SharedAutonomyWrapper
     from robosuite_sa.envs import robot_options
-    from robosuite_sa.operators import ScriptedOperator
+    from robosuite_sa.operators import SimulatedOperator
     from robosuite_sa.render import VideoRecorder, save_png
     from robosuite_sa.study.metrics import count_inputs
 
@@ -90,7 +92,7 @@ def run_demo(cfg: DemoConfig) -> DemoResult:
     assist = AssistConfig.preset(cfg.preset, cfg.mode)
     wrapper = SharedAutonomyWrapper(env, assist)
     wrapper.reset()
-    operator = ScriptedOperator(env)
+    operator = SimulatedOperator(env, rng=np.random.default_rng(cfg.seed), assisted=assist.assists)
     operator.reset()
     cfg.out.mkdir(parents=True, exist_ok=True)
     stem = f"{cfg.task.lower()}_{cfg.mode}"

@@ -19,6 +19,7 @@ __all__ = [
     "SessionConfig",
     "add_session_arguments",
     "headless_defaults",
+    "make_session_env",
     "resolve_name",
     "session_from_args",
 ]
@@ -95,3 +96,25 @@ def session_from_args(parser: argparse.ArgumentParser, args: argparse.Namespace)
         "camera": resolve_name(parser, "camera", args.camera, CAMERAS),
         "size": args.size,
     }
+
+
+def make_session_env(cfg: SessionConfig, **overrides: Any) -> Any:
+    """The headless robosuite env of ``cfg``: offscreen rendering, no camera observations.
+
+    ``overrides`` go to ``robosuite.make`` as well (e.g. ``horizon``, ``ignore_done``); the
+    robot's recommended gripper (:func:`robosuite_sa.envs.robot_options`) is added.
+    """
+    import robosuite as suite
+
+    from robosuite_sa.envs import robot_options
+
+    kwargs: dict[str, Any] = {
+        "robots": cfg.robot,
+        "has_renderer": False,
+        "has_offscreen_renderer": True,
+        "use_camera_obs": False,
+        "seed": cfg.seed,
+        **robot_options(cfg.robot),
+    }
+    kwargs.update(overrides)
+    return suite.make(cfg.task, **kwargs)

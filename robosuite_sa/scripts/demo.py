@@ -21,6 +21,7 @@ from robosuite_sa.scripts._common import (
     SessionConfig,
     add_session_arguments,
     headless_defaults,
+    make_session_env,
     session_from_args,
 )
 
@@ -67,28 +68,14 @@ def run_demo(cfg: DemoConfig) -> DemoResult:
     """Run one episode as ``cfg`` says and write its video and last frame."""
     headless_defaults()
     import numpy as np
-    import robosuite as suite
 
     from robosuite_sa import AssistConfig, SharedAutonomyWrapper
-    from robosuite_sa.envs import robot_options
     from robosuite_sa.operators import SimulatedOperator
     from robosuite_sa.render import VideoRecorder, save_png
     from robosuite_sa.study.metrics import count_inputs
 
     started = time.perf_counter()
-    make_kwargs: dict[str, object] = {}
-    if cfg.horizon is not None:
-        make_kwargs["horizon"] = cfg.horizon
-    env = suite.make(
-        cfg.task,
-        robots=cfg.robot,
-        has_renderer=False,
-        has_offscreen_renderer=True,
-        use_camera_obs=False,
-        seed=cfg.seed,
-        **robot_options(cfg.robot),
-        **make_kwargs,
-    )
+    env = make_session_env(cfg, **({} if cfg.horizon is None else {"horizon": cfg.horizon}))
     assist = AssistConfig.preset(cfg.preset, cfg.mode)
     wrapper = SharedAutonomyWrapper(env, assist)
     wrapper.reset()

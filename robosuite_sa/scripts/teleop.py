@@ -25,6 +25,7 @@ from robosuite_sa.scripts._common import (
     SessionConfig,
     add_session_arguments,
     headless_defaults,
+    make_session_env,
     resolve_name,
     session_from_args,
 )
@@ -191,21 +192,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 3
     headless_defaults()  # offscreen EGL for the camera; the window itself is SDL's
     import pygame
-    import robosuite as suite
 
     from robosuite_sa import AssistConfig, SharedAutonomyWrapper
-    from robosuite_sa.envs import robot_options
 
-    env = suite.make(
-        cfg.task,
-        robots=cfg.robot,
-        has_renderer=False,
-        has_offscreen_renderer=True,
-        use_camera_obs=False,
-        seed=cfg.seed,
-        **robot_options(cfg.robot),
-        ignore_done=True,
-    )
+    env = make_session_env(cfg, ignore_done=True)
     pygame.init()
     surface = pygame.display.set_mode((cfg.size, cfg.size))
     pygame.display.set_caption(f"robosuite-sa: {cfg.task}, {cfg.mode}")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import logging
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -18,6 +19,7 @@ __all__ = [
     "TASKS",
     "SessionConfig",
     "add_session_arguments",
+    "configure_logging",
     "headless_defaults",
     "make_session_env",
     "resolve_name",
@@ -52,6 +54,14 @@ class SessionConfig:
     camera: str = "frontview"
     size: int = 256
     """Frame width and height, pixels."""
+
+
+def configure_logging(level: int = logging.WARNING) -> None:
+    """Log to stderr at ``level``; robosuite's own logger (its handler) at WARNING, once."""
+    logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
+    robosuite_logger = logging.getLogger("robosuite_logs")
+    robosuite_logger.setLevel(logging.WARNING)  # not its per-env "Loading controller" INFO
+    robosuite_logger.propagate = False  # it has a handler of its own: no line twice
 
 
 def headless_defaults() -> None:

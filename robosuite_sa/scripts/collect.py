@@ -26,7 +26,14 @@ from pathlib import Path
 from typing import Any
 
 from robosuite_sa.assist.config import MODES, PRESETS
-from robosuite_sa.scripts._common import CAMERAS, ROBOTS, TASKS, headless_defaults, resolve_name
+from robosuite_sa.scripts._common import (
+    CAMERAS,
+    ROBOTS,
+    TASKS,
+    configure_logging,
+    headless_defaults,
+    resolve_name,
+)
 
 __all__ = ["main", "parse_collect_args", "parse_gather_args"]
 
@@ -166,7 +173,7 @@ def _terminate_as_interrupt(signum: int, frame: Any) -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point: ``robosuite-sa-collect --help``."""
-    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    configure_logging(logging.WARNING)
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] == "gather":
         return _gather_main(argv[1:])

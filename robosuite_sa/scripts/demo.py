@@ -20,6 +20,7 @@ from robosuite_sa.scripts._common import (
     TASKS,
     SessionConfig,
     add_session_arguments,
+    configure_logging,
     headless_defaults,
     make_session_env,
     session_from_args,
@@ -115,7 +116,7 @@ def run_demo(cfg: DemoConfig) -> DemoResult:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point: ``robosuite-sa-demo --help``."""
-    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    configure_logging(logging.WARNING)
     cfg = parse_args(argv)
     print(f"robosuite-sa demo: {cfg.task} on {cfg.robot}, mode {cfg.mode}, preset {cfg.preset}")
     result = run_demo(cfg)

@@ -19,7 +19,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from robosuite_sa.scripts._common import CAMERAS, headless_defaults, resolve_name
+from robosuite_sa.scripts._common import CAMERAS, configure_logging, headless_defaults, resolve_name
 
 __all__ = ["main", "parse_args", "run_playback"]
 
@@ -118,7 +118,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     Exit status: 0 if every demo played back within the tolerance, 1 if one diverged, 2 for
     a corrupt or foreign file.
     """
-    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    configure_logging(logging.WARNING)
     args = parse_args(argv)
     headless_defaults()
     from robosuite_sa.collection import DemoFileError

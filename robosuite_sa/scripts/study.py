@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from robosuite_sa.assist.config import MODES, PRESETS
-from robosuite_sa.scripts._common import headless_defaults, resolve_name
+from robosuite_sa.scripts._common import configure_logging, headless_defaults, resolve_name
 
 __all__ = ["main", "parse_args"]
 
@@ -72,7 +72,7 @@ def _grid(spec: Sequence[str] | None) -> dict[str, list[float]]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point: ``robosuite-sa-study --help``."""
-    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    configure_logging(logging.WARNING)
     args = parse_args(argv)
     headless_defaults()
     from robosuite_sa.study.report import write_outputs

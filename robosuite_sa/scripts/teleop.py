@@ -24,6 +24,7 @@ from robosuite_sa.devices.keyboard import KeyboardInput, device_action_vector
 from robosuite_sa.scripts._common import (
     SessionConfig,
     add_session_arguments,
+    configure_logging,
     headless_defaults,
     make_session_env,
     resolve_name,
@@ -181,7 +182,7 @@ def parse_args(argv: Sequence[str] | None = None) -> TeleopConfig:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point: ``robosuite-sa-teleop --help``."""
-    logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
+    configure_logging(logging.INFO)
     cfg = parse_args(argv)
     if not has_display():
         print(

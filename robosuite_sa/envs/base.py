@@ -85,6 +85,7 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         self._marker_mocap_ids: list[int] = []
         self._markers_shown = False
         self._marker_belief: NDArray[np.float64] | None = None
+        self._goals_cache: tuple[tuple[int, float, str], GoalSet] | None = None
         super().__init__(robots=robots, **kwargs)
 
     # ----------------------------------------------------------------- for subclasses
@@ -112,7 +113,25 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         return {}
 
     def goals(self) -> GoalSet:
-        """The current phase's candidate goals: where the gripper should go (world, m)."""
+        """The current phase's candidate goals: where the gripper should go (world, m).
+
+        Computed once per simulation instant (keyed on the sim, its time and the phase) and
+        shared by everything that asks during a control step: the wrapper, the markers and the
+        reward ask several times a step. A reset clears it; so does any step or ``set_state``
+        (they move the simulation time). Code that moves objects by writing ``qpos`` directly
+        should call :meth:`forget_goals` afterwards.
+        """
+        key = (id(self.sim), float(self.sim.data.time), self._phase)
+        if self._goals_cache is None or self._goals_cache[0] != key:
+            self._goals_cache = (key, self._current_goals())
+        return self._goals_cache[1]
+
+    def forget_goals(self) -> None:
+        """Drop the cached :meth:`goals` (after moving objects without stepping)."""
+        self._goals_cache = None
+
+    def _current_goals(self) -> GoalSet:
+        """The goals computed from the simulation state now (tasks implement this)."""
         raise NotImplementedError
 
     @property
@@ -217,6 +236,7 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         ]
 
     def _reset_internal(self) -> None:
+        self._goals_cache = None
         super()._reset_internal()
         if self.deterministic_reset:
             # The model came from XML (e.g. DataCollectionWrapper): keep placements and intent.
@@ -225,6 +245,7 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
             self._sample_placements()
             self._draw_intent()
         self._reset_task_state()
+        self.forget_goals()  # the items were just placed, at the same simulation time
         self.sim.forward()
         self._phase = self.PHASES[0]
         self._phase = self._phase_from_state()

@@ -289,7 +289,7 @@ class KitchenEnv(SharedAutonomyEnv):
             return "return"
         return "carry_to_target"
 
-    def goals(self) -> GoalSet:
+    def _current_goals(self) -> GoalSet:
         """Grasp points of the items in ``reach_item``, else release points of the places.
 
         Names are :attr:`ITEMS` or :attr:`PLACES`; positions are world-frame metres.

@@ -93,7 +93,7 @@ class ReachCube(SharedAutonomyEnv):
     def _observed_objects(self) -> dict[str, MujocoObject]:
         return dict(self.cubes)
 
-    def goals(self) -> GoalSet:
+    def _current_goals(self) -> GoalSet:
         """The three cube centres."""
         return GoalSet(self.CUBES, [self._body_pos(self.cubes[c]) for c in self.CUBES])
 

@@ -1,0 +1,52 @@
+"""goals() is computed once per simulation instant, and never stale after a step or a reset."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import robosuite as suite
+
+import robosuite_sa  # noqa: F401
+
+pytestmark = pytest.mark.sim
+
+
+@pytest.fixture(scope="module")
+def env():
+    env = suite.make(
+        "Seasoning",
+        robots="Panda",
+        has_renderer=False,
+        has_offscreen_renderer=False,
+        use_camera_obs=False,
+        seed=3,
+    )
+    env.reset()
+    return env
+
+
+def test_goals_are_shared_within_one_instant(env) -> None:
+    assert env.goals() is env.goals()
+
+
+def test_moving_an_item_by_hand_needs_forget_goals(env) -> None:
+    env.reset()
+    before = env.goals().position("salt").copy()
+    salt = env.items["salt"].obj
+    qpos = env.sim.data.get_joint_qpos(salt.joints[0]).copy()
+    qpos[:3] += np.array([0.0, 0.05, 0.0])
+    env.sim.data.set_joint_qpos(salt.joints[0], qpos)
+    env.sim.forward()
+    np.testing.assert_array_equal(env.goals().position("salt"), before)  # documented: cached
+    env.forget_goals()
+    assert env.goals().position("salt")[1] == pytest.approx(before[1] + 0.05, abs=1e-6)
+
+
+def test_a_step_and_a_reset_give_fresh_goals(env) -> None:
+    env.reset()
+    first = env.goals()
+    env.step(np.zeros(env.action_dim))
+    assert env.goals() is not first
+    placed = env.goals().positions.copy()
+    env.reset()  # new placements at the same simulation time 0
+    assert not np.array_equal(env.goals().positions, placed)

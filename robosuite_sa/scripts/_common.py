@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import logging
-import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -20,7 +19,6 @@ __all__ = [
     "SessionConfig",
     "add_session_arguments",
     "configure_logging",
-    "headless_defaults",
     "make_session_env",
     "resolve_name",
     "session_from_args",
@@ -62,13 +60,6 @@ def configure_logging(level: int = logging.WARNING) -> None:
     robosuite_logger = logging.getLogger("robosuite_logs")
     robosuite_logger.setLevel(logging.WARNING)  # not its per-env "Loading controller" INFO
     robosuite_logger.propagate = False  # it has a handler of its own: no line twice
-
-
-def headless_defaults() -> None:
-    """Offscreen EGL rendering and no X for pynput, unless the user chose otherwise."""
-    os.environ.setdefault("MUJOCO_GL", "egl")
-    os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
-    os.environ.setdefault("PYNPUT_BACKEND", "dummy")
 
 
 def resolve_name(

@@ -31,7 +31,6 @@ from robosuite_sa.scripts._common import (
     ROBOTS,
     TASKS,
     configure_logging,
-    headless_defaults,
     resolve_name,
 )
 
@@ -178,7 +177,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     if argv and argv[0] == "gather":
         return _gather_main(argv[1:])
     settings, args = parse_collect_args(argv)
-    headless_defaults()
     from robosuite_sa.collection import Collector, DemoFileError
     from robosuite_sa.collection.gather import describe
     from robosuite_sa.errors import InvalidConfig

@@ -21,7 +21,6 @@ from robosuite_sa.scripts._common import (
     SessionConfig,
     add_session_arguments,
     configure_logging,
-    headless_defaults,
     make_session_env,
     session_from_args,
 )
@@ -67,7 +66,6 @@ def parse_args(argv: Sequence[str] | None = None) -> DemoConfig:
 
 def run_demo(cfg: DemoConfig) -> DemoResult:
     """Run one episode as ``cfg`` says and write its video and last frame."""
-    headless_defaults()
     import numpy as np
 
     from robosuite_sa import AssistConfig, SharedAutonomyWrapper

@@ -19,7 +19,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from robosuite_sa.scripts._common import CAMERAS, configure_logging, headless_defaults, resolve_name
+from robosuite_sa.scripts._common import CAMERAS, configure_logging, resolve_name
 
 __all__ = ["main", "parse_args", "run_playback"]
 
@@ -120,7 +120,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     configure_logging(logging.WARNING)
     args = parse_args(argv)
-    headless_defaults()
     from robosuite_sa.collection import DemoFileError
 
     try:

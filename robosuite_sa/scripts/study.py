@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from robosuite_sa.assist.config import MODES, PRESETS
-from robosuite_sa.scripts._common import configure_logging, headless_defaults, resolve_name
+from robosuite_sa.scripts._common import configure_logging, resolve_name
 
 __all__ = ["main", "parse_args"]
 
@@ -74,7 +74,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point: ``robosuite-sa-study --help``."""
     configure_logging(logging.WARNING)
     args = parse_args(argv)
-    headless_defaults()
     from robosuite_sa.study.report import write_outputs
     from robosuite_sa.study.runner import run_study, study_preset
 

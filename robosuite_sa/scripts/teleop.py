@@ -25,7 +25,6 @@ from robosuite_sa.scripts._common import (
     SessionConfig,
     add_session_arguments,
     configure_logging,
-    headless_defaults,
     make_session_env,
     resolve_name,
     session_from_args,
@@ -191,7 +190,6 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 3
-    headless_defaults()  # offscreen EGL for the camera; the window itself is SDL's
     import pygame
 
     from robosuite_sa import AssistConfig, SharedAutonomyWrapper

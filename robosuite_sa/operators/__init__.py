@@ -1,7 +1,6 @@
 """Simulated operators: what a person at the gamepad would do, from what they can perceive."""
 
 from robosuite_sa.operators.model import OperatorParams, ParticipantDistribution
-from robosuite_sa.operators.scripted import ScriptedOperator
 from robosuite_sa.operators.simulated import SimulatedOperator
 
-__all__ = ["OperatorParams", "ParticipantDistribution", "ScriptedOperator", "SimulatedOperator"]
+__all__ = ["OperatorParams", "ParticipantDistribution", "SimulatedOperator"]

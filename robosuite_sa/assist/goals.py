@@ -10,7 +10,28 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InvalidInput
 
-__all__ = ["GoalSet"]
+__all__ = ["GoalSet", "check_goal_names"]
+
+
+def check_goal_names(names: Sequence[str], *, allow_none: bool = False) -> tuple[str, ...]:
+    """``names`` as a tuple, checked: each a non-empty string, all unique, at least one name
+    (unless ``allow_none``: a HUD may show a phase without goals).
+
+    Raises:
+        InvalidInput: naming the offending name (or the repeated ones).
+    """
+    if isinstance(names, str):
+        raise InvalidInput(f"`goal_names` must be a sequence of names, got the string {names!r}")
+    names_t = tuple(names)
+    if len(names_t) < 1 and not allow_none:
+        raise InvalidInput("`names` must hold at least one goal name")
+    for n in names_t:
+        if not isinstance(n, str) or not n:
+            raise InvalidInput(f"goal names must be strings, each non-empty; got {n!r}")
+    if len(set(names_t)) != len(names_t):
+        dup = sorted({n for n in names_t if names_t.count(n) > 1})
+        raise InvalidInput(f"goal names must be unique; repeated: {', '.join(dup)}")
+    return names_t
 
 
 @dataclass(frozen=True)
@@ -30,15 +51,7 @@ class GoalSet:
     positions: NDArray[np.float64] = field(repr=False)
 
     def __init__(self, names: Sequence[str], positions: ArrayLike) -> None:
-        names_t = tuple(names)
-        if len(names_t) < 1:
-            raise InvalidInput("`names` must hold at least one goal name")
-        for n in names_t:
-            if not isinstance(n, str) or not n:
-                raise InvalidInput(f"goal names must be non-empty strings, got {n!r}")
-        if len(set(names_t)) != len(names_t):
-            dup = sorted({n for n in names_t if names_t.count(n) > 1})
-            raise InvalidInput(f"goal names must be unique; repeated: {', '.join(dup)}")
+        names_t = check_goal_names(names)
         try:
             pos = np.array(positions, dtype=np.float64)
         except (TypeError, ValueError) as exc:

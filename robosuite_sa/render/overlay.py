@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from robosuite_sa.assist.goals import check_goal_names
 from robosuite_sa.errors import InvalidConfig, InvalidInput, unknown_name
 from robosuite_sa.render.frames import check_frame
 from robosuite_sa.render.glyphs import GlyphCache, default_font_paths
@@ -212,17 +213,7 @@ class HudState:
         phase: str = "",
         intended_goal: str | None = None,
     ) -> None:
-        if isinstance(goal_names, str):
-            raise InvalidInput(
-                f"`goal_names` must be a sequence of names, got the string {goal_names!r}"
-            )
-        names = tuple(goal_names)
-        for n in names:
-            if not isinstance(n, str):
-                raise InvalidInput(f"goal names must be strings, got {n!r}")
-        if len(set(names)) != len(names):
-            dup = sorted({n for n in names if names.count(n) > 1})
-            raise InvalidInput(f"goal names must be unique; repeated: {', '.join(dup)}")
+        names = check_goal_names(goal_names, allow_none=True)
         try:
             b = np.array(belief, dtype=np.float64)
         except (TypeError, ValueError) as exc:

@@ -64,13 +64,7 @@ def cost(
     Returns:
         ``(G,)`` costs in metres.
     """
-    return _cost(_distances(s, goals), s, u, goals, effort_weight)
-
-
-def _cost(
-    d_now: FloatArray, s: FloatArray, u: FloatArray, goals: FloatArray, w: FloatArray | float
-) -> FloatArray:
-    return _distances(s + u, goals) - d_now + w * math.sqrt(float(u @ u))
+    return _distances(s + u, goals) - _distances(s, goals) + effort_weight * math.sqrt(float(u @ u))
 
 
 def log_normalizer(

@@ -177,15 +177,15 @@ class SharedAutonomyWrapper(Wrapper):
         goals_changed = self.assist.set_goals(base.goals())
         # The controller reads translations in its base frame; the goals are in the world's.
         r_base = self._base_rotation()
-        out = self.assist.step(base.eef_pos(), r_base @ np.clip(a[self._pos], -1.0, 1.0))
-        executed = a  # teleop: the operator's action, untouched
+        human = a[self._pos].copy()
+        out = self.assist.step(base.eef_pos(), r_base @ np.clip(human, -1.0, 1.0))
+        # `a` is our own copy of the action: from here on it becomes the executed one
+        # (in teleop, without the hold, it stays the operator's, untouched).
         if self.config.assists:
-            executed = a.copy()
-            executed[self._pos] = r_base.T @ out.blended_action
+            a[self._pos] = r_base.T @ out.blended_action
         if self.hold_orientation and self._needs_hold:
-            if executed is a:
-                executed = a.copy()
-            self._apply_orientation_hold(executed)
+            self._apply_orientation_hold(a, r_base)
+        executed = a
         self._last = out
         obs, reward, done, info = self.env.step(executed)
         if self.config.shows_belief:
@@ -197,7 +197,7 @@ class SharedAutonomyWrapper(Wrapper):
             "belief": out.belief_by_name(),
             "goal_names": out.goal_names,
             "alpha": out.alpha,
-            "human_action": a[self._pos].copy(),
+            "human_action": human,
             "robot_action": out.robot_action,
             "blended_action": executed[self._pos].copy(),
             "executed_action": executed,
@@ -208,7 +208,9 @@ class SharedAutonomyWrapper(Wrapper):
         }
         return obs, reward, done, info
 
-    def _apply_orientation_hold(self, executed: NDArray[np.float64]) -> None:
+    def _apply_orientation_hold(
+        self, executed: NDArray[np.float64], r_base: NDArray[np.float64]
+    ) -> None:
         """Command the held orientation while the operator's rotation is zero (in place)."""
         if np.abs(executed[self._rot]).max() > ROTATION_DEADBAND:
             self._held_ori = None  # the operator turns: hold wherever they stop
@@ -217,7 +219,7 @@ class SharedAutonomyWrapper(Wrapper):
         if self._held_ori is None:
             self._held_ori = current
         error_world = T.quat2axisangle(T.mat2quat(self._held_ori @ current.T))
-        error_base = self._base_rotation().T @ error_world
+        error_base = r_base.T @ error_world
         executed[self._rot] = np.clip(HOLD_GAIN * error_base / self._rot_scale, -1.0, 1.0)
 
     # ----------------------------------------------------------------------------- render

@@ -86,6 +86,7 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         self._markers_shown = False
         self._marker_belief: NDArray[np.float64] | None = None
         self._goals_cache: tuple[tuple[int, float, str], GoalSet] | None = None
+        self._markers_goals: GoalSet | None = None  # the goals the markers show now
         super().__init__(robots=robots, **kwargs)
 
     # ----------------------------------------------------------------- for subclasses
@@ -257,7 +258,9 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         """Clear per-episode latches (grasp hysteresis, visited targets)."""
 
     def _pre_action(self, action: NDArray[np.float64], policy_step: bool = False) -> None:
-        if policy_step and self._markers_shown:
+        # Markers follow moving goals; skip when they already show these very goals (goals()
+        # is cached per instant; the shared-autonomy wrapper sets markers after every step).
+        if policy_step and self._markers_shown and self.goals() is not self._markers_goals:
             self._update_markers()
         super()._pre_action(action, policy_step)
 
@@ -282,8 +285,9 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
                 physics step shows them (cheaper than a full ``mj_forward``).
         """
         m, d = self.sim.model, self.sim.data
+        self._markers_goals = None
         if self._markers_shown and self._marker_belief is not None:
-            goals = self.goals()
+            goals = self._markers_goals = self.goals()
             if len(self._marker_belief) != len(goals):
                 self._marker_belief = np.full(len(goals), 1.0 / len(goals))
             rgba, radius = marker_style(self._marker_belief)

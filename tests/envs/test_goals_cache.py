@@ -50,3 +50,18 @@ def test_a_step_and_a_reset_give_fresh_goals(env) -> None:
     placed = env.goals().positions.copy()
     env.reset()  # new placements at the same simulation time 0
     assert not np.array_equal(env.goals().positions, placed)
+
+
+def test_markers_set_once_follow_a_moved_item_at_the_next_step(env) -> None:
+    env.reset()
+    env.set_goal_markers(np.full(len(env.goals()), 1.0 / len(env.goals())))
+    salt = env.items["salt"].obj
+    qpos = env.sim.data.get_joint_qpos(salt.joints[0]).copy()
+    qpos[:3] += np.array([0.0, 0.05, 0.0])
+    env.sim.data.set_joint_qpos(salt.joints[0], qpos)
+    env.sim.forward()
+    env.forget_goals()
+    marker = env._marker_mocap_ids[env.goals().index("salt")]
+    before = env.sim.data.mocap_pos[marker].copy()
+    env.step(np.zeros(env.action_dim))
+    assert env.sim.data.mocap_pos[marker][1] - before[1] == pytest.approx(0.05, abs=2e-3)

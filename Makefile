@@ -16,7 +16,7 @@ export PYNPUT_BACKEND ?= dummy
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[dev,gym]'
+	$(PY) -m pip install --quiet -e '.[dev,gym,ray]'
 	touch $@
 
 install: $(VENV)/.installed

@@ -5,17 +5,23 @@ Utensil; learning, communication, aligned; 12 participants) and writes episodes.
 summary.json, total_inputs.png, input_magnitude_over_time.png and report.md.
 ``study1`` runs ReachCube's three layouts with and without the interface (10 participants).
 ``sweep`` runs the sensitivity sweep over two operator parameters (docs/study.md).
+Every finished episode is appended to ``OUT/episodes.jsonl`` as it ends; after a crash, a kill
+or Ctrl-C, ``robosuite-sa-study --resume OUT`` finishes the rest. ``--executor ray`` runs the
+episodes on a Ray cluster (``pip install 'robosuite-sa[ray]'``).
 """
 
 from __future__ import annotations
 
 import argparse
 import logging
+import signal
+import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
 
 from robosuite_sa.assist.config import MODES, PRESETS
+from robosuite_sa.errors import InvalidConfig, RobosuiteSAError, unknown_name
 from robosuite_sa.scripts._common import configure_logging, resolve_name
 
 __all__ = ["main", "parse_args"]
@@ -23,18 +29,48 @@ __all__ = ["main", "parse_args"]
 logger = logging.getLogger(__name__)
 
 
-def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
-    """Parse and check the command line; unknown names exit with the allowed values."""
+_STUDY_OUTPUTS = (
+    "episodes.csv",
+    "summary.json",
+    "total_inputs.png",
+    "input_magnitude_over_time.png",
+    "report.md",
+)
+_SWEEP_OUTPUTS = ("sweep.csv", "sweep.json", "sweep.png", "sweep.md")
+#: Options that define what runs; with --resume they come from OUT/run.json.
+_RUN_OPTIONS = ("study", "participants", "tasks", "modes", "seed", "horizon", "preset", "grid")
+
+
+def _parser() -> argparse.ArgumentParser:
+    from robosuite_sa.study.executor import EXECUTORS
+
     parser = argparse.ArgumentParser(prog="robosuite-sa-study", description=__doc__.split("\n")[0])
-    parser.add_argument("study", choices=("study1", "study2", "sweep"), help="what to run")
+    parser.add_argument(
+        "study", nargs="?", choices=("study1", "study2", "sweep"), help="what to run"
+    )
     parser.add_argument("--participants", type=int, default=None, help="simulated participants")
     parser.add_argument("--tasks", nargs="+", default=None, help="task names (or ReachCube/1)")
     parser.add_argument("--modes", nargs="+", default=None, help=f"of {', '.join(MODES)}")
-    parser.add_argument("--seed", type=int, default=0, help="master seed")
+    parser.add_argument("--seed", type=int, default=None, help="master seed (default 0)")
     parser.add_argument("--out", type=Path, default=None, help="output directory")
-    parser.add_argument("--workers", type=int, default=1, help="worker processes")
-    parser.add_argument("--horizon", type=int, default=1000, help="control steps at most")
-    parser.add_argument("--preset", default="paper", help=f"one of {', '.join(PRESETS)}")
+    parser.add_argument(
+        "--resume", type=Path, default=None, metavar="OUT", help="finish the study in OUT"
+    )
+    parser.add_argument(
+        "--executor", default="process", help=f"one of {', '.join(EXECUTORS)} (default process)"
+    )
+    parser.add_argument(
+        "--address", default=None, help="ray: auto or HOST:PORT of a running cluster"
+    )
+    parser.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="worker processes (default 1) or Ray actors (default: the cluster's CPUs)",
+    )
+    parser.add_argument("--force-workers", action="store_true", help="allow more workers than CPUs")
+    parser.add_argument("--horizon", type=int, default=None, help="control steps at most")
+    parser.add_argument("--preset", default=None, help=f"one of {', '.join(PRESETS)}")
     parser.add_argument("--no-progress", action="store_true", help="no tqdm bar")
     parser.add_argument(
         "--grid",
@@ -43,57 +79,129 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
         metavar="FIELD=V1,V2,...",
         help="sweep: two operator parameters and their values",
     )
+    return parser
+
+
+def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
+    """Parse and check the command line; every bad value exits 2 with the allowed ones.
+
+    With ``--resume OUT`` the study's options come from ``OUT/run.json`` (only the executor
+    options may be given). ``args.run`` holds the options that define the run, ``args.specs``
+    the checked studies (one per sweep cell) and ``args.outputs`` the files to be written.
+    """
+    from robosuite_sa.study.executor import EXECUTORS
+    from robosuite_sa.study.journal import read_run
+
+    parser = _parser()
     args = parser.parse_args(argv)
+    args.executor = resolve_name(parser, "executor", args.executor, EXECUTORS)
+    if args.resume is not None:
+        given = [
+            f"--{k}" if k != "study" else "the study"
+            for k in _RUN_OPTIONS
+            if getattr(args, k) is not None
+        ]
+        if given or args.out is not None:
+            parser.error(
+                f"--resume takes the study's options from {args.resume}/run.json; do not give "
+                f"{', '.join(given + (['--out'] if args.out is not None else []))}"
+            )
+        if not args.resume.is_dir():
+            parser.error(f"--resume {args.resume}: no such directory")
+        try:
+            run = read_run(args.resume)
+        except InvalidConfig as exc:
+            parser.error(f"--resume {args.resume}: {exc}")
+        for k in _RUN_OPTIONS:
+            setattr(args, k, run.get(k))
+        args.out = args.resume
+    elif args.study is None:
+        parser.error("give the study (study1, study2 or sweep), or --resume OUT")
     if args.participants is not None and args.participants < 1:
         parser.error(f"--participants must be at least 1, got {args.participants}")
-    if args.workers < 1:
+    if args.workers is not None and args.workers < 1:
         parser.error(f"--workers must be at least 1, got {args.workers}")
+    if args.address is not None and args.executor != "ray":
+        parser.error("--address is for --executor ray")
+    if args.seed is None:
+        args.seed = 0
+    if not 0 <= args.seed < 2**63:
+        parser.error(f"--seed must be in the range [0, 2**63), got {args.seed}")
+    if args.horizon is None:
+        args.horizon = 1000
     if args.horizon < 1:
         parser.error(f"--horizon must be at least 1, got {args.horizon}")
-    args.preset = resolve_name(parser, "preset", args.preset, PRESETS)
+    args.preset = resolve_name(parser, "preset", args.preset or "paper", PRESETS)
     if args.modes:
         args.modes = [resolve_name(parser, "mode", m, MODES) for m in args.modes]
+    if args.study == "sweep":
+        args.grid = _grid_strings(parser, args.grid)
+    elif args.grid is not None:
+        parser.error("--grid is for the sweep")
     if args.out is None:
         args.out = Path("out") / args.study
+    args.run = {k: getattr(args, k) for k in _RUN_OPTIONS}
+    if args.study == "sweep" and args.modes is not None and len(args.modes) < 2:
+        parser.error("the sweep compares two modes: give --modes A B")
+    try:
+        args.specs = _specs(args)
+    except RobosuiteSAError as exc:
+        parser.error(str(exc))
+    args.outputs = _SWEEP_OUTPUTS if args.study == "sweep" else _STUDY_OUTPUTS
     return args
 
 
-def _grid(spec: Sequence[str] | None) -> dict[str, list[float]]:
+def _grid_strings(parser: argparse.ArgumentParser, spec: Sequence[str] | None) -> list[str]:
+    """``--grid`` checked (fields known, values numbers in the field's range), as given."""
+    from dataclasses import fields
+
+    from robosuite_sa.operators.model import OperatorParams
     from robosuite_sa.study.sweep import DEFAULT_GRID
 
     if not spec:
-        return {k: list(v) for k, v in DEFAULT_GRID.items()}
+        return [f"{k}={','.join(f'{v:g}' for v in vs)}" for k, vs in DEFAULT_GRID.items()]
+    allowed = sorted(f.name for f in fields(OperatorParams))
+    seen: set[str] = set()
+    for item in spec:
+        name, eq, values = item.partition("=")
+        if not eq:
+            parser.error(f"--grid {item!r}: expected FIELD=V1,V2,... (e.g. rationality=5,20,80)")
+        if name not in allowed:
+            parser.error(
+                f"--grid: unknown operator parameter {name!r}; allowed: " + ", ".join(allowed)
+            )
+        if name in seen:
+            parser.error(f"--grid: {name} is given twice")
+        seen.add(name)
+        parts = [v.strip() for v in values.split(",")]
+        if not values.strip() or any(not v for v in parts):
+            parser.error(f"--grid {item!r}: give one or more numbers after '=', comma-separated")
+        for v in parts:
+            try:
+                x = float(v)
+            except ValueError:
+                parser.error(f"--grid {item!r}: {v!r} is not a number")
+            try:
+                OperatorParams(**{name: x})
+            except InvalidConfig as exc:
+                parser.error(f"--grid {item!r}: {exc}")
+    return list(spec)
+
+
+def _grid(spec: Sequence[str]) -> dict[str, list[float]]:
+    """The checked ``--grid`` strings as ``{field: values}``."""
     grid: dict[str, list[float]] = {}
     for item in spec:
         name, _, values = item.partition("=")
-        grid[name] = [float(v) for v in values.split(",") if v]
+        grid[name] = [float(v) for v in values.split(",")]
     return grid
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Console entry point: ``robosuite-sa-study --help``."""
-    configure_logging(logging.WARNING)
-    args = parse_args(argv)
-    from robosuite_sa.study.report import write_outputs
-    from robosuite_sa.study.runner import run_study, study_preset
+def _specs(args: argparse.Namespace) -> list:
+    """The studies the run consists of (a sweep: one per cell), checked."""
+    from robosuite_sa.study.runner import Condition, StudySpec, build_episodes, study_preset
 
-    started = time.perf_counter()
-    if args.study == "sweep":
-        from robosuite_sa.study.sweep import run_sweep
-
-        paths = run_sweep(
-            _grid(args.grid),
-            out=args.out,
-            participants=args.participants or 4,
-            tasks=args.tasks or ["Utensil"],
-            modes=args.modes or ["communication", "aligned"],
-            seed=args.seed,
-            horizon=args.horizon,
-            preset=args.preset,
-            workers=args.workers,
-            progress=not args.no_progress,
-        )
-    else:
+    if args.study != "sweep":
         spec = study_preset(
             args.study,
             participants=args.participants,
@@ -103,14 +211,125 @@ def main(argv: Sequence[str] | None = None) -> int:
             horizon=args.horizon,
             preset=args.preset,
         )
-        print(
-            f"robosuite-sa study {spec.name}: {spec.participants} participants, "
-            f"{len(spec.conditions)} task variant(s), modes {', '.join(spec.modes)}, "
-            f"{args.workers} worker(s)"
+        build_episodes(spec)  # draws every participant: a bad parameter fails here
+        return [spec]
+    from robosuite_sa.envs import TASKS
+
+    tasks = [resolve_task(t, TASKS) for t in (args.tasks or ["Utensil"])]
+    specs = []
+    # the same cells as run_sweep builds; only checked here
+    import itertools
+
+    from robosuite_sa.operators.model import ParticipantDistribution
+
+    grid = _grid(args.grid)
+    for values in itertools.product(*grid.values()):
+        spec = StudySpec(
+            name="check",
+            conditions=tuple(Condition(t, t) for t in tasks),
+            modes=tuple(args.modes or ("communication", "aligned")),
+            participants=args.participants or 4,
+            seed=args.seed,
+            horizon=args.horizon,
+            preset=args.preset,
+            distribution=ParticipantDistribution.with_fixed(**dict(zip(grid, values, strict=True))),
         )
-        result = run_study(spec, workers=args.workers, progress=not args.no_progress)
-        paths = write_outputs(result, args.out)
-        print((args.out / "report.md").read_text())
+        build_episodes(spec)
+        specs.append(spec)
+    return specs
+
+
+def resolve_task(name: str, allowed: Sequence[str]) -> str:
+    """``name`` matched case-insensitively against ``allowed`` tasks.
+
+    Raises:
+        UnknownName: listing them.
+    """
+    for task in allowed:
+        if task.lower() == name.lower():
+            return task
+    raise unknown_name("task", name, allowed)
+
+
+def _resume_hint(out: Path) -> str:
+    return f"finish it with: robosuite-sa-study --resume {out}"
+
+
+def _as_interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Console entry point: ``robosuite-sa-study --help``.
+
+    Exit codes: 0 done; 1 a worker died (finished episodes kept); 2 a bad option or output
+    directory (nothing run); 130 interrupted (Ctrl-C or SIGTERM; finished episodes kept).
+    """
+    configure_logging(logging.WARNING)
+    args = parse_args(argv)
+    from robosuite_sa.study.executor import make_executor
+    from robosuite_sa.study.journal import StudyJournal, check_output_dir
+    from robosuite_sa.study.report import write_outputs
+    from robosuite_sa.study.runner import StudyInterrupted, run_study
+
+    started = time.perf_counter()
+    prog = "robosuite-sa-study"
+    try:  # every output checked, and the directory locked, before the first episode
+        check_output_dir(args.out, args.outputs)
+        journal = StudyJournal(args.out, args.run, resume=args.resume is not None)
+    except RobosuiteSAError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return 2
+    previous = signal.signal(signal.SIGTERM, _as_interrupt)
+    executor = None
+    try:
+        executor = make_executor(
+            args.executor, workers=args.workers, address=args.address, force=args.force_workers
+        )
+        if journal.done:
+            print(f"resuming {args.out}: {len(journal.done)} episode(s) already done")
+        if args.study == "sweep":
+            from robosuite_sa.study.sweep import run_sweep
+
+            paths = run_sweep(
+                _grid(args.grid),
+                out=args.out,
+                participants=args.participants or 4,
+                tasks=[c.task for c in args.specs[0].conditions],
+                modes=list(args.specs[0].modes),
+                seed=args.seed,
+                horizon=args.horizon,
+                preset=args.preset,
+                progress=not args.no_progress,
+                executor=executor,
+                journal=journal,
+            )
+        else:
+            spec = args.specs[0]
+            print(
+                f"robosuite-sa study {spec.name}: {spec.participants} participants, "
+                f"{len(spec.conditions)} task variant(s), modes {', '.join(spec.modes)}, "
+                f"executor {executor.name}, {executor.workers or 'all'} worker(s)"
+            )
+            result = run_study(
+                spec, progress=not args.no_progress, executor=executor, journal=journal
+            )
+            paths = write_outputs(result, args.out)
+            print((args.out / "report.md").read_text())
+    except StudyInterrupted as exc:
+        print(f"{prog}: {exc}; {_resume_hint(args.out)}", file=sys.stderr)
+        return 130 if isinstance(exc.__cause__, KeyboardInterrupt) else 1
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted; {_resume_hint(args.out)}", file=sys.stderr)
+        return 130
+    except RobosuiteSAError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return 2
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+        if executor is not None:
+            executor.close()
+        journal.close()
     for name, path in paths.items():
         print(f"{name:>14}: {path}")
     print(f"wall time: {time.perf_counter() - started:.1f} s")

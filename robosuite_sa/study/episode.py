@@ -68,6 +68,8 @@ class EpisodeTrace:
     top_is_intended: list[bool] = field(default_factory=list)
     eef: list[NDArray[np.float64]] = field(default_factory=list)
     wall_time_s: float = 0.0
+    magnitude: list[float] = field(default_factory=list)
+    """Per-step input magnitude, when read back from a study's journal (``human`` is empty)."""
 
 
 def make_env(task: str, env_options: tuple[tuple[str, Any], ...], horizon: int) -> Any:

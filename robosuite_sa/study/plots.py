@@ -90,7 +90,10 @@ def magnitude_profiles(
     """
     per: dict[tuple[str, str], list[np.ndarray]] = {}
     for r, t in zip(rows, traces, strict=True):
-        mag = input_magnitude_per_step(np.array(t.human)) if t.human else np.zeros(0)
+        if t.human:
+            mag = input_magnitude_per_step(np.array(t.human))
+        else:  # a trace read back from a study's journal keeps the magnitude only
+            mag = np.asarray(t.magnitude, dtype=np.float64)
         per.setdefault((str(r[group]), str(r["mode"])), []).append(mag)
     out: dict[tuple[str, str], tuple[np.ndarray, np.ndarray]] = {}
     steps_per_bin = max(1, round(bin_s * control_freq))

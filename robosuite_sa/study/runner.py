@@ -13,23 +13,28 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from robosuite_sa.assist.config import MODES
-from robosuite_sa.errors import InvalidConfig, unknown_name
+from robosuite_sa.errors import InvalidConfig, RobosuiteSAError, unknown_name
 from robosuite_sa.operators.model import OperatorParams, ParticipantDistribution
-from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace, run_episode
+from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace
+from robosuite_sa.study.executor import Executor, LocalExecutor, WorkerDied
+
+if TYPE_CHECKING:
+    from robosuite_sa.study.journal import StudyJournal
 
 __all__ = [
     "STUDIES",
     "Condition",
+    "StudyInterrupted",
     "StudyResult",
     "StudySpec",
     "build_episodes",
+    "run_studies",
     "run_study",
     "study_preset",
 ]
@@ -113,12 +118,14 @@ def study_preset(
     else:
         raise unknown_name("study", name, STUDIES)
     if tasks:
+        allowed = list(dict.fromkeys([c.task for c in conditions] + [c.label for c in conditions]))
+        for t in tasks:
+            if not isinstance(t, str) or t.lower() not in {a.lower() for a in allowed}:
+                raise unknown_name(f"task of {name}", t, allowed)
         wanted = {t.lower() for t in tasks}
         conditions = tuple(
             c for c in conditions if c.task.lower() in wanted or c.label.lower() in wanted
         )
-        if not conditions:
-            raise InvalidConfig(f"no condition of {name} matches tasks {list(tasks)}")
     return StudySpec(
         name=name,
         conditions=conditions,
@@ -174,6 +181,7 @@ class StudyResult:
     participants: list[OperatorParams]
     wall_time_s: float
     workers: int
+    executor: str = "process"
 
 
 def _sort_key(row: dict[str, Any], spec: StudySpec) -> tuple[int, int, int]:
@@ -187,51 +195,140 @@ def run_study(
     workers: int = 1,
     progress: bool = True,
     on_episode: Callable[[dict[str, Any]], None] | None = None,
+    executor: Executor | None = None,
+    journal: StudyJournal | None = None,
 ) -> StudyResult:
     """Run every episode of ``spec``, in ``workers`` processes (1: in this process).
 
     Episodes are submitted in the participants' randomised orders; each worker keeps one env
     per task. A tqdm bar counts finished episodes unless ``progress`` is False.
+
+    Args:
+        spec: the study.
+        workers: local processes (ignored when ``executor`` is given).
+        progress: show a tqdm bar.
+        on_episode: called with each new episode's row as it finishes.
+        executor: where episodes run (default: :class:`LocalExecutor` of ``workers``).
+        journal: the durable record: episodes already in it are skipped, each new one is
+            appended as it finishes, and the result is read from it.
+
+    Raises:
+        StudyInterrupted: on Ctrl-C (or SIGTERM raised as KeyboardInterrupt) or a dead worker
+            while a journal records the study; every finished episode is in it.
     """
-    if workers < 1:
-        raise InvalidConfig(f"`workers` must be at least 1, got {workers}")
+    return run_studies(
+        [spec],
+        workers=workers,
+        progress=progress,
+        on_episode=on_episode,
+        executor=executor,
+        journal=journal,
+    )[0]
+
+
+class StudyInterrupted(RobosuiteSAError, RuntimeError):
+    """A journalled study stopped early; ``saved`` of ``total`` episodes are on disk."""
+
+    def __init__(self, message: str, *, saved: int, total: int) -> None:
+        super().__init__(message)
+        self.saved = saved
+        self.total = total
+
+
+def run_studies(
+    specs: Sequence[StudySpec],
+    *,
+    workers: int = 1,
+    progress: bool = True,
+    on_episode: Callable[[dict[str, Any]], None] | None = None,
+    executor: Executor | None = None,
+    journal: StudyJournal | None = None,
+) -> list[StudyResult]:
+    """Run several studies' episodes through one executor (a sweep's cells), one result each.
+
+    See :func:`run_study` for the arguments. Study names must differ (they key the journal).
+    """
     from tqdm import tqdm
 
-    episodes = sorted(build_episodes(spec), key=lambda e: (e.order, e.participant))
+    from robosuite_sa.study.journal import episode_key, trace_from_entry
+
+    names = [s.name for s in specs]
+    if len(set(names)) != len(names):
+        raise InvalidConfig(f"study names must differ, got {names}")
+    own_executor = executor is None
+    if executor is None:
+        executor = LocalExecutor(workers)
+    jobs: list[tuple[int, str, EpisodeSpec]] = []
+    for k, spec in enumerate(specs):
+        for ep in sorted(build_episodes(spec), key=lambda e: (e.order, e.participant)):
+            jobs.append((k, episode_key(spec.name, ep), ep))
+    todo = jobs
+    if journal is not None:
+        for _, key, ep in jobs:
+            journal.check(key, ep)
+        todo = [j for j in jobs if j[1] not in journal.done]
     started = time.perf_counter()
-    results: list[tuple[dict[str, Any], EpisodeTrace]] = []
-    bar = tqdm(total=len(episodes), desc=spec.name, unit="ep", disable=not progress)
+    fresh: dict[str, tuple[dict[str, Any], EpisodeTrace]] = {}
+    bar = tqdm(
+        total=len(jobs),
+        initial=len(jobs) - len(todo),
+        desc=specs[0].name if len(specs) == 1 else "studies",
+        unit="ep",
+        disable=not progress,
+    )
     try:
-        if workers == 1:
-            for ep in episodes:
-                results.append(run_episode(ep))
-                if on_episode is not None:
-                    on_episode(results[-1][0])
-                bar.update()
-        else:
-            with ProcessPoolExecutor(max_workers=workers) as pool:
-                futures = [pool.submit(run_episode, ep) for ep in episodes]
-                for fut in as_completed(futures):
-                    results.append(fut.result())
-                    if on_episode is not None:
-                        on_episode(results[-1][0])
-                    bar.update()
+        for i, (row, trace) in executor.run([ep for _, _, ep in todo]):
+            _, key, ep = todo[i]
+            if journal is not None:
+                journal.append(key, ep, row, trace)
+            else:
+                fresh[key] = (row, trace)
+            if on_episode is not None:
+                on_episode(row)
+            bar.update()
+    except (KeyboardInterrupt, WorkerDied) as exc:
+        if journal is None:
+            raise
+        saved = sum(1 for _, key, _ in jobs if key in journal.done)
+        cause = "a worker died" if isinstance(exc, WorkerDied) else "interrupted"
+        raise StudyInterrupted(
+            f"{cause}: {saved} of {len(jobs)} episodes are saved in {journal.path}",
+            saved=saved,
+            total=len(jobs),
+        ) from exc
     finally:
         bar.close()
-    results.sort(key=lambda rt: _sort_key(rt[0], spec))
-    params = [
-        spec.distribution.sample(
-            np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(p, 0)))
-        )
-        for p in range(spec.participants)
-    ]
+        if own_executor:
+            executor.close()
     wall = time.perf_counter() - started
-    logger.info("%s: %d episodes in %.1f s", spec.name, len(results), wall)
-    return StudyResult(
-        spec=spec,
-        rows=[r for r, _ in results],
-        traces=[t for _, t in results],
-        participants=params,
-        wall_time_s=wall,
-        workers=workers,
-    )
+    results = []
+    for k, spec in enumerate(specs):
+        mine: list[tuple[dict[str, Any], EpisodeTrace]] = []
+        for kk, key, _ in jobs:
+            if kk != k:
+                continue
+            if journal is not None:
+                entry = journal.done[key]
+                mine.append((entry["row"], trace_from_entry(entry)))
+            else:
+                mine.append(fresh[key])
+        mine.sort(key=lambda rt, spec=spec: _sort_key(rt[0], spec))
+        params = [
+            spec.distribution.sample(
+                np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(p, 0)))
+            )
+            for p in range(spec.participants)
+        ]
+        logger.info("%s: %d episodes in %.1f s", spec.name, len(mine), wall)
+        results.append(
+            StudyResult(
+                spec=spec,
+                rows=[r for r, _ in mine],
+                traces=[t for _, t in mine],
+                participants=params,
+                wall_time_s=wall,
+                workers=executor.workers or 0,
+                executor=executor.name,
+            )
+        )
+    return results

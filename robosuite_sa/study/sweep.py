@@ -19,7 +19,9 @@ from typing import Any
 import numpy as np
 
 from robosuite_sa.operators.model import ParticipantDistribution
-from robosuite_sa.study.runner import Condition, StudySpec, run_study
+from robosuite_sa.study.executor import Executor
+from robosuite_sa.study.journal import StudyJournal
+from robosuite_sa.study.runner import Condition, StudySpec, run_studies
 from robosuite_sa.study.stats import paired_ttest
 
 __all__ = ["DEFAULT_GRID", "plot_sweep", "run_sweep"]
@@ -42,24 +44,38 @@ def run_sweep(
     preset: str = "paper",
     workers: int = 1,
     progress: bool = True,
+    executor: Executor | None = None,
+    journal: StudyJournal | None = None,
 ) -> dict[str, Path]:
-    """Run the grid, write ``sweep.csv``, ``sweep.json``, ``sweep.png`` and ``sweep.md``."""
+    """Run the grid, write ``sweep.csv``, ``sweep.json``, ``sweep.png`` and ``sweep.md``.
+
+    Every cell's episodes go through one executor (``executor``, default a local pool of
+    ``workers``), so a cluster runs the whole grid at once; with a ``journal`` each finished
+    episode is on disk as it ends and a resumed sweep skips them.
+    """
     out.mkdir(parents=True, exist_ok=True)
     names = list(grid)
-    cells: list[dict[str, Any]] = []
+    specs: list[StudySpec] = []
     for values in itertools.product(*(grid[n] for n in names)):
         fixed = dict(zip(names, (float(v) for v in values), strict=True))
-        spec = StudySpec(
-            name="sweep " + ", ".join(f"{k}={v:g}" for k, v in fixed.items()),
-            conditions=tuple(Condition(t, t) for t in tasks),
-            modes=tuple(modes),
-            participants=participants,
-            seed=seed,
-            horizon=horizon,
-            preset=preset,
-            distribution=ParticipantDistribution.with_fixed(**fixed),
+        specs.append(
+            StudySpec(
+                name="sweep " + ", ".join(f"{k}={v:g}" for k, v in fixed.items()),
+                conditions=tuple(Condition(t, t) for t in tasks),
+                modes=tuple(modes),
+                participants=participants,
+                seed=seed,
+                horizon=horizon,
+                preset=preset,
+                distribution=ParticipantDistribution.with_fixed(**fixed),
+            )
         )
-        result = run_study(spec, workers=workers, progress=progress)
+    results = run_studies(
+        specs, workers=workers, progress=progress, executor=executor, journal=journal
+    )
+    cells: list[dict[str, Any]] = []
+    for spec, result in zip(specs, results, strict=True):
+        fixed = dict(spec.distribution.fixed)
         first, last = modes[0], modes[-1]
         by = {(r["participant"], r["condition"], r["mode"]): r for r in result.rows}
         keys = sorted({(r["participant"], r["condition"]) for r in result.rows})
@@ -74,7 +90,6 @@ def run_sweep(
                 **test,
                 "success_a": float(np.mean([by[(*k, last)]["success"] for k in keys])),
                 "success_b": float(np.mean([by[(*k, first)]["success"] for k in keys])),
-                "wall_time_s": result.wall_time_s,
             }
         )
     paths = {"csv": out / "sweep.csv", "json": out / "sweep.json"}
@@ -83,7 +98,10 @@ def run_sweep(
         writer.writeheader()
         for c in cells:
             writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in c.items()})
-    paths["json"].write_text(json.dumps({"grid": grid, "cells": cells}, indent=1) + "\n")
+    paths["json"].write_text(
+        json.dumps({"grid": grid, "cells": cells, "wall_time_s": results[0].wall_time_s}, indent=1)
+        + "\n"
+    )
     if len(names) == 2:
         paths["png"] = plot_sweep(cells, names, out / "sweep.png")
     paths["md"] = out / "sweep.md"

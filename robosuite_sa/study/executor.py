@@ -1,0 +1,289 @@
+"""Where a study's episodes run: in this process, in a local process pool, or on Ray.
+
+An :class:`Executor` takes a list of :class:`~robosuite_sa.study.episode.EpisodeSpec` and yields
+``(index, (row, trace))`` as episodes finish, in any order; the runner sorts the rows, so the
+episodes CSV is the same whichever executor runs them and with however many workers (every
+episode depends on its spec alone: :func:`~robosuite_sa.study.episode.run_episode` re-seeds
+the env).
+
+- :class:`LocalExecutor` (the default, no Ray needed): ``workers == 1`` runs in this process;
+  more start a :class:`concurrent.futures.ProcessPoolExecutor` of at most as many processes as
+  there are episodes to run, capped at the CPU count unless ``force``. Each worker keeps one env
+  per task. A worker that dies (``kill -9``, out of memory) stops the run with
+  :class:`WorkerDied`; the episodes already finished are kept by the caller.
+- :class:`RayExecutor` (``pip install 'robosuite-sa[ray]'``): one Ray actor per worker, each
+  keeping one env per task as a pool worker does; the actors are restartable and their tasks
+  retried (``max_restarts=-1``, ``max_task_retries=-1``), so a dead worker's episode runs
+  again on a restarted actor instead of being lost.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import signal
+from collections.abc import Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any, Protocol
+
+from robosuite_sa.errors import InvalidConfig, RobosuiteSAError, unknown_name
+from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace, run_episode
+
+__all__ = [
+    "EXECUTORS",
+    "MAX_WORKERS",
+    "EpisodeResult",
+    "Executor",
+    "LocalExecutor",
+    "RayExecutor",
+    "WorkerDied",
+    "cap_workers",
+    "make_executor",
+]
+
+logger = logging.getLogger(__name__)
+
+EXECUTORS = ("process", "ray")
+MAX_WORKERS = 4096
+"""Workers at most, even when forced (a typo such as 100000 must not fork-bomb a machine)."""
+
+EpisodeResult = tuple[dict[str, Any], EpisodeTrace]
+
+
+class WorkerDied(RobosuiteSAError, RuntimeError):
+    """A worker process died (killed, out of memory) while the study ran."""
+
+
+class Executor(Protocol):
+    """Runs episodes and yields their results as they finish."""
+
+    name: str
+    workers: int | None
+    """Workers asked for (None: as many as the Ray cluster has CPUs)."""
+
+    def run(self, episodes: Sequence[EpisodeSpec]) -> Iterator[tuple[int, EpisodeResult]]:
+        """Yield ``(index into episodes, (row, trace))`` as each episode finishes."""
+        ...
+
+    def close(self) -> None:
+        """Release the workers (idempotent)."""
+        ...
+
+
+def cap_workers(workers: int, *, force: bool = False) -> int:
+    """``workers`` capped at the CPU count (unless ``force``) and at :data:`MAX_WORKERS`.
+
+    Raises:
+        InvalidConfig: if ``workers`` is below 1 or not an integer.
+    """
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise InvalidConfig(f"`workers` must be an integer of at least 1, got {workers!r}")
+    cpus = os.cpu_count() or 1
+    if workers > cpus and not force:
+        logger.warning(
+            "%d workers capped at %d, the CPU count (--force-workers runs more)", workers, cpus
+        )
+        workers = cpus
+    if workers > MAX_WORKERS:
+        logger.warning("%d workers capped at %d", workers, MAX_WORKERS)
+        workers = MAX_WORKERS
+    return workers
+
+
+def _worker_init() -> None:
+    # The parent handles Ctrl-C and SIGTERM and then ends the workers itself: no traceback from
+    # every worker, no wait for their episodes.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+class LocalExecutor:
+    """This process (one worker) or a local process pool started as episodes need it."""
+
+    name = "process"
+
+    def __init__(self, workers: int = 1, *, force: bool = False) -> None:
+        """Args:
+        workers: processes at most; 1 runs the episodes in this process.
+        force: allow more workers than CPUs.
+        """
+        self.workers: int | None = cap_workers(workers, force=force)
+        self._pool: ProcessPoolExecutor | None = None
+
+    def run(self, episodes: Sequence[EpisodeSpec]) -> Iterator[tuple[int, EpisodeResult]]:
+        """Yield ``(index, (row, trace))`` as episodes finish (see :class:`Executor`)."""
+        workers = min(self.workers or 1, len(episodes))
+        if workers <= 1:
+            for i, ep in enumerate(episodes):
+                yield i, run_episode(ep)
+            return
+        self._pool = ProcessPoolExecutor(max_workers=workers, initializer=_worker_init)
+        futures: dict[Future[EpisodeResult], int] = {}
+        try:
+            futures = {self._pool.submit(run_episode, ep): i for i, ep in enumerate(episodes)}
+            pending = set(futures)
+            while pending:
+                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in done:
+                    try:
+                        result = fut.result()
+                    except BrokenProcessPool as exc:
+                        raise WorkerDied(
+                            "a worker process died (killed or out of memory); the episodes "
+                            "it and the other workers were running are lost"
+                        ) from exc
+                    yield futures[fut], result
+        finally:
+            self.close()
+
+    def close(self) -> None:
+        """End the pool's processes now (they may be mid-episode) and forget the pool."""
+        pool, self._pool = self._pool, None
+        if pool is None:
+            return
+        processes = list(getattr(pool, "_processes", {}).values())  # no public handle
+        pool.shutdown(wait=False, cancel_futures=True)
+        for proc in processes:
+            if proc.is_alive():
+                proc.kill()
+        for proc in processes:
+            proc.join(timeout=5)
+
+
+class RayExecutor:
+    """Episodes as Ray tasks on restartable actors that keep one env per task."""
+
+    name = "ray"
+
+    def __init__(
+        self, workers: int | None = None, *, address: str | None = None, force: bool = False
+    ) -> None:
+        """Args:
+        workers: actors; None: one per CPU of the cluster.
+        address: ``auto``, ``HOST:PORT`` or ``ray://HOST:PORT`` of a running cluster; None
+            starts a local Ray instance with ``workers`` CPUs (default: this machine's).
+        force: allow more actors than the cluster has CPUs (they then share CPUs).
+
+        Raises:
+            InvalidConfig: if Ray is not installed or cannot be reached.
+        """
+        try:
+            import ray
+        except ImportError as exc:
+            raise InvalidConfig(
+                "--executor ray needs Ray: pip install 'robosuite-sa[ray]'"
+            ) from exc
+        self._ray = ray
+        self.address = address
+        self.force = force
+        self.workers = None if workers is None else cap_workers(workers, force=True)
+        self._actors: list[Any] = []
+        self._pids: list[int] = []
+        self._started = False
+        if not ray.is_initialized():
+            env_vars = {
+                k: os.environ[k]
+                for k in ("MUJOCO_GL", "PYOPENGL_PLATFORM", "PYNPUT_BACKEND")
+                if k in os.environ
+            }
+            kwargs: dict[str, Any] = {
+                "include_dashboard": False,
+                "configure_logging": False,
+                "runtime_env": {"env_vars": env_vars} if env_vars else None,
+            }
+            if address is None:
+                kwargs["num_cpus"] = self.workers or os.cpu_count() or 1
+            try:
+                ray.init(address=address, **kwargs)
+            except (ConnectionError, RuntimeError, ValueError) as exc:
+                raise InvalidConfig(f"cannot reach a Ray cluster at {address!r}: {exc}") from exc
+            self._started = True
+
+    def cluster_cpus(self) -> int:
+        """CPUs of the Ray cluster."""
+        return max(1, int(self._ray.cluster_resources().get("CPU", 1)))
+
+    def worker_pids(self) -> list[int]:
+        """Process ids of the actors as they started (for tests and diagnostics)."""
+        return list(self._pids)
+
+    def run(self, episodes: Sequence[EpisodeSpec]) -> Iterator[tuple[int, EpisodeResult]]:
+        """Yield ``(index, (row, trace))`` as episodes finish (see :class:`Executor`)."""
+        if not episodes:
+            return
+        ray = self._ray
+        cpus = self.cluster_cpus()
+        n = self.workers if self.workers is not None else cpus
+        if n > cpus and not self.force:
+            logger.warning("%d Ray workers capped at %d, the cluster's CPUs", n, cpus)
+            n = cpus
+        n = min(n, len(episodes))
+        actor_cls = ray.remote(num_cpus=1, max_restarts=-1, max_task_retries=-1)(_EpisodeActor)
+        self._actors = [actor_cls.remote() for _ in range(n)]
+        self._pids = list(ray.get([a.pid.remote() for a in self._actors]))
+        queue = list(range(len(episodes)))[::-1]
+        in_flight: dict[Any, tuple[int, Any]] = {}
+        try:
+            for actor in self._actors:
+                if queue:
+                    i = queue.pop()
+                    in_flight[actor.run.remote(episodes[i])] = (i, actor)
+            while in_flight:
+                ready, _ = ray.wait(list(in_flight), num_returns=1)
+                ref = ready[0]
+                i, actor = in_flight.pop(ref)
+                result = ray.get(ref)
+                if queue:
+                    j = queue.pop()
+                    in_flight[actor.run.remote(episodes[j])] = (j, actor)
+                yield i, result
+        finally:
+            self._kill_actors()
+
+    def _kill_actors(self) -> None:
+        for actor in self._actors:
+            try:
+                self._ray.kill(actor)
+            except Exception:  # an actor already gone: nothing to release
+                logger.debug("actor already gone", exc_info=True)
+        self._actors = []
+
+    def close(self) -> None:
+        """Kill the actors; shut Ray down if this executor started it."""
+        self._kill_actors()
+        if self._started and self._ray.is_initialized():
+            self._ray.shutdown()
+        self._started = False
+
+
+class _EpisodeActor:
+    """A Ray actor: a worker process whose env cache lives as long as the actor."""
+
+    def run(self, spec: EpisodeSpec) -> EpisodeResult:
+        return run_episode(spec)
+
+    def pid(self) -> int:
+        return os.getpid()
+
+
+def make_executor(
+    name: str = "process",
+    *,
+    workers: int | None = None,
+    address: str | None = None,
+    force: bool = False,
+) -> Executor:
+    """The executor called ``name`` (one of :data:`EXECUTORS`).
+
+    Raises:
+        UnknownName: for another name.
+        InvalidConfig: for ``address`` with the process pool, or Ray missing.
+    """
+    if name == "process":
+        if address is not None:
+            raise InvalidConfig("--address is for --executor ray; the process pool is local")
+        return LocalExecutor(1 if workers is None else workers, force=force)
+    if name == "ray":
+        return RayExecutor(workers, address=address, force=force)
+    raise unknown_name("executor", name, EXECUTORS)

@@ -1,0 +1,208 @@
+"""Studies that survive: durable episodes, resume, a killed worker, Ray, checked outputs."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from robosuite_sa.locking import DirectoryLock, DirectoryLocked
+from robosuite_sa.scripts import study
+from robosuite_sa.study.executor import LocalExecutor, RayExecutor, cap_workers
+from robosuite_sa.study.journal import JOURNAL_FILE, StudyJournal
+from robosuite_sa.study.report import write_csv
+from robosuite_sa.study.runner import run_study, study_preset
+
+# One participant, three modes: three episodes long enough to kill a worker in the middle.
+RUN = ["study2", "--participants", "1", "--tasks", "Utensil", "--horizon", "80"]
+REPO = Path(__file__).resolve().parents[2]
+
+
+def _spec():
+    return study_preset("study2", participants=1, tasks=["Utensil"], horizon=80)
+
+
+@pytest.fixture(scope="module")
+def reference_csv(tmp_path_factory: pytest.TempPathFactory) -> str:
+    """The study's CSV, uninterrupted, in this process."""
+    out = tmp_path_factory.mktemp("reference")
+    assert study.main([*RUN, "--no-progress", "--out", str(out)]) == 0
+    return (out / "episodes.csv").read_text()
+
+
+def _children(pid: int) -> list[int]:
+    path = Path(f"/proc/{pid}/task/{pid}/children")
+    return [int(c) for c in path.read_text().split()] if path.exists() else []
+
+
+def _start(args: list[str]) -> subprocess.Popen[str]:
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    return subprocess.Popen(
+        [sys.executable, "-m", "robosuite_sa.scripts.study", *args, "--no-progress"],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def _wait_for_lines(path: Path, n: int, proc: subprocess.Popen[str], timeout: float = 120) -> None:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if path.exists() and path.read_text().count("\n") >= n:
+            return
+        assert proc.poll() is None, proc.communicate()
+        time.sleep(0.02)
+    raise AssertionError(f"no {n} line(s) in {path}")
+
+
+@pytest.mark.sim
+def test_a_killed_worker_keeps_finished_episodes_and_resume_gives_the_same_csv(
+    tmp_path: Path, reference_csv: str
+) -> None:
+    out = tmp_path / "killed"
+    proc = _start([*RUN, "--workers", "2", "--out", str(out)])
+    _wait_for_lines(out / JOURNAL_FILE, 1, proc)
+    workers = _children(proc.pid)
+    assert workers, "no worker process"
+    os.kill(workers[0], signal.SIGKILL)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 1, err
+    assert "a worker died" in err and f"--resume {out}" in err
+    assert "Traceback" not in err
+    saved = (out / JOURNAL_FILE).read_text().count("\n")
+    assert 1 <= saved < 3
+    assert not (out / "episodes.csv").exists()
+    assert study.main(["--resume", str(out), "--no-progress"]) == 0
+    assert (out / "episodes.csv").read_text() == reference_csv
+    assert (out / JOURNAL_FILE).read_text().count("\n") == 3  # nothing run twice
+
+
+@pytest.mark.sim
+def test_sigterm_stops_at_once_keeps_the_finished_episodes_and_says_how_to_resume(
+    tmp_path: Path,
+) -> None:
+    out = tmp_path / "term"
+    proc = _start([*RUN, "--out", str(out)])
+    _wait_for_lines(out / JOURNAL_FILE, 1, proc)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130, err
+    assert f"robosuite-sa-study --resume {out}" in err and "Traceback" not in err
+    lines = (out / JOURNAL_FILE).read_text().splitlines()
+    assert 1 <= len(lines) < 3
+    assert all(json.loads(line)["row"]["task"] == "Utensil" for line in lines)
+
+
+@pytest.mark.sim
+def test_ray_on_two_local_cpus_gives_the_pool_csv_even_when_a_worker_is_killed(
+    tmp_path: Path, reference_csv: str
+) -> None:
+    executor = RayExecutor(2)
+    killed: list[int] = []
+
+    def kill_one(row: dict) -> None:  # after the first episode: one actor dies mid-episode
+        if not killed:
+            killed.append(executor.worker_pids()[0])
+            os.kill(killed[0], signal.SIGKILL)
+
+    try:
+        result = run_study(_spec(), progress=False, executor=executor, on_episode=kill_one)
+    finally:
+        executor.close()
+    assert killed and result.executor == "ray"
+    assert write_csv(result.rows, tmp_path / "ray.csv").read_text() == reference_csv
+
+
+def test_resume_of_a_torn_last_line_drops_it(tmp_path: Path) -> None:
+    good = {"key": "k", "seeds": [1, 2], "row": {"a": 1}, "magnitude": []}
+    (tmp_path / "run.json").write_text(json.dumps({"study": "x"}))
+    (tmp_path / JOURNAL_FILE).write_text(json.dumps(good) + "\n" + '{"key": "k2", "se')
+    journal = StudyJournal(tmp_path, {"study": "x"}, resume=True)
+    try:
+        assert list(journal.done) == ["k"]
+    finally:
+        journal.close()
+    assert (tmp_path / JOURNAL_FILE).read_text() == json.dumps(good) + "\n"
+
+
+def test_a_second_study_on_one_directory_is_refused_naming_the_holder(tmp_path: Path) -> None:
+    with DirectoryLock(tmp_path, "study"):
+        with pytest.raises(DirectoryLocked, match=rf"pid {os.getpid()} \(study\)"):
+            StudyJournal(tmp_path, {"study": "x"}, resume=False)
+    StudyJournal(tmp_path, {"study": "x"}, resume=False).close()  # free again
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--tasks", "ketchup"], "unknown task of study2 'ketchup'; allowed: Seasoning"),
+        (["--seed", "-1"], "--seed must be in the range [0, 2**63)"),
+        (["--grid", "rationality=1"], "--grid is for the sweep"),
+        (["--executor", "spark"], "unknown executor 'spark'; allowed: process, ray"),
+        (["--address", "auto"], "--address is for --executor ray"),
+    ],
+    ids=["task", "seed", "grid-not-sweep", "executor", "address"],
+)
+def test_bad_study_options_exit_before_any_simulation(args, message, capsys) -> None:
+    with pytest.raises(SystemExit) as exc:
+        study.parse_args(["study2", *args])
+    assert exc.value.code == 2
+    assert message in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("grid", "message"),
+    [
+        ("x=a,b", "unknown operator parameter 'x'; allowed: deadzone_compensation"),
+        ("rationality=", "give one or more numbers after '='"),
+        ("bogus=1", "unknown operator parameter 'bogus'"),
+        ("rationality=a,5", "'a' is not a number"),
+        ("rationality=1e9", "`rationality` must be in the range"),
+        ("rationality", "expected FIELD=V1,V2"),
+    ],
+    ids=["unknown-field", "no-values", "bogus", "not-a-number", "out-of-range", "no-equals"],
+)
+def test_bad_grids_exit_with_the_allowed_values(grid, message, capsys) -> None:
+    with pytest.raises(SystemExit):
+        study.parse_args(["sweep", "--grid", grid])
+    assert message in capsys.readouterr().err
+
+
+def test_outputs_are_checked_before_the_first_episode(tmp_path: Path, capsys) -> None:
+    a_file = tmp_path / "file"
+    a_file.write_text("")
+    assert study.main([*RUN, "--out", str(a_file)]) == 2
+    assert "is a file" in capsys.readouterr().err
+    (tmp_path / "busy" / "report.md").mkdir(parents=True)
+    assert study.main([*RUN, "--out", str(tmp_path / "busy")]) == 2
+    assert "report.md is a directory" in capsys.readouterr().err
+    done = tmp_path / "done"
+    done.mkdir()
+    (done / "run.json").write_text("{}")
+    assert study.main([*RUN, "--out", str(done)]) == 2
+    assert f"--resume {done}" in capsys.readouterr().err
+
+
+def test_resume_takes_the_options_from_the_directory(tmp_path: Path, capsys) -> None:
+    with pytest.raises(SystemExit):
+        study.parse_args(["--resume", str(tmp_path), "--seed", "3"])
+    assert "do not give --seed" in capsys.readouterr().err
+    (tmp_path / "run.json").write_text(json.dumps({"study": "study1", "participants": 2}))
+    args = study.parse_args(["--resume", str(tmp_path)])
+    assert (args.study, args.participants, args.out) == ("study1", 2, tmp_path)
+
+
+def test_workers_are_capped_at_the_cpu_count_unless_forced() -> None:
+    cpus = os.cpu_count() or 1
+    assert LocalExecutor(100_000).workers == cpus
+    assert cap_workers(cpus + 1, force=True) == cpus + 1
+    assert cap_workers(10**9, force=True) == 4096
+    with pytest.raises(ValueError, match="at least 1"):
+        cap_workers(0)

@@ -101,6 +101,9 @@ class DirectoryLock:
             fcntl.flock(fd, fcntl.LOCK_UN)
         os.close(fd)
 
+    def __del__(self) -> None:  # a forgotten lock is released with its object
+        self.release()
+
     def __enter__(self) -> DirectoryLock:
         return self.acquire()
 

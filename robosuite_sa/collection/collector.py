@@ -36,12 +36,14 @@ from robosuite_sa.collection.episode import (
     Episode,
     EpisodeBuffer,
     episode_path,
+    interrupts_deferred,
     list_episode_files,
     write_episode,
 )
 from robosuite_sa.collection.gather import GatherResult, Keep, check_keep, gather
 from robosuite_sa.collection.layout import DEMO_FILE, EPISODES_DIR, DemoFileError
 from robosuite_sa.errors import InvalidConfig
+from robosuite_sa.locking import DirectoryLock, DirectoryLocked
 
 __all__ = [
     "DEVICES",
@@ -56,6 +58,7 @@ __all__ = [
     "build_env",
     "keyboard_source",
     "load_settings",
+    "lock_collection",
     "make_sim_operator",
 ]
 
@@ -122,8 +125,16 @@ class CollectionSettings:
             raise InvalidConfig(f"`horizon` must be at least 1, got {self.horizon}")
         if self.success_hold < 0:
             raise InvalidConfig(f"`success_hold` must be >= 0, got {self.success_hold}")
-        if self.max_fr is not None and not self.max_fr > 0:
-            raise InvalidConfig(f"`max_fr` must be positive, got {self.max_fr}")
+        if self.max_fr is not None and not (_is_number(self.max_fr) and 0 < self.max_fr < 1e6):
+            raise InvalidConfig(
+                f"`max_fr` must be a positive number of steps/s, got {self.max_fr!r}"
+            )
+        for name in ("pos_sensitivity", "rot_sensitivity"):
+            value = getattr(self, name)
+            if not (_is_number(value) and 0 < value <= 10):
+                raise InvalidConfig(f"`{name}` must be in the range (0, 10], got {value!r}")
+        if not (isinstance(self.seed, int) and not isinstance(self.seed, bool) and self.seed >= 0):
+            raise InvalidConfig(f"`seed` must be an integer >= 0, got {self.seed!r}")
         object.__setattr__(self, "robots", tuple(self.robots))
 
     def to_dict(self) -> dict[str, Any]:
@@ -134,9 +145,18 @@ class CollectionSettings:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> CollectionSettings:
-        """Inverse of :meth:`to_dict`, ignoring unknown keys of newer versions."""
+        """Inverse of :meth:`to_dict`, ignoring unknown keys of newer versions.
+
+        Raises:
+            InvalidConfig: if ``data`` is not a mapping or a value is of the wrong kind.
+        """
+        if not isinstance(data, dict):
+            raise InvalidConfig(f"the settings must be a JSON object, got {data!r}")
         names = {f.name for f in fields(cls)}
-        return cls(**{k: v for k, v in data.items() if k in names})
+        try:
+            return cls(**{k: v for k, v in data.items() if k in names})
+        except TypeError as exc:  # e.g. a number where the robots' list belongs
+            raise InvalidConfig(f"the settings hold a value of the wrong kind: {exc}") from exc
 
 
 @dataclass(frozen=True)
@@ -181,6 +201,12 @@ class ActionSource(Protocol):
 
     def end_reason(self) -> EndReason:
         """After :meth:`action` returned None: save, discard or quit."""
+
+
+def _is_number(value: object) -> bool:
+    import math
+
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
 
 
 def make_sim_operator(env: Any, *, seed: int = 0, assisted: bool = True) -> Any:
@@ -341,7 +367,10 @@ def load_settings(directory: str | Path) -> CollectionSettings:
     path = Path(directory) / MANIFEST
     if not path.is_file():
         raise DemoFileError(f"{path}: no such file; {directory} holds no collection session")
-    return CollectionSettings.from_dict(_read_manifest(path)["settings"])
+    try:
+        return CollectionSettings.from_dict(_read_manifest(path)["settings"])
+    except InvalidConfig as exc:
+        raise DemoFileError(f"{path}: {exc}") from exc
 
 
 class Collector:
@@ -372,17 +401,30 @@ class Collector:
         env: Any = None,
         env_info: str | None = None,
     ) -> None:
+        self.directory = Path(directory)
+        self.episodes_dir = self.directory / EPISODES_DIR
+        self.settings = settings
+        self._display: Any = None
+        self.env = None
+        self.lock = lock_collection(self.directory, "resume" if resume else "collect")
+        try:
+            self._setup(resume, source, env, env_info)
+        except BaseException:
+            self.lock.release()
+            raise
+
+    def _setup(self, resume: bool, source: Any, env: Any, env_info: str | None) -> None:
         import robosuite
 
         from robosuite_sa import AssistConfig, SharedAutonomyWrapper
         from robosuite_sa.collection.recording import RecordingWrapper
 
-        self.directory = Path(directory)
-        self.episodes_dir = self.directory / EPISODES_DIR
-        self.settings = settings
+        settings = self.settings
         self._check_directory(resume)
-        self.episodes_dir.mkdir(parents=True, exist_ok=True)
-        self._display: Any = None
+        try:
+            self.episodes_dir.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise DemoFileError(f"cannot create {self.episodes_dir}: {exc.strerror}") from exc
         want_window = settings.device != "sim" and settings.window and _has_display()
         if settings.device == "gamepad" and settings.window and not want_window:
             logger.warning("no display (DISPLAY, WAYLAND_DISPLAY): collecting without a window")
@@ -593,11 +635,12 @@ class Collector:
     def save(self, episode: Episode) -> Path:
         """Write ``episode`` durably as the next episode file."""
         started = time.perf_counter()
-        path = write_episode(
-            episode_path(self.episodes_dir, self.next_index), episode, self.session_attrs
-        )
-        self.last_save_s = time.perf_counter() - started
-        self.next_index += 1
+        with interrupts_deferred():  # Ctrl-C or SIGTERM now: the finished episode is kept
+            path = write_episode(
+                episode_path(self.episodes_dir, self.next_index), episode, self.session_attrs
+            )
+            self.last_save_s = time.perf_counter() - started
+            self.next_index += 1
         return path
 
     def kept(self, outcome: EpisodeOutcome) -> bool:
@@ -615,14 +658,18 @@ class Collector:
         """Collect until ``episodes`` demos are kept (None: until the operator quits), then
         gather ``demo.hdf5``, also on Ctrl-C or an error.
 
+        The directory's lock, taken in ``__init__``, is held until the run ends.
+
         Args:
             episodes: demos to keep under the keep policy in this run.
             max_attempts: stop after this many episodes even if fewer were kept.
             progress: show a tqdm bar of kept demos.
             on_episode: called after every episode (logging, tests).
         """
+        self.lock.acquire()  # held since __init__, or taken again for a second run
         report = CollectionReport()
         bar = self._progress(episodes) if progress else None
+        first_index = self.next_index
         try:
             for _ in self._attempts(max_attempts):
                 if episodes is not None and report.kept >= episodes:
@@ -649,7 +696,16 @@ class Collector:
         finally:
             if bar is not None:
                 bar.close()
-            report.gathered = self.gather()
+            # an interrupt held during a save arrives after it: count that file too
+            for index in range(first_index + len(report.saved), self.next_index):
+                report.saved.append(episode_path(self.episodes_dir, index))
+            try:
+                with interrupts_deferred():  # the assembly finishes; the signal follows
+                    report.gathered = self.gather()
+            except KeyboardInterrupt:
+                report.interrupted = True
+            finally:
+                self.lock.release()  # the session is over: gather or --resume may follow
         return report
 
     def _attempts(self, max_attempts: int | None) -> Iterator[int]:
@@ -664,15 +720,46 @@ class Collector:
         return tqdm(total=episodes, unit="demo", desc=f"collect {self.settings.task}")
 
     def gather(self) -> GatherResult:
-        """Rebuild ``demo.hdf5`` from the episode files."""
+        """Rebuild ``demo.hdf5`` from the episode files (under this collector's lock)."""
         keep: Keep = check_keep(self.settings.keep)
-        return gather(self.directory, keep)
+        if not self.lock.held:
+            self.lock.acquire()
+            try:
+                return gather(self.directory, keep, lock=False)
+            finally:
+                self.lock.release()
+        return gather(self.directory, keep, lock=False)
 
     def close(self) -> None:
-        """Close the window and the env."""
-        if self._display is not None:
-            self._display.close()
-        self.env.close()
+        """Close the window and the env; release the directory's lock."""
+        try:
+            if self._display is not None:
+                self._display.close()
+            if self.env is not None:
+                self.env.close()
+        finally:
+            self.lock.release()
+
+
+def lock_collection(directory: Path, purpose: str) -> DirectoryLock:
+    """Create ``directory`` if needed and take its lock for ``purpose``.
+
+    Raises:
+        DemoFileError: if it is a file, cannot be created or written (unwritable, immutable).
+        DirectoryLocked: if a live collector or gather holds it, naming its pid.
+    """
+    if directory.exists() and not directory.is_dir():
+        raise DemoFileError(f"--directory {directory} is a file; give a directory")
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        return DirectoryLock(directory, purpose).acquire()
+    except DirectoryLocked:
+        raise
+    except OSError as exc:
+        raise DemoFileError(
+            f"--directory {directory} is not writable ({exc.strerror}); give a directory you "
+            "can write"
+        ) from exc
 
 
 def _has_display() -> bool:

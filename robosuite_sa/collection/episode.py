@@ -13,11 +13,14 @@ rebuilt from the episode files alone.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import os
 import re
-from collections.abc import Callable, Mapping
+import signal
+import threading
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -34,6 +37,7 @@ __all__ = [
     "atomic_write_hdf5",
     "episode_path",
     "fsync_directory",
+    "interrupts_deferred",
     "list_episode_files",
     "read_session_attrs",
     "write_episode",
@@ -58,6 +62,37 @@ def fsync_directory(directory: Path) -> None:
         logger.debug("fsync of directory %s not supported", directory)
     finally:
         os.close(fd)
+
+
+@contextlib.contextmanager
+def interrupts_deferred() -> Iterator[None]:
+    """Hold Ctrl-C and SIGTERM until the block ends, then deliver the first one caught.
+
+    A finished episode's write (or an assembly) runs to its end instead of being thrown away.
+    Python runs signal handlers in the main thread only, so outside it this does nothing.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list[int] = []
+
+    def hold(signum: int, frame: Any) -> None:
+        caught.append(signum)
+
+    previous = {sig: signal.signal(sig, hold) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    if caught:  # deliver it now, as it would have been: the handler, or the default action
+        handler = previous[signal.Signals(caught[0])]
+        if callable(handler):
+            handler(caught[0], None)
+        elif handler == signal.SIG_DFL:
+            if caught[0] == signal.SIGINT:
+                raise KeyboardInterrupt
+            os.kill(os.getpid(), caught[0])
 
 
 def atomic_write_hdf5(path: Path, fill: Callable[[Any], None]) -> Path:

@@ -103,12 +103,15 @@ def _existing_sources(path: Path) -> list[tuple[str, str | None]]:
         return [(name, f["data"][name].attrs.get("episode")) for name in f["data"]]
 
 
-def gather(directory: str | Path, keep: Keep = "success") -> GatherResult:
+def gather(directory: str | Path, keep: Keep = "success", *, lock: bool = True) -> GatherResult:
     """Rebuild ``directory/demo.hdf5`` from ``directory/episodes/ep_*.hdf5``.
 
     Args:
         directory: the collection directory.
         keep: ``success``: only successful episodes (robosuite's rule); ``all``: every one.
+        lock: take the directory's lock for the gather (a collector that holds it passes
+            False); while a live collector holds it, nothing is touched: its temporary files
+            are its own.
 
     Returns:
         What was written and skipped.
@@ -117,15 +120,33 @@ def gather(directory: str | Path, keep: Keep = "success") -> GatherResult:
         DemoFileError: if the episode files disagree on the env, or an existing
             ``demo.hdf5`` would lose demos (or is foreign or damaged); nothing is written then.
         UnknownName: for an unknown ``keep``.
+        DirectoryLocked: while a live collector (or another gather) holds the directory.
     """
+    keep = check_keep(keep)
+    directory = Path(directory)
+    if not directory.is_dir():
+        raise DemoFileError(f"{directory}: no such collection directory")
+    if not lock:
+        return _gather(directory, keep)
+    from robosuite_sa.locking import DirectoryLock, DirectoryLocked
+
+    try:
+        with DirectoryLock(directory, "gather"):
+            return _gather(directory, keep)
+    except DirectoryLocked as exc:
+        raise DirectoryLocked(
+            f"{exc}; a collector rebuilds demo.hdf5 itself when it ends, so gather is needed "
+            "only after a crash"
+        ) from None
+    except PermissionError as exc:
+        raise DemoFileError(f"{directory} is not writable: {exc.strerror}") from exc
+
+
+def _gather(directory: Path, keep: Keep) -> GatherResult:
     import h5py
     import robosuite
 
-    keep = check_keep(keep)
-    directory = Path(directory)
     episodes_dir = directory / EPISODES_DIR
-    if not directory.is_dir():
-        raise DemoFileError(f"{directory}: no such collection directory")
     removed = _remove_partials(directory, episodes_dir)
     readable: list[tuple[Path, dict[str, str], bool]] = []
     damaged: list[Path] = []

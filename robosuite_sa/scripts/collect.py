@@ -11,7 +11,10 @@ Every finished episode is durable in DIR/episodes/ before the next starts; a cra
 ``kill -9`` loses at most the episode in progress, and ``gather`` (or ``--resume``) rebuilds
 demo.hdf5 from the episode files. Gamepad: Back stops and saves the episode, Start discards
 it and restarts; keyboard (window): Enter saves, R discards, Esc quits. Ctrl-C ends the
-session, discarding the episode in progress.
+session, discarding the episode in progress (a finished episode being written is kept);
+SIGTERM does the same. The directory is locked while a collector or ``gather`` uses it: a
+second one is refused with the holder's pid. Exit codes: 0 demo.hdf5 written, 1 none written
+(no episode qualified), 2 a bad option or directory, 130 interrupted.
 """
 
 from __future__ import annotations
@@ -128,7 +131,39 @@ def parse_collect_args(argv: Sequence[str] | None = None) -> tuple[Any, Any]:
         settings = replace(base, **changes)
     except ValueError as exc:
         parser.error(str(exc))
+    # names read back from a (hand-edited) collection.json are checked like the flags
+    where = f" (in {args.directory}/collection.json)" if args.resume else ""
+    for key, allowed in names.items():
+        value = getattr(settings, key)
+        if value not in allowed:
+            parser.error(f"unknown {key} {value!r}{where}; allowed: {', '.join(allowed)}")
+    for robot in settings.robots:
+        if robot not in ROBOTS:
+            parser.error(f"unknown robot {robot!r}{where}; allowed: {', '.join(ROBOTS)}")
+    if len(settings.robots) != 1:
+        parser.error(f"one single-arm robot, got {list(settings.robots)}{where}")
+    if settings.controller is not None:
+        _check_controller(parser, settings.controller, settings.robots[0])
     return settings, args
+
+
+def _check_controller(parser: argparse.ArgumentParser, controller: str, robot: str) -> None:
+    """Exit with a clear message unless robosuite can load ``controller`` for ``robot``."""
+    from robosuite.controllers import load_composite_controller_config
+    from robosuite.controllers.composite import ALL_COMPOSITE_CONTROLLERS
+
+    if controller.lower().endswith(".json") or "/" in controller:
+        if not Path(controller).is_file():
+            parser.error(f"--controller {controller}: no such controller JSON file")
+    elif controller not in ALL_COMPOSITE_CONTROLLERS:
+        parser.error(
+            f"unknown controller {controller!r}; allowed: "
+            f"{', '.join(sorted(ALL_COMPOSITE_CONTROLLERS))} or a controller JSON file"
+        )
+    try:
+        load_composite_controller_config(controller=controller, robot=robot)
+    except Exception as exc:  # robosuite raises bare exceptions of several kinds here
+        parser.error(f"--controller {controller}: robosuite cannot load it ({exc})")
 
 
 def parse_gather_args(argv: Sequence[str]) -> argparse.Namespace:
@@ -148,6 +183,7 @@ def parse_gather_args(argv: Sequence[str]) -> argparse.Namespace:
 def _gather_main(argv: Sequence[str]) -> int:
     from robosuite_sa.collection import DemoFileError, gather, load_settings
     from robosuite_sa.collection.gather import describe
+    from robosuite_sa.locking import DirectoryLocked
 
     args = parse_gather_args(argv)
     keep = args.keep
@@ -158,9 +194,12 @@ def _gather_main(argv: Sequence[str]) -> int:
             keep = "success"
     try:
         result = gather(args.directory, keep)
-    except DemoFileError as exc:
+    except (DemoFileError, DirectoryLocked) as exc:
         print(f"robosuite-sa-collect gather: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("robosuite-sa-collect gather: interrupted; demo.hdf5 is unchanged", file=sys.stderr)
+        return 130
     for line in describe(result):
         print(line)
     return 0 if result.path is not None else 1
@@ -180,6 +219,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     from robosuite_sa.collection import Collector, DemoFileError
     from robosuite_sa.collection.gather import describe
     from robosuite_sa.errors import InvalidConfig
+    from robosuite_sa.locking import DirectoryLocked
 
     not_found: tuple[type[BaseException], ...] = ()
     if settings.device == "gamepad":
@@ -188,7 +228,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         not_found = (GamepadNotFound,)
     try:
         collector = Collector(args.directory, settings, resume=args.resume)
-    except (DemoFileError, InvalidConfig) as exc:
+    except (DemoFileError, InvalidConfig, DirectoryLocked) as exc:
         print(f"robosuite-sa-collect: error: {exc}", file=sys.stderr)
         return 2
     except not_found as exc:  # its message lists what SDL sees
@@ -217,6 +257,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     except DemoFileError as exc:
         print(f"robosuite-sa-collect: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # a second interrupt while the session was closing
+        print(
+            f"robosuite-sa-collect: interrupted; the finished episodes are in "
+            f"{collector.episodes_dir}; `robosuite-sa-collect gather {args.directory}` "
+            "rebuilds demo.hdf5",
+            file=sys.stderr,
+        )
+        return 130
     finally:
         signal.signal(signal.SIGTERM, previous)
         collector.close()
@@ -233,6 +281,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if report.interrupted:
         print("interrupted: the episode in progress was discarded")
         return 130
+    if report.gathered is None or report.gathered.path is None:
+        return 1  # no demo.hdf5: `describe` said why
     return 0
 
 

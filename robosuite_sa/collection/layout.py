@@ -40,6 +40,7 @@ __all__ = [
     "DemoFileError",
     "DemoFileSummary",
     "check_demo_group",
+    "check_demo_values",
     "check_hdf5",
     "demo_sort_key",
 ]
@@ -180,3 +181,94 @@ def _check_open_file(f: Any, path: Path) -> DemoFileSummary:
         raise DemoFileError(f"{path}: `data` holds no demo_N groups")
     steps = tuple(check_demo_group(data[d], f"{path}: data/{d}") for d in demos)
     return DemoFileSummary(path=path, env=str(data.attrs["env"]), demos=tuple(demos), steps=steps)
+
+
+#: ``(dimensions, kind)`` of every per-step dataset: ``f`` real numbers (finite), ``b``
+#: booleans or integers, ``s`` strings.
+_STEP_KINDS: dict[str, tuple[int, str]] = {
+    "states": (2, "f"),
+    "actions": (2, "f"),
+    "human_actions": (2, "f"),
+    "robot_actions": (2, "f"),
+    "alpha": (1, "f"),
+    "belief": (2, "f"),
+    "goal_names": (2, "s"),
+    "phase": (1, "s"),
+    "intended_goal": (1, "s"),
+    "rewards": (1, "f"),
+    "dones": (1, "b"),
+}
+
+
+def check_demo_values(group: Any, where: str) -> None:
+    """Check what a demo's datasets hold, after :func:`check_demo_group` checked its layout.
+
+    Every per-step dataset has its number of dimensions and kind (numbers, flags, strings);
+    states, actions and every numeric stream are finite (``belief`` is NaN exactly where
+    ``goal_names`` pads, and in [0, 1] elsewhere; ``alpha`` is in [0, 1]); ``ep_meta`` (if
+    present) and ``assist_config`` are JSON objects and ``model_file`` is MuJoCo XML.
+
+    Raises:
+        DemoFileError: naming the demo and the first dataset or attribute that is wrong.
+    """
+    import json
+
+    import numpy as np
+
+    for name, (ndim, kind) in _STEP_KINDS.items():
+        dataset = group[name]
+        if dataset.ndim != ndim:
+            raise DemoFileError(
+                f"{where}: `{name}` has {dataset.ndim} dimension(s) (shape {dataset.shape}); "
+                f"it must have {ndim}"
+            )
+        dtype = dataset.dtype
+        if kind == "s":
+            if dtype.kind not in "SUO":
+                raise DemoFileError(f"{where}: `{name}` must hold strings, it holds {dtype}")
+            continue
+        if kind == "b":
+            if dtype.kind not in "biu":
+                raise DemoFileError(f"{where}: `{name}` must hold flags, it holds {dtype}")
+            continue
+        if dtype.kind not in "fiu":
+            raise DemoFileError(f"{where}: `{name}` must hold numbers, it holds {dtype}")
+        values = np.asarray(dataset[()], dtype=np.float64)
+        bad = ~np.isfinite(values)
+        if name == "belief":
+            names = np.asarray(group["goal_names"][()])
+            if names.shape != values.shape:
+                raise DemoFileError(
+                    f"{where}: `belief` has shape {values.shape} but `goal_names` {names.shape}"
+                )
+            padding = np.vectorize(lambda x: len(x) == 0, otypes=[bool])(names)
+            bad = np.where(padding, ~np.isnan(values), bad)
+            values = np.where(padding, 0.0, values)
+        if bad.any():
+            row = int(np.argwhere(bad)[0][0])
+            raise DemoFileError(
+                f"{where}: `{name}` holds {int(bad.sum())} NaN or infinite value(s) (first at "
+                f"step {row}); the demo is damaged"
+            )
+        if name in ("alpha", "belief") and ((values < 0) | (values > 1)).any():
+            raise DemoFileError(f"{where}: `{name}` holds values outside [0, 1]")
+    for attr in ("ep_meta", "assist_config"):
+        if attr not in group.attrs:
+            continue
+        try:
+            value = json.loads(_attr_text(group.attrs[attr]))
+        except (ValueError, TypeError) as exc:
+            raise DemoFileError(f"{where}: attribute `{attr}` is not JSON: {exc}") from exc
+        if not isinstance(value, dict):
+            raise DemoFileError(f"{where}: attribute `{attr}` is not a JSON object")
+    model = _attr_text(group.attrs["model_file"]).lstrip()
+    if not model.startswith("<"):
+        raise DemoFileError(f"{where}: attribute `model_file` is not MuJoCo XML")
+
+
+def _attr_text(value: Any) -> str:
+    if isinstance(value, bytes):
+        return value.decode("utf-8", errors="replace")
+    if not isinstance(value, str):
+        raise TypeError(f"expected a string, got {type(value).__name__}")
+    return value

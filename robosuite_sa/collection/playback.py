@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from robosuite_sa.collection.layout import DemoFileError, check_demo_group
+from robosuite_sa.collection.layout import DemoFileError, check_demo_group, check_demo_values
 
 __all__ = ["PlaybackResult", "hud_at", "make_playback_env", "playback_demo"]
 
@@ -67,15 +67,21 @@ def make_playback_env(data_attrs: Any, *, offscreen: bool = False) -> Any:
         raise DemoFileError(f"`data` attribute `env_info` is not JSON: {exc}") from exc
     if not isinstance(env_info, dict) or "env_name" not in env_info:
         raise DemoFileError("`data` attribute `env_info` does not name an env (`env_name`)")
-    return robosuite.make(
-        **env_info,
-        has_renderer=False,
-        has_offscreen_renderer=offscreen,
-        ignore_done=True,
-        use_camera_obs=False,
-        reward_shaping=True,
-        control_freq=20,
-    )
+    try:
+        return robosuite.make(
+            **env_info,
+            has_renderer=False,
+            has_offscreen_renderer=offscreen,
+            ignore_done=True,
+            use_camera_obs=False,
+            reward_shaping=True,
+            control_freq=20,
+        )
+    except Exception as exc:  # robosuite raises bare exceptions of many kinds for a bad config
+        raise DemoFileError(
+            f"`data` attribute `env_info` does not make an env robosuite knows "
+            f"({env_info.get('env_name')!r}): {type(exc).__name__}: {exc}"
+        ) from exc
 
 
 def _reset_to_demo(env: Any, group: Any) -> None:
@@ -145,9 +151,16 @@ def playback_demo(
             not fit the env (another robot or task).
     """
     steps = check_demo_group(group, name)
+    check_demo_values(group, name)  # NaN, strings or 1-D where numbers belong: a clear error
     states = np.asarray(group["states"][()], dtype=np.float64)
     actions = np.asarray(group["actions"][()], dtype=np.float64)
-    _reset_to_demo(env, group)
+    try:
+        _reset_to_demo(env, group)
+    except Exception as exc:  # MuJoCo's and robosuite's errors on a model they cannot load
+        raise DemoFileError(
+            f"{name}: its `model_file` or `ep_meta` does not load in the env from `env_info`: "
+            f"{type(exc).__name__}: {exc}"
+        ) from exc
     state_size = len(env.sim.get_state().flatten())
     if states.shape[1] != state_size or actions.shape[1] != env.action_dim:
         raise DemoFileError(

@@ -96,15 +96,17 @@ def run_playback(args: argparse.Namespace) -> list[Any]:
             current: dict[str, Any] = {}
             for name in demos:
                 current["group"] = f["data"][name]
-                results.append(
-                    playback_demo(
+                try:
+                    result = playback_demo(
                         env,
                         f["data"][name],
                         use_actions=args.use_actions,
                         frame_sink=sink,
                         name=name,
                     )
-                )
+                except DemoFileError as exc:
+                    raise DemoFileError(f"{args.file}: {exc}") from exc
+                results.append(result)
         finally:
             if video is not None:
                 video.close()
@@ -126,6 +128,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         results = run_playback(args)
     except DemoFileError as exc:
         print(f"robosuite-sa-playback: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # h5py on a dataset damaged past the checks, or the video path
+        print(f"robosuite-sa-playback: error: {args.file}: {exc}", file=sys.stderr)
         return 2
     how = "actions replayed" if args.use_actions else "states restored"
     print(f"{args.file}: {len(results)} demo(s), {how}")

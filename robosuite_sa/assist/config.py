@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass, replace
 from typing import Any, Literal
 
-from ..errors import InvalidConfig, unknown_name
+from ..errors import InvalidConfig, check_number, is_number, unknown_name
 
 __all__ = [
     "INTERFACE_MODES",
@@ -35,15 +34,37 @@ PRESETS: tuple[str, ...] = ("paper", "reference")
 #: default Panda OSC_POSE controller at 20 Hz (steady end-effector speed 0.256 m/s per unit
 #: action; `benchmarks/calibrate_k.py` re-measures it for any robot).
 PANDA_K_20HZ = 0.0128
+_NUMBER_FIELDS = (
+    "beta",
+    "k",
+    "max_belief",
+    "gain",
+    "alpha_min",
+    "alpha_max",
+    "alpha_start",
+    "step_up",
+    "step_down",
+    "input_threshold",
+    "confidence_margin",
+    "alpha_unconfident",
+)
 
 
 def _check_range(name: str, value: float, lo: float, hi: float, *, lo_open: bool = False) -> None:
-    if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
-        raise InvalidConfig(f"`{name}` must be a finite number, got {value!r}")
-    bad_lo = value <= lo if lo_open else value < lo
-    if bad_lo or value > hi:
-        left = "(" if lo_open else "["
-        raise InvalidConfig(f"`{name}` must be in the range {left}{lo}, {hi}], got {value!r}")
+    check_number(name, value, lo, hi, lo_open=lo_open)
+
+
+def _as_floats(config: Any, names: tuple[str, ...]) -> None:
+    """Store numpy scalars (np.int64(60)) as plain floats: the config stays JSON-able."""
+    for name in names:
+        value = getattr(config, name)
+        if value is not None and is_number(value):
+            object.__setattr__(config, name, float(value))
+
+
+def _check_choice(name: str, value: object, allowed: tuple[str, ...]) -> None:
+    if not isinstance(value, str) or value not in allowed:
+        raise unknown_name(name, value, allowed)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -87,12 +108,9 @@ class AssistConfig:
     """Alpha applied while the confidence gate is closed; required with the margin; [0, 1]."""
 
     def __post_init__(self) -> None:
-        if self.mode not in MODES:
-            raise unknown_name("mode", self.mode, MODES)
-        if self.normalizer not in NORMALIZERS:
-            raise unknown_name("normalizer", self.normalizer, NORMALIZERS)
-        if self.target not in TARGETS:
-            raise unknown_name("target", self.target, TARGETS)
+        _check_choice("mode", self.mode, MODES)  # a list or None: the same clear error
+        _check_choice("normalizer", self.normalizer, NORMALIZERS)
+        _check_choice("target", self.target, TARGETS)
         _check_range("beta", self.beta, 0.0, 1e6, lo_open=True)
         _check_range("k", self.k, 0.0, 1.0, lo_open=True)
         _check_range("max_belief", self.max_belief, 0.5, 1.0, lo_open=True)
@@ -112,6 +130,7 @@ class AssistConfig:
         if self.confidence_margin is not None and self.alpha_unconfident is not None:
             _check_range("confidence_margin", self.confidence_margin, 0.0, 1.0)
             _check_range("alpha_unconfident", self.alpha_unconfident, 0.0, 1.0)
+        _as_floats(self, _NUMBER_FIELDS)
 
     @property
     def assists(self) -> bool:
@@ -139,7 +158,11 @@ class AssistConfig:
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> AssistConfig:
         """Inverse of :meth:`to_dict`; unknown keys raise InvalidConfig naming them."""
+        if not isinstance(data, dict):
+            raise InvalidConfig(f"an AssistConfig must be a mapping of fields, got {data!r}")
         fields = set(cls.__dataclass_fields__)
+        if not all(isinstance(k, str) for k in data):
+            raise InvalidConfig(f"AssistConfig field names must be strings, got {list(data)}")
         extra = sorted(set(data) - fields)
         if extra:
             raise InvalidConfig(

@@ -10,7 +10,22 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InvalidInput
 
-__all__ = ["GoalSet", "check_goal_names"]
+__all__ = ["MAX_POSITION_M", "GoalSet", "check_goal_names", "check_position_range"]
+
+MAX_POSITION_M = 1000.0
+"""Largest coordinate (m, world frame) of a goal or the end effector the core accepts. A robot
+works within metres of its base; beyond a kilometre a coordinate is a unit or sensor error,
+and squared distances of 1e155 m overflow to inf and NaN beliefs."""
+
+
+def check_position_range(values: NDArray[np.float64], name: str) -> None:
+    """Raise InvalidInput unless every coordinate of ``values`` is within +-MAX_POSITION_M."""
+    largest = float(np.max(np.abs(values))) if values.size else 0.0
+    if largest > MAX_POSITION_M:
+        raise InvalidInput(
+            f"`{name}` must be positions in metres within +-{MAX_POSITION_M:g} m of the world "
+            f"origin, got a coordinate of {largest:.3g} m"
+        )
 
 
 def check_goal_names(names: Sequence[str], *, allow_none: bool = False) -> tuple[str, ...]:
@@ -63,6 +78,7 @@ class GoalSet:
             )
         if not np.all(np.isfinite(pos)):
             raise InvalidInput("`positions` must be finite (no NaN or inf)")
+        check_position_range(pos, "positions")
         pos.setflags(write=False)
         object.__setattr__(self, "names", names_t)
         object.__setattr__(self, "positions", pos)

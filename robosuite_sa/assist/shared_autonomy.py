@@ -11,7 +11,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import InvalidInput
 from . import model
 from .config import AssistConfig
-from .goals import GoalSet
+from .goals import MAX_POSITION_M, GoalSet, check_position_range
 
 __all__ = ["AssistStep", "SharedAutonomy", "as_vector"]
 
@@ -166,12 +166,17 @@ class SharedAutonomy:
 
         Raises:
             RuntimeError: if :meth:`reset` was never called.
-            InvalidInput: on a wrong shape, NaN or inf.
+            InvalidInput: on a wrong shape, NaN or inf, or an ``eef_pos`` coordinate beyond
+                :data:`~robosuite_sa.assist.goals.MAX_POSITION_M`; the state is then unchanged.
         """
         if self._goals is None:
             raise RuntimeError("SharedAutonomy.step() called before reset(goals)")
         cfg = self.config
         s = as_vector(eef_pos, "eef_pos")
+        # Checked before any state changes: a bad step raises and leaves belief and alpha as
+        # they were, so the next valid step carries on.
+        if max(map(abs, s.tolist())) > MAX_POSITION_M:
+            check_position_range(s, "eef_pos")
         # Three entries: plain floats are cheaper than numpy calls here.
         hx, hy, hz = (
             min(max(x, -1.0), 1.0)

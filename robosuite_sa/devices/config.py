@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 from robosuite_sa.devices.profiles import GamepadProfile, get_profile
-from robosuite_sa.errors import InvalidConfig, unknown_name
+from robosuite_sa.errors import InvalidConfig, is_number, unknown_name
 
 __all__ = ["OUTPUT_AXES", "GamepadConfig"]
 
@@ -15,7 +14,7 @@ OUTPUT_AXES: tuple[str, ...] = ("x", "y", "z", "roll", "pitch", "yaw")
 
 
 def _check_range(name: str, value: object, low: float, high: float, *, open_low: bool) -> None:
-    ok = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+    ok = is_number(value)  # numpy scalars too
     ok = ok and (low < value if open_low else low <= value) and value <= high
     if not ok:
         bracket = "(" if open_low else "["

@@ -176,6 +176,12 @@ class GamepadProfile:
             _check_index("hat", self.hat, where)
         if isinstance(self.inverted_axes, str):
             raise InvalidConfig(f"{where}: `inverted_axes` must be a list of axis names")
+        for axis in self.inverted_axes:
+            if not isinstance(axis, str):
+                raise InvalidConfig(
+                    f"{where}: `inverted_axes` must be axis names (strings), got {axis!r}; "
+                    f"allowed: {', '.join(axes)}"
+                )
         inverted = frozenset(self.inverted_axes)
         for axis in sorted(inverted):
             if axis not in axes:
@@ -349,7 +355,11 @@ def profile_from_mapping(data: Mapping[str, Any], source: str = "<mapping>") -> 
     match = data.get("match", ())
     inverted = data.get("inverted_axes", ())
     for key, value in (("match", match), ("inverted_axes", inverted)):
-        if isinstance(value, str) or not isinstance(value, list | tuple):
+        if (
+            isinstance(value, str)
+            or not isinstance(value, list | tuple)
+            or not all(isinstance(v, str) for v in value)
+        ):
             raise InvalidConfig(f"{source}: `{key}` must be a list of strings, got {value!r}")
     try:
         return GamepadProfile(
@@ -375,7 +385,12 @@ def load_profile(path: str | Path) -> GamepadProfile:
     """
     path = Path(path)
     suffix = path.suffix.lower()
-    text = path.read_text(encoding="utf-8")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise InvalidConfig(
+            f"{path}: not UTF-8 text (byte {exc.start}); save the profile as UTF-8 JSON or TOML"
+        ) from None
     try:
         if suffix == ".json":
             data = json.loads(text)

@@ -32,7 +32,7 @@ from robosuite.utils.placement_samplers import UniformRandomSampler
 from robosuite_sa.assist.goals import GoalSet
 from robosuite_sa.envs import objects as kobj
 from robosuite_sa.envs.base import SharedAutonomyEnv
-from robosuite_sa.errors import InvalidConfig, unknown_name
+from robosuite_sa.errors import check_number, unknown_name
 
 __all__ = ["KitchenEnv"]
 
@@ -98,11 +98,10 @@ class KitchenEnv(SharedAutonomyEnv):
     ) -> None:
         if target is not None and target not in self.TARGETS:
             raise unknown_name("target", target, self.TARGETS)
-        if not 0.0 <= jitter <= self.MAX_JITTER:
-            raise InvalidConfig(f"`jitter` must be in [0, {self.MAX_JITTER}] m, got {jitter}")
+        jitter = check_number("jitter", jitter, 0.0, self.MAX_JITTER, unit=" m")
         self._fixed_target = target
         self.target = target if target is not None else self.TARGETS[0]
-        self.jitter = float(jitter)
+        self.jitter = jitter
         self.items: dict[str, kobj.KitchenItem] = {}
         self.base_pos: dict[str, NDArray[np.float64]] = {}
         self._held = False

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numbers
 from typing import Any, ClassVar
 
 import numpy as np
@@ -52,10 +53,10 @@ class ReachCube(SharedAutonomyEnv):
     def __init__(
         self, robots: str | list[str], *, layout: int | None = None, **kwargs: Any
     ) -> None:
-        valid = isinstance(layout, int) and not isinstance(layout, bool)
+        valid = isinstance(layout, numbers.Integral) and not isinstance(layout, bool)
         if layout is not None and not (valid and 0 <= layout < len(self.LAYOUTS)):
             raise unknown_name("layout", layout, [*range(len(self.LAYOUTS)), None])
-        self.layout = layout
+        self.layout = None if layout is None else int(layout)  # np.int64(1) is layout 1
         self.cubes: dict[str, BoxObject] = {}
         super().__init__(robots, **kwargs)
 

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from robosuite_sa.assist.config import MODES, PRESETS
@@ -18,6 +20,8 @@ __all__ = [
     "TASKS",
     "SessionConfig",
     "add_session_arguments",
+    "check_output_dir",
+    "check_output_file",
     "configure_logging",
     "make_session_env",
     "resolve_name",
@@ -119,3 +123,28 @@ def make_session_env(cfg: SessionConfig, **overrides: Any) -> Any:
     }
     kwargs.update(overrides)
     return suite.make(cfg.task, **kwargs)
+
+
+def check_output_dir(parser: argparse.ArgumentParser, path: Path, flag: str = "--out") -> Path:
+    """``path`` as an output directory, created now; exits with a clear message if it is a
+    file, cannot be created or is not writable (before any simulation starts)."""
+    if path.exists() and not path.is_dir():
+        parser.error(f"{flag} {path} is a file; give a directory")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        parser.error(f"{flag} {path}: cannot create it ({exc.strerror})")
+    if not os.access(path, os.W_OK | os.X_OK):
+        parser.error(f"{flag} {path} is not writable")
+    return path
+
+
+def check_output_file(parser: argparse.ArgumentParser, path: Path, flag: str) -> Path:
+    """``path`` as an output file: its directory is created now; exits with a clear message if
+    ``path`` is a directory or cannot be written (before any simulation starts)."""
+    if path.is_dir():
+        parser.error(f"{flag} {path} is a directory; give a file name")
+    check_output_dir(parser, path.parent if str(path.parent) else Path("."), flag=f"{flag} in")
+    if path.exists() and not os.access(path, os.W_OK):
+        parser.error(f"{flag} {path} is not writable")
+    return path

@@ -20,6 +20,7 @@ from robosuite_sa.scripts._common import (
     TASKS,
     SessionConfig,
     add_session_arguments,
+    check_output_dir,
     configure_logging,
     make_session_env,
     session_from_args,
@@ -61,7 +62,9 @@ def parse_args(argv: Sequence[str] | None = None) -> DemoConfig:
     args = parser.parse_args(argv)
     if args.horizon is not None and args.horizon < 1:
         parser.error(f"--horizon must be at least 1, got {args.horizon}")
-    return DemoConfig(**session_from_args(parser, args), out=args.out, horizon=args.horizon)
+    session = session_from_args(parser, args)
+    check_output_dir(parser, args.out)  # before the env is built, not after the episode
+    return DemoConfig(**session, out=args.out, horizon=args.horizon)
 
 
 def run_demo(cfg: DemoConfig) -> DemoResult:

@@ -19,7 +19,12 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from robosuite_sa.scripts._common import CAMERAS, configure_logging, resolve_name
+from robosuite_sa.scripts._common import (
+    CAMERAS,
+    check_output_file,
+    configure_logging,
+    resolve_name,
+)
 
 __all__ = ["main", "parse_args", "run_playback"]
 
@@ -52,6 +57,8 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
         parser.error(f"--demo must be at least 1, got {args.demo}")
     if args.file.is_dir():
         args.file = args.file / "demo.hdf5"
+    if args.video is not None:
+        check_output_file(parser, args.video, "--video")
     return args
 
 

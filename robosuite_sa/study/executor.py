@@ -125,15 +125,15 @@ class LocalExecutor:
             pending = set(futures)
             while pending:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
-                for fut in done:
-                    try:
-                        result = fut.result()
-                    except BrokenProcessPool as exc:
-                        raise WorkerDied(
-                            "a worker process died (killed or out of memory); the episodes "
-                            "it and the other workers were running are lost"
-                        ) from exc
-                    yield futures[fut], result
+                broken = [f for f in done if isinstance(f.exception(), BrokenProcessPool)]
+                for fut in done:  # every episode that did finish is handed on first
+                    if fut not in broken:
+                        yield futures[fut], fut.result()
+                if broken:
+                    raise WorkerDied(
+                        "a worker process died (killed or out of memory); the episodes it and "
+                        "the other workers were running are lost"
+                    ) from broken[0].exception()
         finally:
             self.close()
 

@@ -206,3 +206,26 @@ def test_workers_are_capped_at_the_cpu_count_unless_forced() -> None:
     assert cap_workers(10**9, force=True) == 4096
     with pytest.raises(ValueError, match="at least 1"):
         cap_workers(0)
+
+
+@pytest.mark.sim
+def test_a_sweep_runs_every_cell_through_one_journal_and_resumes_to_the_same_table(
+    tmp_path: Path,
+) -> None:
+    out = tmp_path / "sweep"
+    args = ["sweep", "--grid", "rationality=5,80", "--participants", "1", "--horizon", "20"]
+    assert study.main([*args, "--no-progress", "--out", str(out)]) == 0
+    table = (out / "sweep.csv").read_text()
+    assert len(table.splitlines()) == 1 + 2  # header and two cells
+    lines = (out / JOURNAL_FILE).read_text().splitlines()
+    assert len(lines) == 2 * 2  # two cells x one participant x two modes
+    keys = {tuple(json.loads(json.loads(line)["key"])[::3]) for line in lines}
+    assert keys == {
+        ("sweep rationality=5", "communication"),
+        ("sweep rationality=5", "aligned"),
+        ("sweep rationality=80", "communication"),
+        ("sweep rationality=80", "aligned"),
+    }
+    (out / JOURNAL_FILE).write_text("\n".join(lines[:3]) + "\n")  # as if killed after three
+    assert study.main(["--resume", str(out), "--no-progress"]) == 0
+    assert (out / "sweep.csv").read_text() == table

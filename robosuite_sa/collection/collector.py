@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import json
 import logging
+import os
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import asdict, dataclass, field, fields
@@ -750,12 +751,19 @@ def lock_collection(directory: Path, purpose: str) -> DirectoryLock:
     """
     if directory.exists() and not directory.is_dir():
         raise DemoFileError(f"--directory {directory} is a file; give a directory")
+    lock = DirectoryLock(directory, purpose)
     try:
         directory.mkdir(parents=True, exist_ok=True)
-        return DirectoryLock(directory, purpose).acquire()
+        lock.acquire()
+        # an immutable or read-only directory may still let the lock file be opened: probe it
+        probe = directory / f".write-test-{os.getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+        return lock
     except DirectoryLocked:
         raise
     except OSError as exc:
+        lock.release()
         raise DemoFileError(
             f"--directory {directory} is not writable ({exc.strerror}); give a directory you "
             "can write"

@@ -180,6 +180,8 @@ class RayExecutor:
         self.workers = None if workers is None else cap_workers(workers, force=True)
         self._actors: list[Any] = []
         self._pids: list[int] = []
+        self.last_workers = 0
+        """Actors the last :meth:`run` started."""
         self._started = False
         if not ray.is_initialized():
             env_vars = {
@@ -219,6 +221,7 @@ class RayExecutor:
             logger.warning("%d Ray workers capped at %d, the cluster's CPUs", n, cpus)
             n = cpus
         n = min(n, len(episodes))
+        self.last_workers = n
         actor_cls = ray.remote(num_cpus=1, max_restarts=-1, max_task_retries=-1)(_EpisodeActor)
         self._actors = [actor_cls.remote() for _ in range(n)]
         self._pids = list(ray.get([a.pid.remote() for a in self._actors]))

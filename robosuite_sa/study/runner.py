@@ -327,7 +327,7 @@ def run_studies(
                 traces=[t for _, t in mine],
                 participants=params,
                 wall_time_s=wall,
-                workers=executor.workers or 0,
+                workers=executor.workers or getattr(executor, "last_workers", 0),
                 executor=executor.name,
             )
         )

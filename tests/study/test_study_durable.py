@@ -49,7 +49,20 @@ def _start(args: list[str]) -> subprocess.Popen[str]:
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        start_new_session=True,  # its own process group, as a command started in a terminal
     )
+
+
+def _assert_no_worker_left(group: int) -> None:
+    """No process of the study's process group outlives it (its workers were ended)."""
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline:
+        try:
+            os.killpg(group, 0)
+        except ProcessLookupError:
+            return
+        time.sleep(0.05)
+    raise AssertionError(f"processes of group {group} are still running")
 
 
 def _wait_for_lines(path: Path, n: int, proc: subprocess.Popen[str], timeout: float = 120) -> None:
@@ -79,25 +92,31 @@ def test_a_killed_worker_keeps_finished_episodes_and_resume_gives_the_same_csv(
     saved = (out / JOURNAL_FILE).read_text().count("\n")
     assert 1 <= saved < 3
     assert not (out / "episodes.csv").exists()
+    _assert_no_worker_left(proc.pid)
     assert study.main(["--resume", str(out), "--no-progress"]) == 0
     assert (out / "episodes.csv").read_text() == reference_csv
     assert (out / JOURNAL_FILE).read_text().count("\n") == 3  # nothing run twice
 
 
 @pytest.mark.sim
-def test_sigterm_stops_at_once_keeps_the_finished_episodes_and_says_how_to_resume(
-    tmp_path: Path,
+@pytest.mark.parametrize("how", ["ctrl-c", "sigterm"])
+def test_ctrl_c_or_sigterm_stops_at_once_keeps_the_finished_episodes_and_says_how_to_resume(
+    tmp_path: Path, how: str
 ) -> None:
-    out = tmp_path / "term"
-    proc = _start([*RUN, "--out", str(out)])
+    out = tmp_path / how
+    proc = _start([*RUN, "--workers", "2", "--out", str(out)])
     _wait_for_lines(out / JOURNAL_FILE, 1, proc)
-    proc.send_signal(signal.SIGTERM)
+    if how == "ctrl-c":  # a terminal sends SIGINT to the whole process group, workers too
+        os.killpg(proc.pid, signal.SIGINT)
+    else:
+        proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=30)
     assert proc.returncode == 130, err
     assert f"robosuite-sa-study --resume {out}" in err and "Traceback" not in err
     lines = (out / JOURNAL_FILE).read_text().splitlines()
     assert 1 <= len(lines) < 3
     assert all(json.loads(line)["row"]["task"] == "Utensil" for line in lines)
+    _assert_no_worker_left(proc.pid)
 
 
 @pytest.mark.sim

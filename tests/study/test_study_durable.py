@@ -248,3 +248,21 @@ def test_a_sweep_runs_every_cell_through_one_journal_and_resumes_to_the_same_tab
     (out / JOURNAL_FILE).write_text("\n".join(lines[:3]) + "\n")  # as if killed after three
     assert study.main(["--resume", str(out), "--no-progress"]) == 0
     assert (out / "sweep.csv").read_text() == table
+
+
+def _pid_episode(spec) -> tuple[dict, object]:
+    return {"pid": os.getpid(), "participant": spec.participant}, None
+
+
+def test_the_pool_starts_no_more_workers_than_episodes(monkeypatch: pytest.MonkeyPatch) -> None:
+    from robosuite_sa.study import executor as executor_module
+    from robosuite_sa.study.runner import build_episodes
+
+    monkeypatch.setattr(executor_module, "run_episode", _pid_episode)  # forked workers see it
+    episodes = build_episodes(study_preset("study2", participants=1, tasks=["Utensil"]))
+    one = list(LocalExecutor(2).run(episodes[:1]))
+    assert [row["pid"] for _, (row, _) in one] == [os.getpid()]  # one episode: no pool at all
+    three = list(LocalExecutor(2).run(episodes))
+    assert sorted(i for i, _ in three) == [0, 1, 2]
+    pids = {row["pid"] for _, (row, _) in three}
+    assert os.getpid() not in pids and 1 <= len(pids) <= 2

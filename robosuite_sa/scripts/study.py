@@ -274,18 +274,20 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     started = time.perf_counter()
     prog = "robosuite-sa-study"
+    executor = None
     try:  # every output checked, and the directory locked, before the first episode
         check_output_dir(args.out, args.outputs)
-        journal = StudyJournal(args.out, args.run, resume=args.resume is not None)
-    except RobosuiteSAError as exc:
-        print(f"{prog}: error: {exc}", file=sys.stderr)
-        return 2
-    previous = signal.signal(signal.SIGTERM, _as_interrupt)
-    executor = None
-    try:
         executor = make_executor(
             args.executor, workers=args.workers, address=args.address, force=args.force_workers
         )
+        journal = StudyJournal(args.out, args.run, resume=args.resume is not None)
+    except RobosuiteSAError as exc:
+        if executor is not None:
+            executor.close()
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return 2
+    previous = signal.signal(signal.SIGTERM, _as_interrupt)
+    try:
         if journal.done:
             print(f"resuming {args.out}: {len(journal.done)} episode(s) already done")
         if args.study == "sweep":
@@ -327,8 +329,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     finally:
         signal.signal(signal.SIGTERM, previous)
-        if executor is not None:
-            executor.close()
+        executor.close()
         journal.close()
     for name, path in paths.items():
         print(f"{name:>14}: {path}")

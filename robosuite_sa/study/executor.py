@@ -196,6 +196,8 @@ class RayExecutor:
             }
             if address is None:
                 kwargs["num_cpus"] = self.workers or os.cpu_count() or 1
+            else:
+                _probe(address)  # Ray itself retries an unreachable GCS for minutes
             try:
                 ray.init(address=address, **kwargs)
             except (ConnectionError, RuntimeError, ValueError) as exc:
@@ -258,6 +260,25 @@ class RayExecutor:
         if self._started and self._ray.is_initialized():
             self._ray.shutdown()
         self._started = False
+
+
+def _probe(address: str, timeout_s: float = 5.0) -> None:
+    """Fail fast, with a clear message, if ``HOST:PORT`` (or ``ray://HOST:PORT``) is closed."""
+    import socket
+
+    if address == "auto":
+        return  # Ray answers at once when no local cluster runs
+    host, sep, port = address.removeprefix("ray://").rpartition(":")
+    if not sep or not port.isdigit() or not host:
+        raise InvalidConfig(f"--address {address!r}: give auto, HOST:PORT or ray://HOST:PORT")
+    try:
+        with socket.create_connection((host, int(port)), timeout=timeout_s):
+            pass
+    except OSError as exc:
+        raise InvalidConfig(
+            f"cannot reach a Ray cluster at {address} ({exc.strerror or exc}); start one with "
+            "`ray start --head` (docs/study.md)"
+        ) from exc
 
 
 class _EpisodeActor:

@@ -266,3 +266,20 @@ def test_the_pool_starts_no_more_workers_than_episodes(monkeypatch: pytest.Monke
     assert sorted(i for i, _ in three) == [0, 1, 2]
     pids = {row["pid"] for _, (row, _) in three}
     assert os.getpid() not in pids and 1 <= len(pids) <= 2
+
+
+@pytest.mark.parametrize(
+    ("address", "message"),
+    [
+        ("127.0.0.1:1", "cannot reach a Ray cluster at 127.0.0.1:1"),
+        ("nonsense", "give auto, HOST:PORT or ray://HOST:PORT"),
+    ],
+    ids=["closed-port", "not-an-address"],
+)
+def test_an_unreachable_ray_address_fails_at_once_and_writes_nothing(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], address: str, message: str
+) -> None:
+    out = tmp_path / "out"
+    assert study.main([*RUN, "--executor", "ray", "--address", address, "--out", str(out)]) == 2
+    assert message in capsys.readouterr().err
+    assert not (out / "run.json").exists()

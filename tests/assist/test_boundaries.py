@@ -6,6 +6,8 @@ import json
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from robosuite_sa.assist import AssistConfig, GoalSet, SharedAutonomy
 from robosuite_sa.assist.goals import MAX_POSITION_M
@@ -87,3 +89,23 @@ def test_wrong_kinds_name_the_field_and_the_allowed_values(changes, words) -> No
 def test_from_dict_of_a_non_mapping_is_a_clear_error() -> None:
     with pytest.raises(InvalidConfig, match="must be a mapping of fields"):
         AssistConfig.from_dict([("beta", 1.0)])  # type: ignore[arg-type]
+
+
+coordinate = st.floats(-MAX_POSITION_M, MAX_POSITION_M, allow_nan=False)
+point = st.tuples(coordinate, coordinate, coordinate)
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    goals=st.lists(point, min_size=2, max_size=4, unique=True),
+    eef=st.lists(point, min_size=3, max_size=3),
+    push=st.tuples(*[st.floats(-1, 1)] * 3),
+    mode=st.sampled_from(["learning", "aligned"]),
+)
+def test_any_position_in_the_range_keeps_the_belief_a_distribution(goals, eef, push, mode) -> None:
+    sa = SharedAutonomy(AssistConfig.paper(mode))
+    sa.reset(GoalSet([f"g{i}" for i in range(len(goals))], goals))
+    for s in eef:
+        step = sa.step(s, push)
+        assert np.all(np.isfinite(step.belief)) and abs(step.belief.sum() - 1.0) < 1e-9
+        assert np.all(np.isfinite(step.blended_action)) and 0.0 <= step.alpha <= 1.0

@@ -388,8 +388,12 @@ class Collector:
         env_info: ``env_info`` of a prebuilt env (required with ``env``).
 
     Raises:
-        DemoFileError: for a directory that holds a session without ``resume``, or settings
-            that disagree with the resumed session.
+        DemoFileError: for a directory that holds a session without ``resume``, settings
+            that disagree with the resumed session, or a directory that is a file or cannot
+            be written.
+        DirectoryLocked: while another live process (collector or gather) holds the
+            directory's lock; this collector holds it from here until :meth:`run` ends (or
+            :meth:`close`).
     """
 
     def __init__(

@@ -1,6 +1,8 @@
 """What the shared-autonomy wrapper, the overlay and the teleop loop cost, measured in one run.
 
-Run: ``python benchmarks/bench_wrapper.py [--steps 400]`` (prints figures; asserts nothing).
+Run: ``python benchmarks/bench_wrapper.py [--steps 400] [--compare DIR] [--only-render]``
+(prints figures; asserts nothing). ``--compare DIR`` also times ``render_frame`` of another
+checkout (e.g. main), in alternating fresh processes of the same run.
 Targets (issue #5): wrapped/raw step time <= 1.03 without rendering; overlay draw <= 1 ms
 at 512x512; ``render_frame`` >= 30 frames/s at 256x256; the teleop loop keeps 20 Hz at 256.
 """
@@ -94,17 +96,102 @@ def bench_overlay(reps: int = 500) -> None:
         print(f"overlay draw {size}x{size}     {np.median(times) * 1e3:7.3f} ms median{target}")
 
 
-def bench_render(frames: int = 60) -> None:
+def render_fps(frames: int = 60, size: int = 256, settings: str = "cheap") -> dict[str, float]:
+    """``render_frame`` frames/s at ``size``, with and without the HUD, on fresh frames only.
+
+    Before each timed frame the scene is set to one of two states (the arm 10 cm apart),
+    alternately, so every frame must differ from the one before and equal the one before
+    that. A frame that does not is counted as bad: a stale buffer (what a broken context
+    returns, fast) or noise; a figure from a run with any is not a frame rate. Only the
+    ``render_frame`` call is timed.
+    ``settings="default"``: robosuite's own (4x multisampling, reflections), for scale.
+    """
+    import mujoco
+
     wrapper = SharedAutonomyWrapper(make(offscreen=True), AssistConfig.paper("aligned"))
     wrapper.reset()
-    wrapper.render_frame("frontview", 256, 256)  # context creation
+    sim = wrapper.env.sim
+    if settings == "default":
+        wrapper._use_cheap_render_settings = lambda: None
+        ctx = sim._render_context_offscreen
+        sim.model.vis.quality.offsamples = 4
+        ctx.gl_ctx.make_current()
+        ctx.con.free()
+        ctx._set_mujoco_context_and_buffers()
+        ctx.scn.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 1
+    state_a = sim.get_state().flatten()
+    push = np.zeros(7)
+    push[:3] = (0.0, -1.0, 0.6)
+    for _ in range(8):
+        wrapper.step(push)
+    state_b = sim.get_state().flatten()
+    wrapper.render_frame("frontview", size, size)  # context set-up, overlay compile
+    out: dict[str, float] = {}
     for overlay in (False, True):
-        t0 = time.perf_counter()
-        for _ in range(frames):
-            wrapper.render_frame("frontview", 256, 256, overlay=overlay)
-        fps = frames / (time.perf_counter() - t0)
-        label = "with HUD" if overlay else "no HUD  "
-        print(f"render_frame 256 {label}   {fps:7.1f} frames/s   (target >= 30)")
+        times, bad, seen = np.empty(frames), 0, []
+        for i in range(frames):
+            sim.set_state_from_flattened(state_a if i % 2 == 0 else state_b)
+            sim.forward()
+            t0 = time.perf_counter()
+            frame = wrapper.render_frame("frontview", size, size, overlay=overlay)
+            times[i] = time.perf_counter() - t0
+            frame = frame.astype(np.int16)
+            if len(seen) == 2 and (
+                np.abs(frame - seen[1]).mean() < 1.0 or np.abs(frame - seen[0]).mean() >= 1.0
+            ):
+                bad += 1
+            seen = [*seen[-1:], frame]
+        key = "hud" if overlay else "plain"
+        out[f"fps_{key}"] = frames / times.sum()
+        out[f"bad_{key}"] = bad
+    out["frames"] = frames
+    return out
+
+
+def bench_render(compare: str | None, rounds: int = 2) -> None:
+    """``render_frame`` at 256x256 in fresh processes: this checkout and, with ``--compare
+    DIR``, the checkout in DIR, alternately (``rounds`` each), on the same machine."""
+    import json
+    import subprocess
+    import sys
+
+    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    code = {"this": (here, "cheap"), "this, robosuite's settings": (here, "default")}
+    if compare:
+        code["compare"] = (os.path.abspath(compare), "cheap")
+    results: dict[str, list[dict]] = {name: [] for name in code}
+    for _ in range(rounds):
+        for name, (path, settings) in code.items():
+            env = {**os.environ, "PYTHONPATH": path}
+            done = subprocess.run(
+                [sys.executable, __file__, "--render-json", settings],
+                capture_output=True,
+                text=True,
+                env=env,
+            )
+            if done.returncode != 0:
+                last = (done.stderr.strip().splitlines() or ["?"])[-1]
+                print(f"render_frame 256 [{name}: {path}] failed: {last}")
+                continue
+            results[name].append(json.loads(done.stdout.strip().splitlines()[-1]))
+    for name, runs in results.items():
+        for run in runs:
+            for key, label in (("plain", "no HUD  "), ("hud", "with HUD")):
+                bad = int(run[f"bad_{key}"])
+                verdict = "" if bad == 0 else f"  INVALID: {bad}/{run['frames'] - 2} stale or noise"
+                print(
+                    f"render_frame 256 {label} [{name}]  {run[f'fps_{key}']:7.1f} frames/s"
+                    f"   (target >= 30){verdict}"
+                )
+    for other in results:
+        if other == "this" or not results["this"] or not results[other]:
+            continue
+        for key in ("plain", "hud"):
+            if any(r[f"bad_{key}"] for r in results["this"] + results[other]):
+                continue  # bad frames: no frame rate to compare
+            this = np.median([r[f"fps_{key}"] for r in results["this"]])
+            that = np.median([r[f"fps_{key}"] for r in results[other]])
+            print(f"render_frame 256 {key:5s} fps, this / [{other}]: {this / that:6.2f}")
 
 
 def bench_teleop_loop(steps: int = 60) -> None:
@@ -135,12 +222,25 @@ def bench_teleop_loop(steps: int = 60) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--steps", type=int, default=400, help="steps per timing block")
+    parser.add_argument(
+        "--compare", default=None, help="also time render_frame of the checkout in this directory"
+    )
+    parser.add_argument("--only-render", action="store_true", help="only the render_frame figures")
+    parser.add_argument("--render-json", default=None, help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.render_json:  # one measurement, in the process bench_render started
+        import json
+
+        print(json.dumps(render_fps(settings=args.render_json)))
+        return
     print(f"cpus {os.cpu_count()}, load average {os.getloadavg()[0]:.2f}")
-    bench_step_ratio(args.steps)
-    bench_overlay()
-    bench_render()
-    bench_teleop_loop()
+    if not args.only_render:
+        bench_step_ratio(args.steps)
+        bench_overlay()
+    bench_render(args.compare)
+    print(f"load average {os.getloadavg()[0]:.2f}")
+    if not args.only_render:
+        bench_teleop_loop()
 
 
 if __name__ == "__main__":

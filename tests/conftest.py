@@ -9,3 +9,9 @@ os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 # robosuite.devices imports pynput, which needs an X display unless told otherwise.
 os.environ.setdefault("PYNPUT_BACKEND", "dummy")
+
+# The render tests share tests/frame_reference.py (reference frames from a fresh process).
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))

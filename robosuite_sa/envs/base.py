@@ -27,6 +27,11 @@ from robosuite.utils.transform_utils import mat2quat
 from robosuite_sa.assist.goals import GoalSet
 from robosuite_sa.envs._registry import SAEnvMeta
 from robosuite_sa.envs.markers import marker_style
+from robosuite_sa.envs.render_context import (
+    cheap_model_settings,
+    cheap_scene_settings,
+    release_offscreen_context,
+)
 from robosuite_sa.errors import InvalidInput
 
 __all__ = ["SharedAutonomyEnv"]
@@ -223,6 +228,17 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
             )
             self.model.worldbody.append(body)
 
+    def _initialize_sim(self, xml_string: str | None = None) -> None:
+        # Free the old sim's render context now, in its own GL context (render_context.py),
+        # and build the new model without multisampling before robosuite makes a context.
+        release_offscreen_context(getattr(self, "sim", None))
+        super()._initialize_sim(xml_string)
+        cheap_model_settings(self.sim.model)
+
+    def _destroy_sim(self) -> None:
+        release_offscreen_context(self.sim)
+        super()._destroy_sim()
+
     def _setup_references(self) -> None:
         super()._setup_references()
         m = self.sim.model
@@ -239,6 +255,7 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
     def _reset_internal(self) -> None:
         self._goals_cache = None
         super()._reset_internal()
+        cheap_scene_settings(self.sim)  # reflections off in a newly made render context
         if self.deterministic_reset:
             # The model came from XML (e.g. DataCollectionWrapper): keep placements and intent.
             self._restore_episode(self._ep_meta)

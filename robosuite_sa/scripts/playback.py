@@ -80,15 +80,14 @@ def run_playback(args: argparse.Namespace) -> list[Any]:
         try:
             sink = None
             if args.video is not None:
+                from robosuite_sa.envs import render_context
                 from robosuite_sa.render import BeliefOverlay, VideoRecorder
 
                 video = VideoRecorder(args.video, fps=env.control_freq)
                 overlay = None if args.no_overlay else BeliefOverlay()
 
                 def sink(t: int, sim_env: Any, group: Any = None) -> None:
-                    frame = sim_env.sim.render(
-                        width=args.size, height=args.size, camera_name=args.camera
-                    )[::-1].copy()
+                    frame = render_context.render(sim_env.sim, args.camera, args.size, args.size)
                     if overlay is not None:
                         overlay.draw_into(frame, hud_at(current["group"], t))
                     video.add_frame(frame)

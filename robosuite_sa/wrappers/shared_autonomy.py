@@ -6,13 +6,13 @@ import logging
 from collections.abc import Callable, Sequence
 from typing import Any
 
-import mujoco
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from robosuite.utils import transform_utils as T
 from robosuite.wrappers import Wrapper
 
 from robosuite_sa.assist import AssistConfig, AssistStep, SharedAutonomy
+from robosuite_sa.envs import render_context
 from robosuite_sa.errors import InvalidConfig, InvalidInput, unknown_name
 from robosuite_sa.render import BeliefOverlay, HudState
 
@@ -263,9 +263,7 @@ class SharedAutonomyWrapper(Wrapper):
         if camera not in cameras:
             raise unknown_name("camera", camera, cameras)
         self._use_cheap_render_settings()
-        frame = np.ascontiguousarray(
-            base.sim.render(width=int(width), height=int(height), camera_name=camera)[::-1]
-        )
+        frame = render_context.render(base.sim, camera, int(width), int(height))
         if overlay and self.config.shows_belief:
             if self._overlay is None:
                 self._overlay = BeliefOverlay()
@@ -273,15 +271,22 @@ class SharedAutonomyWrapper(Wrapper):
         return frame
 
     def _use_cheap_render_settings(self) -> None:
-        """No multisampling and no reflections: ~3x cheaper on llvmpipe (DESIGN.md)."""
-        ctx = self._base.sim._render_context_offscreen
+        """No multisampling and no reflections: ~3x cheaper on llvmpipe (DESIGN.md).
+
+        The robosuite-sa tasks already build their model and render context this way
+        (:mod:`robosuite_sa.envs.render_context`); for another env, the first frame from a new
+        context rebuilds its ``MjrContext`` through robosuite's own path, with the GL context
+        current (a rebuild without it corrupts every later frame).
+        """
+        sim = self._base.sim
+        ctx = sim._render_context_offscreen
         if ctx is None or ctx is self._cheap_context:
             return
-        model = self._base.sim.model._model
-        if model.vis.quality.offsamples != 0:
-            model.vis.quality.offsamples = 0
+        if sim.model.vis.quality.offsamples != 0:
+            render_context.cheap_model_settings(sim.model)
+            ctx.gl_ctx.make_current()
             ctx.con.free()
             ctx._set_mujoco_context_and_buffers()
-        ctx.scn.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
+            logger.debug("offscreen render context rebuilt with offsamples=0")
+        render_context.cheap_scene_settings(sim)
         self._cheap_context = ctx
-        logger.debug("offscreen render context set to offsamples=0, reflections off")

@@ -188,3 +188,46 @@ def test_playback_writes_a_video_with_the_recorded_hud(
         steps = len(f["data/demo_1/actions"])
     assert frames.shape[0] == steps and frames.shape[1:] == (96, 96, 3)
     assert frames[:, :20, :20].std() > 0  # the HUD's corner is drawn, not blank
+
+
+@pytest.mark.render
+def test_playback_video_frames_show_the_recorded_states(
+    sim_collection: tuple[Path, Any], playback_env: Any, tmp_path: Path
+) -> None:
+    """Each frame agrees with a fresh render of the recorded state it shows (outside the
+    HUD), and the arm's motion shows: a frozen or noisy video fails."""
+    import copy
+
+    import imageio.v3 as iio
+    from frame_reference import hud_mask, mad, reference_frames, snapshot
+
+    from robosuite_sa.collection.playback import _reset_to_demo, _set_state, hud_at
+    from robosuite_sa.render import BeliefOverlay
+    from robosuite_sa.scripts.playback import main
+
+    directory, _ = sim_collection
+    video_path, size = tmp_path / "demo.mp4", 256
+    assert main([str(directory), "--demo", "1", "--video", str(video_path), "--size", "256"]) == 0
+    video = iio.imread(video_path)
+    overlay = BeliefOverlay()
+    with h5py.File(directory / "demo.hdf5", "r") as f:
+        group = f["data/demo_1"]
+        _reset_to_demo(playback_env, group)
+        snaps, eef = [], []
+        for state in group["states"][()]:
+            _set_state(playback_env, state)
+            snaps.append(snapshot(playback_env.sim))
+            eef.append(playback_env.eef_pos())
+        keep = [
+            hud_mask(video.shape[1:], overlay.layout(video.shape[1:], hud_at(group, t)).panel)
+            for t in range(len(snaps))
+        ]
+    model = copy.copy(playback_env.sim.model._model)
+    refs = reference_frames(model, snaps, "frontview", size, tmp_path)
+    assert len(video) == len(refs)
+    travel = np.linalg.norm(np.array(eef) - eef[0], axis=1)
+    assert travel.max() > 0.05  # m
+    errors = np.array([mad(v, r, k) for v, r, k in zip(video, refs, keep, strict=True)])
+    assert errors.max() < 3.0, errors.round(2)
+    moved = int(np.argmax(travel))
+    assert mad(video[moved], refs[0], keep[moved]) > errors[moved] + 2.0

@@ -57,3 +57,46 @@ def test_demo_result_counts_inputs_from_the_operator(tmp_path) -> None:
     assert result.task_time_s == pytest.approx(0.5)
     assert 0 < result.operator_inputs <= 25  # 10 steps of 0.05 s, sampled every 0.02 s
     assert np.isfinite(result.wall_time_s)
+
+
+@pytest.mark.sim
+@pytest.mark.render
+def test_the_demo_video_shows_the_arm_where_the_recorded_states_put_it(
+    tmp_path, monkeypatch
+) -> None:
+    """Each mp4 frame agrees with a fresh render of the state it was taken at, the states
+    differ (the arm moves many centimetres), and a garbage collection before every frame
+    (it may run at any allocation) changes nothing."""
+    import copy
+    import gc
+
+    from frame_reference import hud_mask, mad, reference_frames, snapshot
+
+    from robosuite_sa.wrappers import SharedAutonomyWrapper
+
+    original = SharedAutonomyWrapper.render_frame
+    snaps, eef, panels, models = [], [], [], []
+
+    def recording_render_frame(self, camera="frontview", width=256, height=256, **kw):
+        gc.collect()
+        frame = original(self, camera, width, height, **kw)
+        snaps.append(snapshot(self.env.sim))
+        eef.append(self.env.eef_pos())
+        panels.append(self._overlay.layout(frame.shape, self.hud_state()).panel)
+        if not models:
+            models.append(copy.copy(self.env.sim.model._model))
+        return frame
+
+    monkeypatch.setattr(SharedAutonomyWrapper, "render_frame", recording_render_frame)
+    result = demo.run_demo(demo.DemoConfig(horizon=40, size=256, out=tmp_path))
+    video = iio.imread(result.video)
+    assert len(video) == len(snaps) == result.steps + 1
+    travel = np.linalg.norm(np.array(eef) - eef[0], axis=1)
+    assert travel.max() > 0.05  # m: the arm moves, so its pixels must
+    refs = reference_frames(models[0], snaps, "frontview", 256, tmp_path)
+    keep = [hud_mask(video.shape[1:], p) for p in panels]
+    errors = np.array([mad(v, r, k) for v, r, k in zip(video, refs, keep, strict=True)])
+    assert errors.max() < 3.0, errors.round(2)  # grey levels; the mp4 encoder's loss
+    moved = int(np.argmax(travel))
+    # The frame where the arm is farthest away shows it there, not where it started.
+    assert mad(video[moved], refs[0], keep[moved]) > errors[moved] + 2.0

@@ -105,8 +105,8 @@ class CollectionSettings:
     """Scale of the device's translation command."""
     rot_sensitivity: float = 1.0
     """Scale of the device's rotation command."""
-    camera: str = "frontview"
-    """Camera shown in the window."""
+    camera: str = "operatorview"
+    """Camera shown in the window (``operatorview``: every item distinct, clear of the HUD)."""
     size: int = 512
     """Window width and height in pixels."""
     window: bool = True

@@ -4,8 +4,8 @@ A task says which candidate goals exist in each phase (:meth:`SharedAutonomyEnv.
 which one it wants (:attr:`SharedAutonomyEnv.intended_goal`) and how the phase follows from
 the simulation state (:meth:`SharedAutonomyEnv._phase_from_state`). This base turns that
 into observables (``goal_pos``, ``phase_index``, ``object_pos``), a sparse or staged
-reward, and one visual-only marker sphere per candidate goal that
-:meth:`SharedAutonomyEnv.set_goal_markers` colours from a belief.
+reward, and one visual-only marker disc per candidate goal, on the table around it, that
+:meth:`SharedAutonomyEnv.set_goal_markers` colours and sizes from a belief.
 """
 
 from __future__ import annotations
@@ -26,7 +26,8 @@ from robosuite.utils.transform_utils import mat2quat
 
 from robosuite_sa.assist.goals import GoalSet
 from robosuite_sa.envs._registry import SAEnvMeta
-from robosuite_sa.envs.markers import marker_style
+from robosuite_sa.envs.cameras import OPERATOR_VIEW, add_camera
+from robosuite_sa.envs.markers import MARKER_HALF_HEIGHT, MARKER_LIFT, marker_style
 from robosuite_sa.envs.render_context import (
     cheap_model_settings,
     cheap_scene_settings,
@@ -67,6 +68,12 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
     MAX_GOALS: ClassVar[int] = 1
     """The largest number of candidate goals in any phase (one marker each)."""
     TABLE_TOP_Z: ClassVar[float] = 0.8
+    MARKER_FOOTPRINT: ClassVar[dict[str, float]] = {}
+    """Radius (m) of the item or place each goal marks; its marker disc reaches beyond it."""
+    DEFAULT_FOOTPRINT: ClassVar[float] = 0.02
+    OPERATOR_VIEW: ClassVar[tuple[tuple[float, float, float], tuple[float, float, float], float]]
+    OPERATOR_VIEW = ((0.45, 1.0, 1.9), (0.2, 0.0, 0.85), 45.0)
+    """The ``operatorview`` camera: position, the point it looks at (world, m), fovy (deg)."""
 
     def __init__(
         self,
@@ -167,10 +174,12 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         return mat2quat(np.array(self.sim.data.site_xmat[site]).reshape(3, 3))
 
     def set_goal_markers(self, belief: ArrayLike | None) -> None:
-        """Show the belief in the scene, one sphere per candidate goal; ``None`` hides them.
+        """Show the belief in the scene, one disc per candidate goal; ``None`` hides them.
 
-        The spheres are visual only (geom group 1, no collision) and follow the goals as they
-        move (updated every control step). Colour and size come from
+        Each disc lies on the table under its goal, wider than the item or place it marks
+        (:attr:`MARKER_FOOTPRINT`), so it shows as a ring around it without hiding it. The
+        discs are visual only (geom group 1, no collision) and follow the goals as they
+        move (updated every control step). Colour and ring width come from
         :func:`~robosuite_sa.envs.markers.marker_style`. When the phase changes, and with it
         the goal set, the shown markers switch to a uniform belief over the new goals until
         the next call; a reset hides them.
@@ -208,6 +217,7 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
             table_offset=self.table_offset,
         )
         arena.set_origin([0, 0, 0])
+        add_camera(arena, OPERATOR_VIEW, *self.OPERATOR_VIEW)
         self.model = ManipulationTask(
             mujoco_arena=arena,
             mujoco_robots=[r.robot_model for r in self.robots],
@@ -218,8 +228,8 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
             body.append(
                 new_geom(
                     name=f"goal_marker{i}_vis",
-                    type="sphere",
-                    size=(0.02,),
+                    type="cylinder",
+                    size=(0.02, MARKER_HALF_HEIGHT),
                     rgba=(1, 1, 1, 0),
                     group=1,
                     contype=0,
@@ -307,8 +317,12 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
             goals = self._markers_goals = self.goals()
             if len(self._marker_belief) != len(goals):
                 self._marker_belief = np.full(len(goals), 1.0 / len(goals))
-            rgba, radius = marker_style(self._marker_belief)
-            positions = goals.positions
+            rgba, ring = marker_style(self._marker_belief)
+            radius = ring + np.array(
+                [self.MARKER_FOOTPRINT.get(n, self.DEFAULT_FOOTPRINT) for n in goals.names]
+            )
+            positions = np.array(goals.positions, dtype=np.float64)
+            positions[:, 2] = self.TABLE_TOP_Z + MARKER_LIFT  # on the table, under the goal
         else:
             rgba, radius, positions = np.zeros((0, 4)), np.zeros(0), np.zeros((0, 3))
         ids = zip(self._marker_geom_ids, self._marker_mocap_ids, strict=True)

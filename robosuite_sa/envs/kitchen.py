@@ -82,6 +82,10 @@ class KitchenEnv(SharedAutonomyEnv):
         "spoon": (-0.12, -0.08),
         "fork": (-0.12, 0.08),
     }
+    MARKER_FOOTPRINT: ClassVar[dict[str, float]] = {
+        "salt": 0.02, "pepper": 0.02, "can": 0.033, "spoon": 0.022, "fork": 0.022,
+        "plate": 0.085, "mug": 0.045, "plate_left": 0.02, "plate_right": 0.02, "base": 0.025,
+    }  # fmt: skip
     CLEARANCE: ClassVar[float] = 0.04  # m between a carried item's bottom and the place below
     SIDE_OFFSET: ClassVar[float] = 0.15  # m from the plate's centre to plate_left/plate_right
     ABOVE_RADIUS: ClassVar[dict[str, float]] = {"plate": 0.07, "mug": 0.05}

@@ -48,6 +48,7 @@ class ReachCube(SharedAutonomyEnv):
     )
     SUCCESS_DISTANCE: ClassVar[float] = 0.03  # m
     HALF_SIZE: ClassVar[float] = 0.02  # m, cube half edge
+    DEFAULT_FOOTPRINT: ClassVar[float] = 0.03  # m, a marker disc reaches past the corners
 
     def __init__(
         self, robots: str | list[str], *, layout: int | None = None, **kwargs: Any

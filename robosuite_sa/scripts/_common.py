@@ -25,8 +25,9 @@ __all__ = [
 ]
 
 
-#: Cameras of robosuite's table arena, plus the robot's own.
+#: The tasks' operator view (the default), robosuite's table-arena cameras, the robot's own.
 CAMERAS = (
+    "operatorview",
     "frontview",
     "birdview",
     "agentview",
@@ -49,7 +50,8 @@ class SessionConfig:
     """The env's seed: placements and the task's intent."""
     preset: str = "paper"
     """`paper` or `reference` (AssistConfig presets)."""
-    camera: str = "frontview"
+    camera: str = "operatorview"
+    """``operatorview`` (every item distinct, none under the HUD) or one of robosuite's."""
     size: int = 256
     """Frame width and height, pixels."""
 
@@ -80,7 +82,7 @@ def add_session_arguments(parser: argparse.ArgumentParser, *, size: int) -> None
     parser.add_argument("--robot", default="Panda", help=f"one of {', '.join(ROBOTS)}")
     parser.add_argument("--seed", type=int, default=0, help="the env's seed (placements, intent)")
     parser.add_argument("--preset", default="paper", help=f"one of {', '.join(PRESETS)}")
-    parser.add_argument("--camera", default="frontview", help=f"one of {', '.join(CAMERAS)}")
+    parser.add_argument("--camera", default="operatorview", help=f"one of {', '.join(CAMERAS)}")
     parser.add_argument("--size", type=int, default=size, help="frame width and height, pixels")
 
 

@@ -9,6 +9,7 @@ import pytest
 
 from robosuite_sa.assist.goals import GoalSet
 from robosuite_sa.envs import KitchenEnv
+from robosuite_sa.envs.markers import MARKER_LIFT
 from robosuite_sa.envs.oracle import Oracle, run_oracle
 from robosuite_sa.errors import InvalidInput
 
@@ -90,7 +91,10 @@ def test_markers_follow_the_belief_and_hide(env: Any) -> None:
     sizes = m.geom_size[env._marker_geom_ids[:n], 0]
     assert sizes[0] > sizes[1]
     assert np.all(m.geom_rgba[env._marker_geom_ids[:n], 3] > 0)
-    np.testing.assert_allclose(d.mocap_pos[env._marker_mocap_ids[:n]], env.goals().positions)
+    # Discs on the table, under their goals.
+    pos = d.mocap_pos[env._marker_mocap_ids[:n]]
+    np.testing.assert_allclose(pos[:, :2], env.goals().positions[:, :2])
+    np.testing.assert_allclose(pos[:, 2], env.TABLE_TOP_Z + MARKER_LIFT)
     env.set_goal_markers(None)
     assert np.all(m.geom_rgba[env._marker_geom_ids, 3] == 0)
 

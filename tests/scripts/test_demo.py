@@ -31,7 +31,7 @@ def test_demo_writes_a_decodable_mp4_with_a_frame_per_step(tmp_path, capsys) -> 
         ("--task", "ketchup", "Seasoning, Drink, Utensil, ReachCube"),
         ("--mode", "auto", "teleop, learning, communication, aligned"),
         ("--robot", "Baxter", "Panda, UR5e"),
-        ("--camera", "topview", "frontview, birdview"),
+        ("--camera", "topview", "operatorview, frontview, birdview"),
         ("--preset", "javdani", "paper, reference"),
     ],
 )
@@ -75,10 +75,11 @@ def test_the_demo_video_shows_the_arm_where_the_recorded_states_put_it(
     from robosuite_sa.wrappers import SharedAutonomyWrapper
 
     original = SharedAutonomyWrapper.render_frame
-    snaps, eef, panels, models = [], [], [], []
+    snaps, eef, panels, models, cameras = [], [], [], [], set()
 
-    def recording_render_frame(self, camera="frontview", width=256, height=256, **kw):
+    def recording_render_frame(self, camera, width=256, height=256, **kw):
         gc.collect()
+        cameras.add(camera)
         frame = original(self, camera, width, height, **kw)
         snaps.append(snapshot(self.env.sim))
         eef.append(self.env.eef_pos())
@@ -93,7 +94,8 @@ def test_the_demo_video_shows_the_arm_where_the_recorded_states_put_it(
     assert len(video) == len(snaps) == result.steps + 1
     travel = np.linalg.norm(np.array(eef) - eef[0], axis=1)
     assert travel.max() > 0.05  # m: the arm moves, so its pixels must
-    refs = reference_frames(models[0], snaps, "frontview", 256, tmp_path)
+    assert cameras == {"operatorview"}  # the demo's default
+    refs = reference_frames(models[0], snaps, "operatorview", 256, tmp_path)
     keep = [hud_mask(video.shape[1:], p) for p in panels]
     errors = np.array([mad(v, r, k) for v, r, k in zip(video, refs, keep, strict=True)])
     assert errors.max() < 3.0, errors.round(2)  # grey levels; the mp4 encoder's loss

@@ -11,7 +11,7 @@ shared-autonomy streams added to every demo::
         states     (T, S)     flattened MuJoCo state *before* each action
         actions    (T, A)     executed (blended) env actions: replaying them reproduces states
         human_actions (T, A)  the operator's env action, before assistance
-        robot_actions (T, 3)  the robot's translation action
+        robot_actions (T, 3)  the robot's translation action, in the env action's (base) frame
         alpha      (T,)       arbitration weight used at each step
         belief     (T, G)     belief after each step over that step's goals, NaN-padded to G
         goal_names (T, G)     names of those goals ("" padding); attr goal_names_by_phase

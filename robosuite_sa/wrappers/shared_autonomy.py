@@ -57,6 +57,16 @@ class SharedAutonomyWrapper(Wrapper):
     set changes names (a new task phase). ``info["assist"]`` says what happened; in the modes
     that show the belief, the env's in-scene goal markers follow it.
 
+    ``info["assist"]`` holds ``belief`` (per goal name), ``goal_names``, ``alpha``, ``mode``,
+    ``phase``, ``intended_goal``, ``goals_changed`` and the actions, all in one frame: the
+    frame of the env's action, the controller's base frame (``input_ref_frame="base"``):
+    ``human_action`` (the operator's translation, as given), ``robot_action`` (the robot's
+    translation), ``blended_action`` (the translation executed) and ``executed_action`` (the
+    whole action the env received). The core works in the world frame: with ``R`` the
+    world-from-base rotation, ``R @ blended_action == last_step.blended_action`` and
+    ``R @ robot_action == last_step.robot_action``; the two frames differ once the robot's
+    base is rotated.
+
     Args:
         env: a robosuite-sa env (``Seasoning``, ``Drink``, ``Utensil``, ``ReachCube``), or
             any env offering ``goals()``, ``task_phase``, ``intended_goal``, ``eef_pos()`` and
@@ -197,8 +207,10 @@ class SharedAutonomyWrapper(Wrapper):
             "belief": out.belief_by_name(),
             "goal_names": out.goal_names,
             "alpha": out.alpha,
+            # Every action in the env's action frame (the controller's base frame); the
+            # core's own world-frame values are in `last_step`.
             "human_action": human,
-            "robot_action": out.robot_action,
+            "robot_action": r_base.T @ out.robot_action,
             "blended_action": executed[self._pos].copy(),
             "executed_action": executed,
             "mode": self.config.mode,

@@ -72,17 +72,43 @@ def test_step_returns_robosuite_tuple_and_assist_info(aligned) -> None:
     assert assist["intended_goal"] in names
 
 
-def test_applied_translation_is_the_cores_blend(aligned) -> None:
-    wrapper, recorder = aligned
-    wrapper.reset()
+@pytest.fixture(scope="module")
+def rotated():
+    """Seasoning with the robot's base turned 0.7 rad about z (robosuite's set_base_ori)."""
+    from robosuite_sa.envs.seasoning import Seasoning
+
+    original = Seasoning._load_model
+
+    def load_rotated(self):
+        original(self)
+        self.robots[0].robot_model.set_base_ori(np.array([0.0, 0.0, 0.7]))
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(Seasoning, "_load_model", load_rotated)
+        recorder = ActionRecorder(make_env(seed=4))
+        wrapper = SharedAutonomyWrapper(recorder, AssistConfig.paper("aligned"))
+        wrapper.reset()
+    return wrapper, recorder
+
+
+def test_every_action_in_info_is_in_the_env_actions_frame_with_a_rotated_base(rotated) -> None:
+    wrapper, recorder = rotated
+    sim, robot = wrapper.env.sim, wrapper.env.robots[0]
+    base_body = sim.model.body_name2id(robot.robot_model.root_body)
+    r_base = sim.data.body_xmat[base_body].reshape(3, 3)  # world from base, from the sim
+    assert np.degrees(np.arccos(r_base[0, 0])) == pytest.approx(0.7 * 180 / np.pi, abs=0.5)
     rng = np.random.default_rng(3)
     for _ in range(15):
         action = np.concatenate([rng.uniform(-1, 1, 3), rng.uniform(-0.2, 0.2, 3), [-1.0]])
         _, _, _, info = wrapper.step(action)
-        executed = recorder.actions[-1]
-        np.testing.assert_allclose(executed[:3], wrapper.last_step.blended_action, atol=1e-12)
-        np.testing.assert_allclose(executed[:3], info["assist"]["blended_action"], atol=1e-12)
-        np.testing.assert_array_equal(executed[3:], action[3:])  # rotation and gripper pass
+        assist, core = info["assist"], wrapper.last_step
+        executed = recorder.actions[-1]  # what the controller received, in its base frame
+        # The executed translation, turned into the world, is the core's (world-frame) blend.
+        np.testing.assert_allclose(r_base @ executed[:3], core.blended_action, atol=1e-9)
+        np.testing.assert_allclose(assist["blended_action"], executed[:3], atol=1e-12)
+        np.testing.assert_allclose(r_base @ assist["robot_action"], core.robot_action, atol=1e-9)
+        np.testing.assert_allclose(assist["human_action"], action[:3], atol=1e-12)
+        np.testing.assert_array_equal(executed[6:], action[6:])  # the gripper passes
 
 
 def test_teleop_reproduces_the_raw_env_exactly() -> None:

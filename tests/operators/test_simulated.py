@@ -7,7 +7,6 @@ from typing import Any
 import numpy as np
 import pytest
 
-from robosuite_sa.assist import AssistConfig
 from robosuite_sa.operators import OperatorParams, ParticipantDistribution, SimulatedOperator
 from robosuite_sa.render import HudState
 from robosuite_sa.study.episode import EpisodeSpec, make_env, run_episode
@@ -105,6 +104,38 @@ def test_the_operator_completes_the_task_in_teleop_in_most_episodes(task, option
     assert successes >= 4, f"{successes}/5 teleop successes on {task}"
 
 
-def test_the_hud_is_only_read_in_modes_that_show_it() -> None:
-    assert not AssistConfig.paper("learning").shows_belief
-    assert AssistConfig.paper("aligned").shows_belief
+@pytest.mark.parametrize(
+    ("mode", "shown"),
+    [("teleop", False), ("learning", False), ("communication", True), ("aligned", True)],
+)
+def test_the_hud_is_only_read_in_modes_that_show_it(mode: str, shown: bool, monkeypatch) -> None:
+    """In a study episode the operator is handed the HUD (the belief the wrapper holds as it
+    acts) in the modes with the interface, and nothing in the others."""
+    seen: list[Any] = []
+    original = SimulatedOperator.act
+
+    def recording_act(self, hud):
+        seen.append(None if hud is None else (hud.goal_names, np.array(hud.belief), hud.mode))
+        return original(self, hud)
+
+    monkeypatch.setattr(SimulatedOperator, "act", recording_act)
+    spec = EpisodeSpec(
+        participant=0,
+        task="ReachCube",
+        condition="ReachCube",
+        env_options=(("layout", 0),),
+        mode=mode,
+        env_seed=0,
+        operator_seed=1,
+        params=OperatorParams(),
+        horizon=12,
+    )
+    run_episode(spec)
+    assert len(seen) == 12
+    if not shown:
+        assert all(h is None for h in seen)
+        return
+    assert all(h is not None and h[2] == mode for h in seen)
+    assert seen[0][0] == ("red", "blue", "green")
+    np.testing.assert_allclose(seen[0][1], 1 / 3)  # the prior, before any step
+    assert not np.allclose(seen[-1][1], 1 / 3)  # the belief the wrapper updated since

@@ -35,8 +35,40 @@ def test_a_short_study_writes_every_output(first_run) -> None:
     summary = json.loads((first_run / "summary.json").read_text())
     assert {t["df"] for t in summary["tests"]} == {1}
     assert len(summary["tests"]) == 3  # three pairs of methods for one task
+
+
+def test_the_report_states_the_tests_of_this_runs_episodes(first_run) -> None:
+    """The t-tests in summary.json and report.md are those of the episodes in the CSV,
+    recomputed here with scipy from the CSV alone."""
+    import csv
+    import math
+
+    from scipy import stats
+
+    from robosuite_sa.study.report import _f
+
+    with open(first_run / "episodes.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    inputs = {(r["mode"], r["participant"]): float(r["total_inputs"]) for r in rows}
+    summary = json.loads((first_run / "summary.json").read_text())
     report = (first_run / "report.md").read_text()
-    assert "t(11) = 9.636" in report and "Utensil" in report
+    assert {(t["a"], t["b"]) for t in summary["tests"]} == {
+        ("aligned", "communication"), ("aligned", "learning"), ("communication", "learning"),
+    }  # fmt: skip
+    for t in summary["tests"]:
+        a = [inputs[(t["a"], p)] for p in ("0", "1")]
+        b = [inputs[(t["b"], p)] for p in ("0", "1")]
+        assert t["mean_a"] == pytest.approx(sum(a) / 2) and t["mean_b"] == pytest.approx(sum(b) / 2)
+        d = [x - y for x, y in zip(a, b, strict=True)]
+        if d[0] != d[1]:  # scipy's t for two pairs with differing differences
+            expected = float(stats.ttest_rel(a, b).statistic)
+            assert t["t"] == pytest.approx(expected)
+        else:
+            assert math.isnan(t["t"]) or math.isinf(t["t"])
+        row = (
+            f"| Utensil | {t['a']} vs {t['b']} | 2 | {_f(t['mean_a'], 0)} | {_f(t['mean_b'], 0)} | "
+        )
+        assert row + f"{_f(t['t'])} | 1 |" in report, row
 
 
 def test_the_same_seed_gives_the_same_csv_with_two_workers(first_run, tmp_path) -> None:

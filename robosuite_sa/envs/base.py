@@ -32,6 +32,7 @@ from robosuite_sa.envs.render_context import (
     cheap_model_settings,
     cheap_scene_settings,
     release_offscreen_context,
+    render_in_own_context,
 )
 from robosuite_sa.errors import InvalidInput
 
@@ -244,6 +245,7 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         release_offscreen_context(getattr(self, "sim", None))
         super()._initialize_sim(xml_string)
         cheap_model_settings(self.sim.model)
+        render_in_own_context(self.sim)  # camera observations too, with several envs
 
     def _destroy_sim(self) -> None:
         release_offscreen_context(self.sim)

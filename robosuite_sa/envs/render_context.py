@@ -11,7 +11,10 @@ making it current. Two of its habits break frames:
   releases the thread's current context. Later renders read noise or a stale buffer.
   :func:`release_offscreen_context` frees the old one at once, with its own context current,
   so that nothing is left for the garbage collector to do.
-- Nothing makes the context current before a render: :func:`render` does.
+- Nothing makes the context current before a render, so with two envs in a process one
+  renders into the other's context: :func:`render_in_own_context` makes a sim's ``render``
+  (which robosuite's camera observations call too) make its context current first, and
+  :func:`render` does so for any sim.
 
 The cheap settings (no multisampling, no reflections; about 3x cheaper on llvmpipe) are set
 before robosuite creates its context: ``offsamples`` in the model (:func:`cheap_model_settings`),
@@ -32,6 +35,7 @@ __all__ = [
     "cheap_scene_settings",
     "release_offscreen_context",
     "render",
+    "render_in_own_context",
 ]
 
 logger = logging.getLogger(__name__)
@@ -70,6 +74,19 @@ def release_offscreen_context(sim: Any) -> None:
         gl_ctx.free()  # destroys the GL context and forgets it: a second free does nothing
     sim._render_context_offscreen = None
     logger.debug("released the offscreen render context of sim %#x", id(sim))
+
+
+def render_in_own_context(sim: Any) -> None:
+    """Make ``sim.render`` make the sim's offscreen context current before it renders."""
+    plain = sim.render
+
+    def render_current(*args: Any, **kwargs: Any) -> Any:
+        ctx = sim._render_context_offscreen
+        if ctx is not None:
+            ctx.gl_ctx.make_current()
+        return plain(*args, **kwargs)
+
+    sim.render = render_current
 
 
 def render(sim: Any, camera: str, width: int, height: int) -> NDArray[np.uint8]:

@@ -126,3 +126,28 @@ def test_the_operator_view_shows_every_goal_apart_and_clear_of_the_hud(
     items = pix[: len(env.ITEMS)] if hasattr(env, "ITEMS") else pix
     gaps = np.linalg.norm(items[:, None] - items[None], axis=-1) + np.eye(len(items)) * 1e9
     assert gaps.min() >= 12 * size / 256
+
+
+def test_camera_observations_stay_right_with_a_second_env() -> None:
+    """robosuite renders into whatever GL context is current: after a second env is made (its
+    context current), the first env's camera image must still be of the first env's scene."""
+
+    def make(name: str, **kw: Any) -> Any:
+        return make_env(
+            name,
+            has_offscreen_renderer=True,
+            use_camera_obs=True,
+            camera_names="frontview",
+            camera_heights=64,
+            camera_widths=64,
+            **kw,
+        )
+
+    first = make("ReachCube", seed=0, layout=0)
+    before = first.reset()["frontview_image"].astype(int)
+    second = make("Seasoning", seed=1, target="salt")
+    second.reset()
+    after = first._get_observations(force_update=True)["frontview_image"].astype(int)
+    assert np.abs(after - before).mean() < 0.5  # the same still scene: the same image
+    second.close()
+    first.close()

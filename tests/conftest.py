@@ -15,3 +15,11 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
+
+# A shell starts background jobs with SIGINT ignored, and Python then installs no
+# KeyboardInterrupt handler, in this process or in the apps it starts: the Ctrl-C tests would
+# test the shell, not the apps. Restore Python's default (an exec'd child gets SIG_DFL back).
+import signal
+
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)

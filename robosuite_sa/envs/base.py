@@ -14,13 +14,14 @@ import logging
 from collections import OrderedDict
 from typing import Any, ClassVar
 
+import mujoco
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from robosuite.environments.manipulation.manipulation_env import ManipulationEnv
 from robosuite.models.arenas import TableArena
 from robosuite.models.objects import MujocoObject
 from robosuite.models.tasks import ManipulationTask
-from robosuite.utils.mjcf_utils import new_body, new_geom
+from robosuite.utils.mjcf_utils import new_body, new_geom, new_inertial, new_joint
 from robosuite.utils.observables import Observable, sensor
 from robosuite.utils.transform_utils import mat2quat
 
@@ -34,6 +35,7 @@ __all__ = ["SharedAutonomyEnv"]
 logger = logging.getLogger(__name__)
 
 _HIDDEN_MARKER_POS = np.array([0.0, 0.0, -5.0])  # below the floor, out of every camera's view
+_TASK_STATE_PREFIX = "robosuite_sa_task_"  # bodies and joints that hold the task's state
 
 
 class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
@@ -42,6 +44,16 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
     Subclasses set :attr:`PHASES` and :attr:`MAX_GOALS` and implement :meth:`_scene_objects`,
     :meth:`_sample_placements`, :meth:`_draw_intent`, :meth:`goals`, :attr:`intended_goal`,
     :meth:`_phase_from_state` and :meth:`_check_success`.
+
+    The task's state (the phase, and whatever else :attr:`TASK_STATE` lists) lives in the
+    MuJoCo state vector, so that restoring a recorded state (robosuite's
+    ``sim.set_state_from_flattened``, robomimic's ``reset_to``) restores the phase, the goals,
+    the reward and success with it: each value is the position of a slide joint of a body of
+    its own, with no geoms, outside every kinematic chain, whose axis is horizontal (gravity
+    does no work on it) and whose velocity is zero, so the physics never changes it and it
+    moves nothing else. The env writes it with :meth:`_set_task_state` and reads it with
+    :meth:`_task_state`. The joints come after every other joint, so the robot's and the
+    objects' ``qpos`` indices are those of a scene without them.
 
     Args:
         robots: robosuite robot name(s); one single-arm robot.
@@ -62,6 +74,8 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
     MAX_GOALS: ClassVar[int] = 1
     """The largest number of candidate goals in any phase (one marker each)."""
     TABLE_TOP_Z: ClassVar[float] = 0.8
+    TASK_STATE: ClassVar[dict[str, int]] = {"phase": 1}
+    """Names and sizes of the task's values kept in the MuJoCo state vector (see above)."""
 
     def __init__(
         self,
@@ -80,7 +94,8 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         self.use_object_obs = use_object_obs
         self.reward_scale = reward_scale
         self.reward_shaping = reward_shaping
-        self._phase = self.PHASES[0]
+        self._task_state_adr: dict[str, slice] = {}  # qpos of each TASK_STATE value
+        self._task_state_vel: dict[str, slice] = {}  # and its qvel
         self._marker_geom_ids: list[int] = []
         self._marker_mocap_ids: list[int] = []
         self._markers_shown = False
@@ -116,13 +131,13 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
     def goals(self) -> GoalSet:
         """The current phase's candidate goals: where the gripper should go (world, m).
 
-        Computed once per simulation instant (keyed on the sim, its time and the phase) and
-        shared by everything that asks during a control step: the wrapper, the markers and the
-        reward ask several times a step. A reset clears it; so does any step or ``set_state``
-        (they move the simulation time). Code that moves objects by writing ``qpos`` directly
-        should call :meth:`forget_goals` afterwards.
+        Computed once per simulation instant (keyed on the sim, its time and ``qpos``, which
+        holds the phase) and shared by everything that asks during a control step: the
+        wrapper, the markers and the reward ask several times a step. A reset clears it; any
+        step or ``set_state`` changes the key. Code that moves fixtures in the model (not
+        ``qpos``) should call :meth:`forget_goals` afterwards.
         """
-        key = (id(self.sim), float(self.sim.data.time), self._phase)
+        key = (id(self.sim), float(self.sim.data.time), self.sim.data.qpos.tobytes())
         if self._goals_cache is None or self._goals_cache[0] != key:
             self._goals_cache = (key, self._current_goals())
         return self._goals_cache[1]
@@ -140,10 +155,31 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         """The name of the goal the task wants now; always one of ``goals().names``."""
         raise NotImplementedError
 
+    # ----------------------------------------------------------------- task state
+    def _task_state(self, name: str) -> NDArray[np.float64]:
+        """The value ``name`` of :attr:`TASK_STATE`, read from the simulation (a copy)."""
+        return np.array(self.sim.data.qpos[self._task_state_adr[name]])
+
+    def _set_task_state(self, name: str, value: ArrayLike) -> None:
+        """Write the value ``name`` of :attr:`TASK_STATE` into the simulation state."""
+        self.sim.data.qpos[self._task_state_adr[name]] = value
+        self.sim.data.qvel[self._task_state_vel[name]] = 0.0
+
+    @property
+    def _phase(self) -> str:
+        if not self._task_state_adr:  # before the first model is loaded
+            return self.PHASES[0]
+        index = round(float(self._task_state("phase")[0]))
+        return self.PHASES[min(max(index, 0), len(self.PHASES) - 1)]
+
+    @_phase.setter
+    def _phase(self, phase: str) -> None:
+        self._set_task_state("phase", [self.PHASES.index(phase)])
+
     # ----------------------------------------------------------------- public API
     @property
     def task_phase(self) -> str:
-        """The current phase, one of :attr:`PHASES`."""
+        """The current phase, one of :attr:`PHASES` (read from the simulation state)."""
         return self._phase
 
     @property
@@ -222,10 +258,31 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
                 )
             )
             self.model.worldbody.append(body)
+        for name, size in self.TASK_STATE.items():
+            for k in range(size):
+                body = new_body(name=f"{_TASK_STATE_PREFIX}{name}{k}", pos=(0.0, 0.0, -5.0))
+                body.append(new_inertial(mass=1.0, diaginertia=(1.0, 1.0, 1.0)))
+                body.append(
+                    new_joint(
+                        name=f"{_TASK_STATE_PREFIX}{name}{k}",
+                        type="slide",
+                        axis=(1, 0, 0),
+                        limited="false",
+                        damping=0.0,
+                    )
+                )
+                self.model.worldbody.append(body)
 
     def _setup_references(self) -> None:
         super()._setup_references()
         m = self.sim.model
+        self._task_state_adr, self._task_state_vel = {}, {}
+        for name, size in self.TASK_STATE.items():
+            ids = [m.joint_name2id(f"{_TASK_STATE_PREFIX}{name}{k}") for k in range(size)]
+            qpos, dof = int(m.jnt_qposadr[ids[0]]), int(m.jnt_dofadr[ids[0]])
+            # one slide joint per value, one after the other: one slice each
+            self._task_state_adr[name] = slice(qpos, qpos + size)
+            self._task_state_vel[name] = slice(dof, dof + size)
         self._marker_geom_ids = [
             m.geom_name2id(f"goal_marker{i}_vis") for i in range(self.MAX_GOALS)
         ]
@@ -265,6 +322,12 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         super()._pre_action(action, policy_step)
 
     def _post_action(self, action: NDArray[np.float64]) -> tuple[float, bool, dict[str, Any]]:
+        # mj_step leaves positions and contacts of the state before its last integration;
+        # recompute them for the state now, which is what a restored state (set, then
+        # forward) gives, so the phase, goals, reward and success agree with a restore.
+        # Position stage only: it changes neither the state nor the next step.
+        mujoco.mj_fwdPosition(self.sim.model._model, self.sim.data._data)
+        self.forget_goals()  # the observables' sensors may have cached the earlier positions
         new_phase = self._phase_from_state()
         if new_phase != self._phase:
             logger.debug("%s: phase %s -> %s", type(self).__name__, self._phase, new_phase)

@@ -87,6 +87,14 @@ class KitchenEnv(SharedAutonomyEnv):
     ABOVE_RADIUS: ClassVar[dict[str, float]] = {"plate": 0.07, "mug": 0.05}
     RETURN_TOLERANCE: ClassVar[float] = 0.03  # m, "within 3 cm of its base position"
     MAX_JITTER: ClassVar[float] = 0.03  # m; more and neighbouring items could overlap
+    TASK_STATE: ClassVar[dict[str, int]] = {
+        "phase": 1,
+        "held": 1,  # the gripper holds the task's item (after the release hysteresis)
+        "misses": 1,  # control steps without a grasp contact, up to _RELEASE_STEPS
+        "visited": 1,  # the held item has been above its carry place (returning tasks)
+        "target": 1,  # index of the task's item in TARGETS
+        "target_base": 3,  # where the task's item stood at reset (world, m)
+    }
 
     def __init__(
         self,
@@ -101,14 +109,55 @@ class KitchenEnv(SharedAutonomyEnv):
         if not 0.0 <= jitter <= self.MAX_JITTER:
             raise InvalidConfig(f"`jitter` must be in [0, {self.MAX_JITTER}] m, got {jitter}")
         self._fixed_target = target
-        self.target = target if target is not None else self.TARGETS[0]
+        # What was drawn at the last reset; the live value is in the simulation state.
+        self._drawn_target = target if target is not None else self.TARGETS[0]
         self.jitter = float(jitter)
         self.items: dict[str, kobj.KitchenItem] = {}
         self.base_pos: dict[str, NDArray[np.float64]] = {}
-        self._held = False
-        self._misses = 0
-        self._visited = False
         super().__init__(robots, **kwargs)
+
+    # ----------------------------------------------------------------- task state
+    @property
+    def target(self) -> str:
+        """The item the task wants this episode, one of :attr:`TARGETS` (simulation state)."""
+        if not self._task_state_adr:
+            return self._drawn_target
+        index = round(float(self._task_state("target")[0]))
+        return self.TARGETS[min(max(index, 0), len(self.TARGETS) - 1)]
+
+    @target.setter
+    def target(self, name: str) -> None:
+        self._drawn_target = name
+        if self._task_state_adr:
+            self._set_task_state("target", [self.TARGETS.index(name)])
+
+    @property
+    def _held(self) -> bool:
+        return bool(self._task_state("held")[0] > 0.5)
+
+    @_held.setter
+    def _held(self, value: bool) -> None:
+        self._set_task_state("held", [float(value)])
+
+    @property
+    def _misses(self) -> int:
+        return round(float(self._task_state("misses")[0]))
+
+    @_misses.setter
+    def _misses(self, value: int) -> None:
+        self._set_task_state("misses", [float(min(value, _RELEASE_STEPS))])
+
+    @property
+    def _visited(self) -> bool:
+        return bool(self._task_state("visited")[0] > 0.5)
+
+    @_visited.setter
+    def _visited(self, value: bool) -> None:
+        self._set_task_state("visited", [float(value)])
+
+    def _target_base(self) -> NDArray[np.float64]:
+        """Where the task's item stood at reset (world, m), from the simulation state."""
+        return self._task_state("target_base")
 
     # ----------------------------------------------------------------- scene
     def _scene_objects(self) -> list[MujocoObject]:
@@ -176,6 +225,8 @@ class KitchenEnv(SharedAutonomyEnv):
             self.base_pos = {k: np.asarray(v, dtype=float) for k, v in task["base_pos"].items()}
 
     def _reset_task_state(self) -> None:
+        self.target = self._drawn_target  # a reloaded model starts from a zero state
+        self._set_task_state("target_base", self.base_pos[self.target])
         self._held = False
         self._misses = 0
         self._visited = False
@@ -203,7 +254,7 @@ class KitchenEnv(SharedAutonomyEnv):
             side = 1.0 if place == "plate_left" else -1.0
             return np.array([p[0], p[1] + side * self.SIDE_OFFSET, table_z])
         if place == "base":
-            b = self.base_pos[self.target]
+            b = self._target_base()
             return np.array([b[0], b[1], table_z])
         raise unknown_name("place", place, self.PLACES)
 
@@ -312,5 +363,5 @@ class KitchenEnv(SharedAutonomyEnv):
         if not self.RETURNS or not self._visited or self._held:
             return False
         pos = self._body_pos(self.items[self.target].obj)
-        near_base = np.linalg.norm(pos - self.base_pos[self.target]) < self.RETURN_TOLERANCE
+        near_base = np.linalg.norm(pos - self._target_base()) < self.RETURN_TOLERANCE
         return bool(near_base and self._upright(self.target))

@@ -59,7 +59,8 @@ def test_layout_is_robosuites_plus_the_shared_autonomy_streams(
             total += steps
             for dataset in STEP_DATASETS:
                 assert len(demo[dataset]) == steps, (name, dataset)
-            assert demo["states"].shape[1] == 58  # time + qpos + qvel of ReachCube/Panda
+            # time + qpos + qvel of ReachCube/Panda, with the phase in one extra joint
+            assert demo["states"].shape[1] == 60
             assert demo["actions"].shape == (steps, 7)
             assert demo["human_actions"].shape == (steps, 7)
             assert demo["robot_actions"].shape == (steps, 3)

@@ -29,7 +29,10 @@ def test_goals_are_shared_within_one_instant(env) -> None:
     assert env.goals() is env.goals()
 
 
-def test_moving_an_item_by_hand_needs_forget_goals(env) -> None:
+def test_moving_an_item_by_hand_gives_fresh_goals(env) -> None:
+    # The cache is keyed on qpos (which holds the task's state), so a restored or edited
+    # state gives its own goals once forwarded; only fixtures moved in the model need
+    # forget_goals.
     env.reset()
     before = env.goals().position("salt").copy()
     salt = env.items["salt"].obj
@@ -37,8 +40,6 @@ def test_moving_an_item_by_hand_needs_forget_goals(env) -> None:
     qpos[:3] += np.array([0.0, 0.05, 0.0])
     env.sim.data.set_joint_qpos(salt.joints[0], qpos)
     env.sim.forward()
-    np.testing.assert_array_equal(env.goals().position("salt"), before)  # documented: cached
-    env.forget_goals()
     assert env.goals().position("salt")[1] == pytest.approx(before[1] + 0.05, abs=1e-6)
 
 

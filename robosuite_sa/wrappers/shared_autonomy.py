@@ -32,6 +32,17 @@ HOLD_GAIN = 2.0
 _SA_API = ("goals", "task_phase", "intended_goal", "eef_pos", "set_goal_markers")
 
 
+def _gymnasium_layer(env: Any) -> Any:
+    """The first layer of ``env`` (through robosuite wrappers) with the Gymnasium API, if any."""
+    layer = env
+    while True:
+        if any(c.__module__.split(".")[0] in ("gymnasium", "gym") for c in type(layer).__mro__):
+            return layer
+        if not isinstance(layer, Wrapper):
+            return None
+        layer = layer.env
+
+
 def base_env(env: Any) -> Any:
     """The innermost env under any number of robosuite wrappers."""
     while isinstance(env, Wrapper):
@@ -69,7 +80,9 @@ class SharedAutonomyWrapper(Wrapper):
 
     Raises:
         InvalidConfig: for a robot other than one single arm under an OSC_POSE delta
-            controller, or an env without the shared-autonomy API.
+            controller, an env without the shared-autonomy API, or an env with the Gymnasium
+            API (robosuite's ``GymWrapper`` goes outside: ``GymWrapper(SharedAutonomyWrapper(
+            env))``).
     """
 
     def __init__(
@@ -80,6 +93,14 @@ class SharedAutonomyWrapper(Wrapper):
         hold_orientation: bool | None = None,
         belief_listeners: Sequence[BeliefListener] = (),
     ) -> None:
+        gym_layer = _gymnasium_layer(env)
+        if gym_layer is not None:
+            raise InvalidConfig(
+                f"SharedAutonomyWrapper takes a robosuite env, not a Gymnasium one "
+                f"({type(gym_layer).__name__}: reset(seed=...) and 5-tuple steps); put it "
+                "inside: GymWrapper(SharedAutonomyWrapper(env)), or use "
+                "gymnasium.make('robosuite_sa/<Task>-v0') after `import robosuite_sa.gym`"
+            )
         super().__init__(env)
         self.config = config if config is not None else AssistConfig.paper("aligned")
         self.assist = SharedAutonomy(self.config)

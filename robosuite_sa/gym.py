@@ -112,9 +112,7 @@ class SharedAutonomyGymEnv(GymWrapper):
         obs = self._flatten_obs(self.env.reset())
         return obs, {"task_phase": self.robosuite_env.task_phase}
 
-    def step(
-        self, action: Any
-    ) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         """One step of the operator's action; ``terminated`` on success, ``truncated`` at the
         horizon."""
         obs_dict, reward, done, info = self.env.step(np.asarray(action, dtype=np.float64))

@@ -76,9 +76,7 @@ class HeadlessViewer:
         max_frames: raise :class:`FramesDone` once this many frames were rendered.
     """
 
-    def __init__(
-        self, env_or_sim: Any, result: RunResult, max_frames: int | None = None
-    ) -> None:
+    def __init__(self, env_or_sim: Any, result: RunResult, max_frames: int | None = None) -> None:
         self.env = env_or_sim if hasattr(env_or_sim, "sim") else None
         self.result = result
         self.max_frames = max_frames

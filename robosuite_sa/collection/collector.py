@@ -54,6 +54,7 @@ __all__ = [
     "GamepadSource",
     "SimSource",
     "build_env",
+    "env_make_kwargs",
     "keyboard_source",
     "load_settings",
     "make_sim_operator",
@@ -277,14 +278,12 @@ def keyboard_source(action_dim: int, *, speed: float = 0.8) -> Any:
     return KeyboardSource()
 
 
-def build_env(settings: CollectionSettings, *, offscreen: bool = False) -> tuple[Any, str]:
-    """The robosuite env of ``settings`` and its ``env_info`` JSON.
+def env_make_kwargs(settings: CollectionSettings, *, offscreen: bool = False) -> dict[str, Any]:
+    """Every argument :func:`build_env` passes to ``robosuite.make`` (``env_name`` included).
 
-    ``env_info`` is what robosuite's own collection script stores: ``env_name``, ``robots``
-    and ``controller_configs``; ``robosuite.make(**json.loads(env_info), ...)`` rebuilds the
-    env once ``robosuite_sa`` is imported.
+    This is what robomimic's ``env_args`` records as ``env_kwargs``, so that
+    ``EnvUtils.create_env_from_metadata`` rebuilds the same env.
     """
-    import robosuite as suite
     from robosuite.controllers import load_composite_controller_config
 
     from robosuite_sa.envs import robot_options
@@ -292,23 +291,37 @@ def build_env(settings: CollectionSettings, *, offscreen: bool = False) -> tuple
     controller = load_composite_controller_config(
         controller=settings.controller, robot=settings.robots[0]
     )
-    config = {
+    return {
         "env_name": settings.task,
         "robots": list(settings.robots),
         "controller_configs": controller,
         **robot_options(settings.robots[0]),
+        "has_renderer": False,
+        "has_offscreen_renderer": offscreen,
+        "use_camera_obs": False,
+        "ignore_done": True,
+        "reward_shaping": True,
+        "control_freq": 20,
+        "seed": settings.seed,
     }
-    env = suite.make(
-        **config,
-        has_renderer=False,
-        has_offscreen_renderer=offscreen,
-        use_camera_obs=False,
-        ignore_done=True,
-        reward_shaping=True,
-        control_freq=20,
-        seed=settings.seed,
-    )
-    return env, json.dumps(config)
+
+
+_ENV_INFO_KEYS = ("env_name", "robots", "controller_configs", "gripper_types")
+
+
+def build_env(settings: CollectionSettings, *, offscreen: bool = False) -> tuple[Any, str]:
+    """The robosuite env of ``settings`` and its ``env_info`` JSON.
+
+    ``env_info`` is what robosuite's own collection script stores: ``env_name``, ``robots``
+    and ``controller_configs`` (and the gripper, where the tasks choose one);
+    ``robosuite.make(**json.loads(env_info), ...)`` rebuilds the env once ``robosuite_sa`` is
+    imported. All the arguments are in :func:`env_make_kwargs`.
+    """
+    import robosuite as suite
+
+    kwargs = env_make_kwargs(settings, offscreen=offscreen)
+    env = suite.make(**kwargs)
+    return env, json.dumps({k: kwargs[k] for k in _ENV_INFO_KEYS if k in kwargs})
 
 
 def _read_manifest(path: Path) -> dict[str, Any]:
@@ -386,8 +399,10 @@ class Collector:
         want_window = settings.device != "sim" and settings.window and _has_display()
         if settings.device == "gamepad" and settings.window and not want_window:
             logger.warning("no display (DISPLAY, WAYLAND_DISPLAY): collecting without a window")
+        env_kwargs: dict[str, Any] | None = None
         if env is None:
             env, env_info = build_env(settings, offscreen=want_window)
+            env_kwargs = env_make_kwargs(settings, offscreen=want_window)
         elif env_info is None:
             raise InvalidConfig("`env_info` is required with a prebuilt `env`")
         self.env = env
@@ -397,6 +412,9 @@ class Collector:
             "env_info": self.env_info,
             "repository_version": robosuite.__version__,
         }
+        if env_kwargs is not None:  # robomimic's env_kwargs: every robosuite.make argument
+            env_kwargs.pop("env_name")
+            self.session_attrs["env_kwargs"] = json.dumps(env_kwargs)
         self._check_resumed_env()
         self.assist_config = AssistConfig.preset(settings.preset, settings.mode)
         self.recorder = RecordingWrapper(env, str(self.episodes_dir))

@@ -74,9 +74,16 @@ class GatherResult:
     """Temporary files of interrupted writes, removed."""
 
 
-def robomimic_env_args(env: str, env_info: str, repository_version: str) -> str:
-    """robomimic's ``env_args`` JSON (EnvType 1 = robosuite) for the session's env."""
-    kwargs = {k: v for k, v in json.loads(env_info).items() if k != "env_name"}
+def robomimic_env_args(
+    env: str, env_info: str, repository_version: str, env_kwargs: str | None = None
+) -> str:
+    """robomimic's ``env_args`` JSON (EnvType 1 = robosuite) for the session's env.
+
+    ``env_kwargs`` (JSON) is every argument the env was made with, when the session recorded
+    it; else ``env_info``'s (robosuite's ``robots`` and ``controller_configs``).
+    """
+    source = env_kwargs if env_kwargs is not None else env_info
+    kwargs = {k: v for k, v in json.loads(source).items() if k != "env_name"}
     return json.dumps(
         {"env_name": env, "env_version": repository_version, "type": 1, "env_kwargs": kwargs}
     )
@@ -184,7 +191,9 @@ def gather(directory: str | Path, keep: Keep = "success") -> GatherResult:
         data.attrs["repository_version"] = version
         data.attrs["env"] = session["env"]
         data.attrs["env_info"] = session["env_info"]
-        data.attrs["env_args"] = robomimic_env_args(session["env"], session["env_info"], version)
+        data.attrs["env_args"] = robomimic_env_args(
+            session["env"], session["env_info"], version, session.get("env_kwargs")
+        )
         data.attrs["total"] = total
 
     atomic_write_hdf5(out, fill)

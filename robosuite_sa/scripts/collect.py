@@ -6,6 +6,7 @@ Usage::
     robosuite-sa-collect --device sim --task reachcube --directory DIR --episodes 20
     robosuite-sa-collect --directory DIR --resume [--episodes N]   # continue a session
     robosuite-sa-collect gather DIR [--keep all]                   # rebuild demo.hdf5
+    robosuite-sa-collect export DIR/demo.hdf5 --robomimic OUT.hdf5 # robomimic's dataset
 
 Every finished episode is durable in DIR/episodes/ before the next starts; a crash or
 ``kill -9`` loses at most the episode in progress, and ``gather`` (or ``--resume``) rebuilds
@@ -34,7 +35,7 @@ from robosuite_sa.scripts._common import (
     resolve_name,
 )
 
-__all__ = ["main", "parse_collect_args", "parse_gather_args"]
+__all__ = ["main", "parse_collect_args", "parse_export_args", "parse_gather_args"]
 
 logger = logging.getLogger(__name__)
 
@@ -47,7 +48,8 @@ def _collect_parser() -> argparse.ArgumentParser:
         prog="robosuite-sa-collect",
         description=__doc__.split("\n")[0],
         epilog="`robosuite-sa-collect gather DIR [--keep success|all]` rebuilds DIR/demo.hdf5 "
-        "from DIR/episodes.",
+        "from DIR/episodes; `robosuite-sa-collect export DIR/demo.hdf5 --robomimic OUT.hdf5` "
+        "writes robomimic's dataset.",
     )
     # None defaults: with --resume, unset flags come from the session's collection.json.
     parser.add_argument("--directory", type=Path, required=True, help="collection directory")
@@ -166,6 +168,49 @@ def _gather_main(argv: Sequence[str]) -> int:
     return 0 if result.path is not None else 1
 
 
+def parse_export_args(argv: Sequence[str]) -> argparse.Namespace:
+    """Arguments of ``robosuite-sa-collect export DEMO --robomimic OUT``."""
+    parser = argparse.ArgumentParser(
+        prog="robosuite-sa-collect export",
+        description="Write a robomimic dataset (obs/, next_obs/, rewards, dones, train/valid "
+        "masks, the shared-autonomy streams) from a collected demo.hdf5.",
+    )
+    parser.add_argument("demo", type=Path, help="the collected DIR/demo.hdf5")
+    parser.add_argument("--robomimic", type=Path, required=True, help="the file to write")
+    parser.add_argument(
+        "--valid-fraction", type=float, default=0.1, help="share of demos in mask/valid"
+    )
+    parser.add_argument("--seed", type=int, default=0, help="seed of the train/valid split")
+    parser.add_argument(
+        "--sparse", action="store_true", help="sparse rewards (default: as collected)"
+    )
+    return parser.parse_args(argv)
+
+
+def _export_main(argv: Sequence[str]) -> int:
+    from robosuite_sa.collection import DemoFileError
+    from robosuite_sa.collection.export import export_robomimic
+    from robosuite_sa.errors import InvalidConfig
+
+    args = parse_export_args(argv)
+    try:
+        result = export_robomimic(
+            args.demo,
+            args.robomimic,
+            valid_fraction=args.valid_fraction,
+            seed=args.seed,
+            reward_shaping=False if args.sparse else None,
+        )
+    except (DemoFileError, InvalidConfig) as exc:
+        print(f"robosuite-sa-collect export: error: {exc}", file=sys.stderr)
+        return 2
+    print(
+        f"{result.path}: {result.demos} demo(s), {result.samples} samples, "
+        f"{len(result.train)} train / {len(result.valid)} valid"
+    )
+    return 0
+
+
 def _terminate_as_interrupt(signum: int, frame: Any) -> None:
     raise KeyboardInterrupt(f"signal {signum}")
 
@@ -176,6 +221,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] == "gather":
         return _gather_main(argv[1:])
+    if argv and argv[0] == "export":
+        return _export_main(argv[1:])
     settings, args = parse_collect_args(argv)
     from robosuite_sa.collection import Collector, DemoFileError
     from robosuite_sa.collection.gather import describe

@@ -1,0 +1,191 @@
+"""robomimic-ready data: env_args rebuilds the env, and the export is what robomimic reads.
+
+robomimic 0.5 is not on PyPI (0.3.0 there needs mujoco_py), so these tests reproduce, from
+robomimic 0.5's source, how ``EnvUtils.create_env_from_metadata`` builds the env from
+``env_args``, the loop of ``scripts/dataset_states_to_obs.py`` and how ``SequenceDataset``
+reads a file (``load_demo_info`` with a filter key, ``load_dataset_in_memory``).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import h5py
+import numpy as np
+import pytest
+
+from robosuite_sa.collection import CollectionSettings, Collector
+from robosuite_sa.collection.export import SA_STREAMS, export_robomimic, make_env_from_env_args
+from robosuite_sa.envs.oracle import Oracle
+from robosuite_sa.errors import InvalidConfig
+from robosuite_sa.scripts.collect import main as collect_main
+
+pytestmark = pytest.mark.sim
+
+
+class OracleSource:
+    """The scripted oracle as the collector's operator."""
+
+    operator = "sim"
+
+    def __init__(self, env: Any) -> None:
+        self.env = env
+        self.oracle: Oracle | None = None
+
+    def start(self) -> None:
+        self.oracle = Oracle(self.env)
+
+    def action(self, hud: Any) -> Any:
+        return self.oracle.act()
+
+    def end_reason(self) -> str:
+        return "save"
+
+
+@pytest.fixture(scope="module")
+def seasoning_demo(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """One Seasoning demo collected through the collector (env built from its settings)."""
+    directory = tmp_path_factory.mktemp("seasoning") / "demos"
+    settings = CollectionSettings(task="Seasoning", mode="teleop", device="sim", horizon=400)
+    collector = Collector(directory, settings)
+    collector.source = OracleSource(collector.env)
+    report = collector.run(1, max_attempts=1)
+    collector.close()
+    assert report.kept == 1
+    return directory / "demo.hdf5"
+
+
+def test_env_args_records_every_kwarg_and_rebuilds_the_env(seasoning_demo: Path) -> None:
+    with h5py.File(seasoning_demo, "r") as f:
+        env_args = json.loads(f["data"].attrs["env_args"])
+        env_info = json.loads(f["data"].attrs["env_info"])
+    assert env_args["env_name"] == "Seasoning" and env_args["type"] == 1
+    kwargs = env_args["env_kwargs"]
+    assert kwargs["reward_shaping"] is True and kwargs["control_freq"] == 20
+    assert kwargs["ignore_done"] is True and kwargs["seed"] == 0
+    assert kwargs["robots"] == env_info["robots"] == ["Panda"]
+    assert kwargs["controller_configs"] == env_info["controller_configs"]
+    env = make_env_from_env_args(env_args)  # create_env_from_metadata's robosuite.make call
+    assert type(env).__name__ == "Seasoning" and env.reward_shaping and env.control_freq == 20
+    env.close()
+
+
+def _robomimic_states_to_obs(path: Path) -> dict[str, dict[str, Any]]:
+    """robomimic 0.5's dataset_states_to_obs (done_mode 2, shaped rewards as collected), with
+    its EnvRobosuite.reset_to and get_observation, on every demo of ``path``."""
+    from robosuite_sa.collection.export import robomimic_observation
+
+    with h5py.File(path, "r") as f:
+        env = make_env_from_env_args(json.loads(f["data"].attrs["env_args"]))
+        out = {}
+        for ep in f["data"]:
+            states, actions = f[f"data/{ep}/states"][()], f[f"data/{ep}/actions"][()]
+            env.set_ep_meta(json.loads(f[f"data/{ep}"].attrs["ep_meta"]))
+            env.reset()
+            env.reset_from_xml_string(env.edit_model_xml(f[f"data/{ep}"].attrs["model_file"]))
+            env.sim.reset()
+            env.sim.set_state_from_flattened(states[0])
+            env.sim.forward()
+            obs = robomimic_observation(env)
+            traj: dict[str, list[Any]] = {"obs": [], "next_obs": [], "rewards": [], "dones": []}
+            for t in range(1, len(states) + 1):
+                if t == len(states):
+                    raw, _, _, _ = env.step(actions[t - 1])
+                    next_obs = {k: np.atleast_1d(np.array(raw[k])) for k in obs if k in raw}
+                    next_obs["object"] = np.array(raw["object-state"])
+                else:
+                    env.sim.set_state_from_flattened(states[t])
+                    env.sim.forward()
+                    next_obs = robomimic_observation(env)
+                traj["rewards"].append(env.reward())
+                traj["dones"].append(int(t == len(states) or env._check_success()))
+                traj["obs"].append(obs)
+                traj["next_obs"].append(next_obs)
+                obs = next_obs
+            out[ep] = traj
+        env.close()
+    return out
+
+
+def test_export_matches_robomimics_loop_and_the_recorded_streams(
+    seasoning_demo: Path, tmp_path: Path
+) -> None:
+    out = tmp_path / "robomimic.hdf5"
+    code = collect_main(["export", str(seasoning_demo), "--robomimic", str(out)])
+    assert code == 0
+    reference = _robomimic_states_to_obs(seasoning_demo)
+    with h5py.File(seasoning_demo, "r") as src, h5py.File(out, "r") as f:
+        demo, recorded = f["data/demo_1"], src["data/demo_1"]
+        steps = int(demo.attrs["num_samples"])
+        assert steps == len(recorded["actions"]) > 100
+        ref = reference["demo_1"]
+        for key in ("object", "robot0_eef_pos", "robot0_joint_pos", "goal_pos", "phase_index"):
+            np.testing.assert_array_equal(
+                demo[f"obs/{key}"][()], np.array([o[key] for o in ref["obs"]]), err_msg=key
+            )
+            np.testing.assert_array_equal(
+                demo[f"next_obs/{key}"][: steps - 1],
+                np.array([o[key] for o in ref["next_obs"][:-1]]),
+                err_msg=key,
+            )
+        np.testing.assert_array_equal(demo["rewards"][()], ref["rewards"])
+        np.testing.assert_array_equal(demo["dones"][()], ref["dones"])
+        # the restored states give what the live env said while collecting
+        np.testing.assert_array_equal(demo["rewards"][()], recorded["rewards"][()])
+        phases = [p.decode() for p in recorded["phase"][()]]
+        env_phases = ("reach_item", "carry_to_target", "return", "done")
+        want = [env_phases.index(p) for p in phases]
+        assert demo["obs/phase_index"][:, 0].tolist() == want
+        assert len(set(want)) == 4  # every phase
+        # done: at success (reward 1.0 after the step) and at the end
+        success = np.isclose(recorded["rewards"][()], 1.0)
+        assert demo["dones"][()].tolist() == [int(s) for s in success[:-1]] + [1]
+        assert demo["dones"][()].sum() > 1
+        for name in SA_STREAMS:
+            np.testing.assert_array_equal(demo[name][()], recorded[name][()], err_msg=name)
+        assert f["mask/train"][()].tolist() == [b"demo_1"] and len(f["mask/valid"]) == 0
+
+
+def test_robomimics_sequence_dataset_reads_the_export(
+    sim_collection: tuple[Path, Any], tmp_path: Path
+) -> None:
+    directory, _ = sim_collection
+    out = tmp_path / "reach.hdf5"
+    result = export_robomimic(directory / "demo.hdf5", out, valid_fraction=0.5, seed=1)
+    assert sorted(result.train + result.valid) == ["demo_1", "demo_2"] and len(result.valid) == 1
+    obs_keys = ("object", "robot0_eef_pos", "robot0_gripper_qpos")
+    dataset_keys = ("actions", "rewards", "dones", "human_actions", "alpha")
+    f = h5py.File(out, "r")
+    try:
+        assert json.loads(f["data"].attrs["env_args"])["env_name"] == "ReachCube"
+        for split in ("train", "valid"):
+            # SequenceDataset.load_demo_info(filter_by_attribute=split)
+            demos = [e.decode("utf-8") for e in np.array(f[f"mask/{split}"][:])]
+            demos = [demos[i] for i in np.argsort([int(e[5:]) for e in demos])]
+            assert demos == list(getattr(result, split))
+            total = 0
+            for ep in demos:  # load_dataset_in_memory
+                n = f[f"data/{ep}"].attrs["num_samples"]
+                loaded = {k: f[f"data/{ep}/obs/{k}"][()] for k in obs_keys}
+                loaded_next = {k: f[f"data/{ep}/next_obs/{k}"][()] for k in obs_keys}
+                others = {k: f[f"data/{ep}/{k}"][()].astype("float32") for k in dataset_keys}
+                assert all(len(v) == n for v in (*loaded.values(), *loaded_next.values()))
+                assert all(len(v) == n for v in others.values())
+                np.testing.assert_array_equal(loaded["object"][1:], loaded_next["object"][:-1])
+                assert others["dones"][-1] == 1 and others["rewards"][-1] > 0
+                total += n
+            assert total > 0
+        lengths = [f[f"data/{d}"].attrs["num_samples"] for d in f["data"]]
+        assert f["data"].attrs["total"] == sum(lengths)
+    finally:
+        f.close()
+
+
+def test_export_refuses_bad_arguments(seasoning_demo: Path, tmp_path: Path) -> None:
+    with pytest.raises(InvalidConfig, match="valid_fraction"):
+        export_robomimic(seasoning_demo, tmp_path / "x.hdf5", valid_fraction=1.0)
+    with pytest.raises(InvalidConfig, match="overwrite its source"):
+        export_robomimic(seasoning_demo, seasoning_demo)
+    assert collect_main(["export", str(tmp_path / "missing.hdf5"), "--robomimic", "o.hdf5"]) == 2

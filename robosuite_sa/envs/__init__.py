@@ -10,22 +10,12 @@ from robosuite_sa.envs.drink import Drink
 from robosuite_sa.envs.kitchen import KitchenEnv
 from robosuite_sa.envs.markers import marker_style
 from robosuite_sa.envs.reach_cube import ReachCube
+from robosuite_sa.envs.robots import RECOMMENDED_GRIPPERS, check_single_arm, robot_options
 from robosuite_sa.envs.seasoning import Seasoning
 from robosuite_sa.envs.utensil import Utensil
 
 TASKS: tuple[str, ...] = ("Seasoning", "Drink", "Utensil", "ReachCube")
 """The environment names this package adds to robosuite."""
-
-RECOMMENDED_GRIPPERS: dict[str, str] = {"UR5e": "Robotiq140Gripper"}
-"""Grippers that can hold the kitchen items where robosuite's default cannot: robosuite
-1.5.2's default UR5e gripper (Robotiq85) stalls about 6 cm open on its own knuckles."""
-
-
-def robot_options(robot: str) -> dict[str, str]:
-    """Extra ``robosuite.make`` arguments for ``robot`` on these tasks (its gripper, if any)."""
-    gripper = RECOMMENDED_GRIPPERS.get(robot)
-    return {} if gripper is None else {"gripper_types": gripper}
-
 
 __all__ = [
     "RECOMMENDED_GRIPPERS",
@@ -37,6 +27,7 @@ __all__ = [
     "Seasoning",
     "SharedAutonomyEnv",
     "Utensil",
+    "check_single_arm",
     "marker_style",
     "registered_task_names",
     "robot_options",

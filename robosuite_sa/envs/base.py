@@ -21,13 +21,20 @@ from robosuite.environments.manipulation.manipulation_env import ManipulationEnv
 from robosuite.models.arenas import TableArena
 from robosuite.models.objects import MujocoObject
 from robosuite.models.tasks import ManipulationTask
-from robosuite.utils.mjcf_utils import new_body, new_geom, new_inertial, new_joint
+from robosuite.utils.mjcf_utils import (
+    new_body,
+    new_element,
+    new_geom,
+    new_inertial,
+    new_joint,
+)
 from robosuite.utils.observables import Observable, sensor
 from robosuite.utils.transform_utils import mat2quat
 
 from robosuite_sa.assist.goals import GoalSet
 from robosuite_sa.envs._registry import SAEnvMeta
 from robosuite_sa.envs.markers import marker_style
+from robosuite_sa.envs.robots import CONTACT_EXCLUDES, check_single_arm, default_gripper
 from robosuite_sa.errors import InvalidInput
 
 __all__ = ["SharedAutonomyEnv"]
@@ -54,6 +61,10 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
     moves nothing else. The env writes it with :meth:`_set_task_state` and reads it with
     :meth:`_task_state`. The joints come after every other joint, so the robot's and the
     objects' ``qpos`` indices are those of a scene without them.
+
+    Robots whose default gripper cannot hold the kitchen items get the one in
+    :data:`~robosuite_sa.envs.robots.RECOMMENDED_GRIPPERS` unless ``gripper_types`` is given
+    (one log line says so).
 
     Args:
         robots: robosuite robot name(s); one single-arm robot.
@@ -88,6 +99,7 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         reward_shaping: bool = False,
         **kwargs: Any,
     ) -> None:
+        default_gripper(check_single_arm(robots), kwargs)
         self.table_full_size = tuple(table_full_size)
         self.table_friction = tuple(table_friction)
         self.table_offset = np.array((0.0, 0.0, self.TABLE_TOP_Z))
@@ -244,6 +256,11 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
             mujoco_robots=[r.robot_model for r in self.robots],
             mujoco_objects=self._scene_objects(),
         )
+        prefix = robot.robot_model.naming_prefix
+        for body1, body2 in CONTACT_EXCLUDES.get(type(robot.robot_model).__name__, ()):
+            self.model.contact.append(
+                new_element("exclude", name=None, body1=prefix + body1, body2=prefix + body2)
+            )
         for i in range(self.MAX_GOALS):
             body = new_body(name=f"goal_marker{i}", pos=tuple(_HIDDEN_MARKER_POS), mocap=True)
             body.append(

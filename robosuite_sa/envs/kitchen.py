@@ -46,9 +46,10 @@ class KitchenEnv(SharedAutonomyEnv):
     A task sets :attr:`TARGETS` (the items it may want), :attr:`CARRY_PLACE` (where each goes
     first) and :attr:`RETURNS` (whether it must then go back to its base position).
 
-    On UR5e pass ``gripper_types="Robotiq140Gripper"``: robosuite 1.5.2's default UR5e
-    gripper, the Robotiq85, stalls about 6 cm open (its finger links collide with its
-    knuckles), too wide to hold the 4-5 cm items.
+    On UR5e, Kinova3 and Jaco the env uses another gripper unless ``gripper_types`` is given
+    (:data:`~robosuite_sa.envs.robots.RECOMMENDED_GRIPPERS`): robosuite 1.5.2's default
+    Robotiq85 stalls about 6 cm open (its finger links collide with its knuckles), too wide
+    to hold the 4-5 cm items, and Jaco's three-finger gripper does not hold them either.
 
     Args:
         robots: robosuite robot name(s); one single-arm robot.

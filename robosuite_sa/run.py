@@ -36,7 +36,7 @@ from typing import Any
 
 __all__ = ["HeadlessViewer", "RunResult", "gamepad_device_choice", "headless_viewers", "main"]
 
-logger = logging.getLogger(__name__)
+logger = logging.getLogger("robosuite_sa.run")  # also when run as __main__
 
 GAMEPAD = "gamepad"
 """The ``--device`` value that selects :class:`~robosuite_sa.devices.Gamepad`."""

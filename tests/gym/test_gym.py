@@ -25,6 +25,7 @@ def test_every_task_is_registered() -> None:
         assert env_id in gymnasium.registry
 
 
+@pytest.mark.render  # the checker renders in every declared render mode
 def test_gymnasiums_checker_passes_on_the_registration() -> None:
     env = gymnasium.make("robosuite_sa/ReachCube-v0", mode="communication", preset="reference")
     inner = env.unwrapped

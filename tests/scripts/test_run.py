@@ -48,6 +48,7 @@ class _Stop(BaseException):
     """Ends robosuite's endless collection loop after the first episode."""
 
 
+@pytest.mark.sim
 def test_collect_human_demonstrations_with_the_gamepad_then_robosuites_playback(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

@@ -65,6 +65,9 @@ def test_collect_human_demonstrations_with_the_gamepad_then_robosuites_playback(
 
     def input2action(self: Gamepad, *args: Any, **kwargs: Any) -> Any:
         # The operator: the oracle's translation, pushed through the virtual pad's sticks.
+        drive["steps"] = drive.get("steps", 0) + 1
+        if drive["steps"] > 600:  # robosuite's loop has no horizon: fail, do not hang
+            raise AssertionError("no success held for 10 steps within 600 steps")
         act = drive["oracle"].act()
         if self.env.unwrapped.task_phase == "done":
             act = np.zeros(3)  # on the cube: let go of the sticks (robosuite holds 10 steps)

@@ -27,7 +27,7 @@ import robosuite_sa  # noqa: F401  (registers the tasks)
 from robosuite_sa.envs import TASKS
 from robosuite_sa.envs.oracle import run_oracle
 
-ROBOTS = ("Panda", "UR5e", "Sawyer", "Kinova3", "IIWA", "Jaco")
+ROBOTS = ("Panda", "UR5e", "Sawyer", "Kinova3", "IIWA", "Jaco", "XArm7")
 
 
 def main() -> None:

@@ -22,13 +22,17 @@ RECOMMENDED_GRIPPERS: dict[str, str] = {
     "UR5e": "Robotiq140Gripper",
     "Kinova3": "PandaGripper",
     "Jaco": "PandaGripper",
+    "XArm7": "PandaGripper",
 }
 """Grippers that can hold the kitchen items where robosuite's default cannot (measured with
 the oracle, ``benchmarks/bench_robots.py``): robosuite 1.5.2's Robotiq85 (the default of UR5e
 and Kinova3) stalls about 6 cm open on its own knuckles. On Kinova3 the Robotiq140 drops the
 soda can (Drink fails); the Panda gripper does every task. Jaco's three-finger gripper grasps
 neither the can nor the utensils and does not let the shaker go upright; with the Panda
-gripper Jaco does every task. Sawyer's RethinkGripper holds the items once its arm can reach
+gripper Jaco does every task. XArm7's own gripper names finger-pad geoms its model lacks (the
+kitchen tasks cannot detect a grasp: construction fails); with the Panda gripper XArm7 does
+Seasoning, Utensil and ReachCube but not Drink (it stalls returning the can; the Robotiq140
+does Drink but not Utensil). Sawyer's RethinkGripper holds the items once its arm can reach
 (:data:`CONTACT_EXCLUDES`)."""
 
 

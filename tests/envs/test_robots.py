@@ -44,7 +44,7 @@ def test_the_oracle_completes_the_task(robot: str, task: str, options: dict) -> 
 def test_a_default_gripper_is_replaced_with_one_log_line_and_an_explicit_one_wins(
     caplog: pytest.LogCaptureFixture,
 ) -> None:
-    assert set(RECOMMENDED_GRIPPERS) == {"UR5e", "Kinova3", "Jaco"}
+    assert set(RECOMMENDED_GRIPPERS) == {"UR5e", "Kinova3", "Jaco", "XArm7"}
     with caplog.at_level(logging.INFO, logger="robosuite_sa.envs.robots"):
         env = make_env("ReachCube", robots="UR5e")
     lines = [r.getMessage() for r in caplog.records if r.name == "robosuite_sa.envs.robots"]

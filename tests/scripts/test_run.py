@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 from glob import glob
 from pathlib import Path
 from typing import Any
@@ -62,6 +63,7 @@ def test_collect_human_demonstrations_with_the_gamepad_then_robosuites_playback(
             raise _Stop
         original_start(self)
         drive["oracle"] = Oracle(self.env.unwrapped)
+        drive["raw"] = self.env.directory  # robosuite's script records to /tmp/<time>
 
     def input2action(self: Gamepad, *args: Any, **kwargs: Any) -> Any:
         # The operator: the oracle's translation, pushed through the virtual pad's sticks.
@@ -88,6 +90,7 @@ def test_collect_human_demonstrations_with_the_gamepad_then_robosuites_playback(
                 ],
                 headless=True,
             )
+    shutil.rmtree(drive["raw"], ignore_errors=True)
     (demo,) = glob(str(tmp_path / "*" / "demo.hdf5"))
     with h5py.File(demo, "r") as f:
         assert f["data"].attrs["env"] == "ReachCube"

@@ -34,7 +34,12 @@ from typing import Any
 import numpy as np
 
 from robosuite_sa.collection.episode import atomic_write_hdf5
-from robosuite_sa.collection.layout import DemoFileError, check_hdf5, demo_sort_key
+from robosuite_sa.collection.layout import (
+    STEP_DATASETS,
+    DemoFileError,
+    check_hdf5,
+    demo_sort_key,
+)
 from robosuite_sa.errors import InvalidConfig
 
 __all__ = [
@@ -47,16 +52,10 @@ __all__ = [
 
 logger = logging.getLogger(__name__)
 
-SA_STREAMS: tuple[str, ...] = (
-    "human_actions",
-    "robot_actions",
-    "alpha",
-    "belief",
-    "goal_names",
-    "phase",
-    "intended_goal",
+SA_STREAMS: tuple[str, ...] = tuple(
+    name for name in STEP_DATASETS if name not in ("states", "actions", "rewards", "dones")
 )
-"""The shared-autonomy datasets copied into every exported demo."""
+"""The shared-autonomy datasets copied into every exported demo (the layout's, but robosuite's)."""
 _TASK_OBSERVABLES = ("goal_pos", "phase_index", "object_pos")
 
 

@@ -9,6 +9,7 @@ from typing import Any, Literal
 from ..errors import InvalidConfig, unknown_name
 
 __all__ = [
+    "ALIGNED_MODELS",
     "INTERFACE_MODES",
     "MODES",
     "NORMALIZERS",
@@ -22,6 +23,7 @@ __all__ = [
 Mode = Literal["teleop", "learning", "communication", "aligned"]
 Normalizer = Literal["exact", "none"]
 Target = Literal["expected", "argmax"]
+AlignedModel = Literal["release", "paper"]
 
 MODES: tuple[str, ...] = ("teleop", "learning", "communication", "aligned")
 """The paper's conditions plus plain teleoperation (DESIGN.md, Modes)."""
@@ -29,6 +31,7 @@ INTERFACE_MODES: frozenset[str] = frozenset({"communication", "aligned"})
 """The modes in which the operator sees the belief (overlay and in-scene markers)."""
 NORMALIZERS: tuple[str, ...] = ("exact", "none")
 TARGETS: tuple[str, ...] = ("expected", "argmax")
+ALIGNED_MODELS: tuple[str, ...] = ("release", "paper")
 PRESETS: tuple[str, ...] = ("paper", "reference")
 
 #: Metres per unit of OSC_POSE position action per control step, measured on robosuite 1.5.2's
@@ -63,6 +66,11 @@ class AssistConfig:
     """Metres of end-effector displacement per unit action per control step; range (0, 1]."""
     normalizer: Normalizer = "exact"
     """`exact`: the per-goal normaliser Z_i; `none`: the paper-literal proportionality."""
+    aligned_model: AlignedModel = "release"
+    """`aligned` only. `release`: the belief-weighted normaliser applies while the operator
+    lets go (letting go confirms the leading goal) and the w = 1 one while they push, so a
+    push never counts for the leader (no lock-in); `paper`: the belief-weighted normaliser
+    always (weak pushes toward another goal can then count for the leader)."""
     max_belief: float = 0.99
     """Upper clip on any one goal's belief, so that the belief can always recover; (0.5, 1]."""
     target: Target = "expected"
@@ -81,6 +89,12 @@ class AssistConfig:
     """Alpha decrement per step while the operator gives input; [0, 1]."""
     input_threshold: float = 0.05
     """Operator translation norms below this count as "no input"; [0, 1)."""
+    step_yield: float = 0.4
+    """Alpha decrement per step while the operator pushes against the robot (cosine between
+    their command and the robot's below ``yield_cos``), down to 0 whatever ``alpha_min``;
+    (0, 1]."""
+    yield_cos: float = 0.0
+    """A push whose cosine with the robot's command is below this opposes it; [-1, 1]."""
     confidence_margin: float | None = None
     """Alpha moves only while top belief - second belief >= this; None disables; [0, 1]."""
     alpha_unconfident: float | None = None
@@ -93,6 +107,8 @@ class AssistConfig:
             raise unknown_name("normalizer", self.normalizer, NORMALIZERS)
         if self.target not in TARGETS:
             raise unknown_name("target", self.target, TARGETS)
+        if self.aligned_model not in ALIGNED_MODELS:
+            raise unknown_name("aligned_model", self.aligned_model, ALIGNED_MODELS)
         _check_range("beta", self.beta, 0.0, 1e6, lo_open=True)
         _check_range("k", self.k, 0.0, 1.0, lo_open=True)
         _check_range("max_belief", self.max_belief, 0.5, 1.0, lo_open=True)
@@ -103,6 +119,8 @@ class AssistConfig:
         _check_range("step_up", self.step_up, 0.0, 1.0)
         _check_range("step_down", self.step_down, 0.0, 1.0)
         _check_range("input_threshold", self.input_threshold, 0.0, 1.0)
+        _check_range("step_yield", self.step_yield, 0.0, 1.0, lo_open=True)
+        _check_range("yield_cos", self.yield_cos, -1.0, 1.0)
         if self.input_threshold >= 1.0:
             raise InvalidConfig("`input_threshold` must be in the range [0, 1), got 1.0")
         if (self.confidence_margin is None) != (self.alpha_unconfident is None):

@@ -21,6 +21,7 @@ __all__ = [
     "cost",
     "log_likelihood",
     "log_normalizer",
+    "opposes",
     "robot_action",
     "update_alpha",
     "update_belief",
@@ -174,16 +175,26 @@ def log_likelihood(
     radius: float,
     *,
     normalize: bool = True,
+    normalizer_weight: FloatArray | None = None,
 ) -> FloatArray:
     """``log P(u | s, theta_i)`` for every goal (maximum-entropy Boltzmann model).
 
     ``log P(u | s, theta_i) = -beta * Q_i(s, u) - log Z_i``; with ``normalize=False`` the
     paper-literal ``-beta * Q_i(s, u)`` (the proportionality alone), under which an input of
-    zero carries no information.
+    zero carries no information. ``normalizer_weight`` is the effort weight inside ``Z_i``
+    (``effort_weight`` if None); the aligned mode's release model
+    (:class:`~robosuite_sa.assist.SharedAutonomy`) uses 1 there while the operator pushes.
     """
     diff = goals - s
     return _log_likelihood(
-        diff, np.sqrt(np.einsum("ij,ij->i", diff, diff)), u, effort_weight, beta, radius, normalize
+        diff,
+        np.sqrt(np.einsum("ij,ij->i", diff, diff)),
+        u,
+        effort_weight,
+        beta,
+        radius,
+        normalize,
+        normalizer_weight,
     )
 
 
@@ -195,6 +206,7 @@ def _log_likelihood(
     beta: float,
     radius: float,
     normalize: bool,
+    normalizer_weight: FloatArray | None = None,
 ) -> FloatArray:
     """:func:`log_likelihood` from ``diff = goals - s`` and its norms, computed once a step.
 
@@ -204,7 +216,8 @@ def _log_likelihood(
     d_next = np.sqrt(np.maximum(d_now * d_now - 2.0 * np.dot(diff, u) + uu, 0.0))
     ll = (d_now - d_next - effort_weight * math.sqrt(uu)) * beta
     if normalize:
-        ll -= log_normalizer(d_now, effort_weight, beta, radius)
+        zw = effort_weight if normalizer_weight is None else normalizer_weight
+        ll -= log_normalizer(d_now, zw, beta, radius)
     return ll
 
 
@@ -256,7 +269,9 @@ def robot_action(
     ``a_R = gain * sum_i b(theta_i) * (theta_i - s) / k``  (``target="expected"``, the paper)
     ``a_R = gain * (theta_argmax - s) / k``                (``target="argmax"``, ref. code)
 
-    then scaled down, direction kept, so that no component leaves [-1, 1].
+    then scaled down, direction kept, so that its norm is at most 1: never faster than the
+    operator's full stick in any direction (a per-component clip would let a diagonal reach
+    ``sqrt(3)`` times that).
     """
     return _robot_action(goals - s, belief, k, gain, target)
 
@@ -266,13 +281,29 @@ def _robot_action(
 ) -> FloatArray:
     delta = diff[int(belief.argmax())] if target == "argmax" else np.dot(belief, diff)
     a = delta * (gain / k)
-    peak = max(abs(x) for x in a.tolist())  # three entries: cheaper than two numpy calls
-    return a / peak if peak > 1.0 else a
+    x, y, z = a.tolist()  # three entries: cheaper than numpy's norm
+    norm = math.sqrt(x * x + y * y + z * z)
+    return a / norm if norm > 1.0 else a
 
 
 def blend(human: FloatArray, robot: FloatArray, alpha: float) -> FloatArray:
     """``a_B = (1 - alpha) * a_H + alpha * a_R``."""
     return (1.0 - alpha) * human + alpha * robot
+
+
+def opposes(human: FloatArray, robot: FloatArray, yield_cos: float, input_threshold: float) -> bool:
+    """Whether the operator pushes against the robot: ``cos(a_H, a_R) < yield_cos``.
+
+    Only a push counts (``|a_H| >= input_threshold``); a robot command of zero is never
+    opposed.
+    """
+    hx, hy, hz = human.tolist()
+    rx, ry, rz = robot.tolist()
+    hn = math.sqrt(hx * hx + hy * hy + hz * hz)
+    rn = math.sqrt(rx * rx + ry * ry + rz * rz)
+    if hn < input_threshold or rn < 1e-9:
+        return False
+    return (hx * rx + hy * ry + hz * rz) < yield_cos * hn * rn
 
 
 def update_alpha(
@@ -284,12 +315,21 @@ def update_alpha(
     step_down: float,
     alpha_min: float,
     alpha_max: float,
+    opposed: bool = False,
+    step_yield: float = 1.0,
 ) -> float:
-    """The arbitration schedule.
+    """The arbitration schedule, which yields to a person pushing against the robot.
 
+    ``alpha <- max(alpha - step_yield, 0)``        while the operator pushes against the robot
     ``alpha <- min(alpha + step_up, alpha_max)``   while ``|a_H| < input_threshold``
-    ``alpha <- max(alpha - step_down, alpha_min)`` otherwise.
+    ``alpha <- max(alpha - step_down, alpha_min)`` otherwise (pushing along with it).
+
+    The floor ``alpha_min`` holds only while the operator's push goes along with the robot's;
+    against it, alpha falls to 0 in ``ceil(alpha / step_yield)`` steps, so the robot never
+    fights a person, and it regains authority only as they let go.
     """
+    if opposed:
+        return max(alpha - step_yield, 0.0)
     if human_norm < input_threshold:
         return min(alpha + step_up, alpha_max)
     return max(alpha - step_down, alpha_min)

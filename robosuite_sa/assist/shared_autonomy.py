@@ -94,6 +94,9 @@ class SharedAutonomy:
         self._belief = np.ones(1)
         self._ones = np.ones(1)
         self._normalize = self.config.normalizer == "exact"
+        self._release_model = (
+            self.config.effort_weighted_by_belief and self.config.aligned_model == "release"
+        )
         self._alpha = self._start_alpha()
         self._schedule_alpha = self.config.alpha_start
 
@@ -184,14 +187,18 @@ class SharedAutonomy:
         diff = self._goals.positions - s
         d_now = np.sqrt(np.einsum("ij,ij->i", diff, diff))
         weight = self._belief if cfg.effort_weighted_by_belief else self._ones
+        z_weight = weight
+        if self._release_model and norm >= cfg.input_threshold:
+            z_weight = self._ones  # a push is judged by learning's normaliser: no lock-in
         log_lik = model._log_likelihood(
-            diff, d_now, a_unit * cfg.k, weight, cfg.beta, cfg.k, self._normalize
+            diff, d_now, a_unit * cfg.k, weight, cfg.beta, cfg.k, self._normalize, z_weight
         )
         self._belief = model.update_belief(self._belief, log_lik, cfg.max_belief)
         a_r = model._robot_action(diff, self._belief, cfg.k, cfg.gain, cfg.target)
 
         if cfg.assists:
-            alpha = self._next_alpha(min(norm, 1.0))
+            opposed = model.opposes(a_h, a_r, cfg.yield_cos, cfg.input_threshold)
+            alpha = self._next_alpha(min(norm, 1.0), opposed)
             a_b = model.blend(a_h, a_r, alpha)
         else:
             alpha, a_b = 0.0, a_h.copy()
@@ -205,12 +212,23 @@ class SharedAutonomy:
             human_action=a_h,
         )
 
-    def _next_alpha(self, human_norm: float) -> float:
-        """Move the schedule, unless the confidence gate holds alpha low."""
+    def _next_alpha(self, human_norm: float, opposed: bool) -> float:
+        """Move the schedule, unless the confidence gate holds it; the gate caps alpha.
+
+        While the gate is closed (the top two goals closer than ``confidence_margin``) the
+        schedule holds and alpha is ``min(alpha_unconfident, schedule)``. A push against the
+        robot lowers the schedule by ``step_yield`` toward 0 in any case, through the floor
+        and through the gate, so that the robot yields within ``ceil(alpha / step_yield)``
+        steps and regains authority only as the operator lets go.
+        """
         cfg = self.config
-        if cfg.confidence_margin is not None and cfg.alpha_unconfident is not None:
-            if _top_margin(self._belief) < cfg.confidence_margin:
-                return cfg.alpha_unconfident
+        gated = (
+            cfg.confidence_margin is not None
+            and cfg.alpha_unconfident is not None
+            and _top_margin(self._belief) < cfg.confidence_margin
+        )
+        if gated and not opposed:
+            return min(float(cfg.alpha_unconfident), self._schedule_alpha)  # type: ignore[arg-type]
         self._schedule_alpha = model.update_alpha(
             self._schedule_alpha,
             human_norm,
@@ -219,7 +237,11 @@ class SharedAutonomy:
             step_down=cfg.step_down,
             alpha_min=cfg.alpha_min,
             alpha_max=cfg.alpha_max,
+            opposed=opposed,
+            step_yield=cfg.step_yield,
         )
+        if gated:
+            return min(float(cfg.alpha_unconfident), self._schedule_alpha)  # type: ignore[arg-type]
         return self._schedule_alpha
 
 

@@ -125,7 +125,7 @@ def test_blend_uses_the_updated_belief_and_alpha() -> None:
     a_h = np.array([0.5, 0.5, 0.0])
     out = sa.step(START, a_h)
     expected_r = cfg.gain * (out.belief @ (GOALS.positions - START)) / cfg.k
-    expected_r = expected_r / max(1.0, np.abs(expected_r).max())
+    expected_r = expected_r / max(1.0, np.linalg.norm(expected_r))  # limited by its norm
     np.testing.assert_allclose(out.robot_action, expected_r)
     np.testing.assert_allclose(
         out.blended_action, (1 - out.alpha) * a_h + out.alpha * out.robot_action

@@ -118,7 +118,7 @@ def test_update_alpha_schedule(alpha, norm, expected) -> None:
 def test_robot_action_keeps_direction_when_clipped() -> None:
     goals = np.array([[0.4, 0.2, 0.0]])
     a = model.robot_action(np.zeros(3), goals, np.ones(1), U, 0.5, "expected")
-    assert np.abs(a).max() == pytest.approx(1.0)
+    assert np.linalg.norm(a) == pytest.approx(1.0)  # the full stick, in any direction
     np.testing.assert_allclose(a / np.linalg.norm(a), goals[0] / np.linalg.norm(goals[0]))
 
 

@@ -50,8 +50,10 @@ def test_belief_stays_a_distribution_and_actions_in_limits(scenario) -> None:
         for vec in (out.robot_action, out.blended_action):
             assert np.all(np.isfinite(vec))
             assert np.all(np.abs(vec) <= 1.0 + 1e-12)
+        # Limited by its norm: never faster than the operator's full stick, in any direction.
+        assert np.linalg.norm(out.robot_action) <= 1.0 + 1e-12
         if not cfg.assists:
             assert out.alpha == 0.0
-        elif out.alpha != cfg.alpha_unconfident:
-            assert cfg.alpha_min - 1e-12 <= out.alpha <= cfg.alpha_max + 1e-12
+        else:  # below alpha_min only by yielding to a push against the robot
+            assert 0.0 <= out.alpha <= cfg.alpha_max + 1e-12
         s = s + cfg.k * out.blended_action

@@ -127,6 +127,19 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
             self._goals_cache = (key, self._current_goals())
         return self._goals_cache[1]
 
+    def assist_targets(self) -> GoalSet:
+        """Where the assistance steers for each of :meth:`goals`: the same names, in order.
+
+        :meth:`goals` is what the operator wants (the item, the place); this is where a robot
+        can safely go toward it now, an approach that a grasp or a release can follow (for
+        the kitchen, above the item until the gripper is over it; see
+        :meth:`~robosuite_sa.envs.kitchen.KitchenEnv.assist_targets`). The
+        shared-autonomy wrapper asks for it every step and both infers the goal and steers
+        over these positions. The base returns :meth:`goals` itself (ReachCube: reaching a
+        cube is the goal, nothing is grasped).
+        """
+        return self.goals()
+
     def forget_goals(self) -> None:
         """Drop the cached :meth:`goals` (after moving objects without stepping)."""
         self._goals_cache = None

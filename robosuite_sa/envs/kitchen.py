@@ -86,6 +86,10 @@ class KitchenEnv(SharedAutonomyEnv):
     SIDE_OFFSET: ClassVar[float] = 0.15  # m from the plate's centre to plate_left/plate_right
     ABOVE_RADIUS: ClassVar[dict[str, float]] = {"plate": 0.07, "mug": 0.05}
     RETURN_TOLERANCE: ClassVar[float] = 0.03  # m, "within 3 cm of its base position"
+    # Approach targets (assist_targets): above the item or place until the gripper is over it.
+    REACH_LIFT: ClassVar[float] = 0.10  # m above a grasp point while the gripper is not over it
+    CARRY_CLEARANCE: ClassVar[float] = 0.03  # m a carried item's bottom clears the tallest item
+    OVER_RADIUS: ClassVar[tuple[float, float]] = (0.015, 0.04)  # m sideways: fully down, fully up
     MAX_JITTER: ClassVar[float] = 0.03  # m; more and neighbouring items could overlap
 
     def __init__(
@@ -297,6 +301,36 @@ class KitchenEnv(SharedAutonomyEnv):
         if self._phase == "reach_item":
             return GoalSet(self.ITEMS, [self.grasp_point(n) for n in self.ITEMS])
         return GoalSet(self.PLACES, [self.release_point(p) for p in self.PLACES])
+
+    def assist_targets(self) -> GoalSet:
+        """The approach to each goal: where the assistance steers (names as :meth:`goals`).
+
+        A goal's target is its position lifted to a safe height while the gripper is not
+        over it, lowered onto it as the gripper comes over it: with ``x`` the gripper's
+        sideways distance to the goal, the lift is full beyond ``OVER_RADIUS[1]`` (4 cm),
+        zero within ``OVER_RADIUS[0]`` (1.5 cm), linear between. The safe height is
+        ``REACH_LIFT`` (10 cm) above a grasp point while empty-handed (the fingers come down
+        on an item from above, never against its side), and, while carrying, high enough for
+        the carried item's bottom to clear the tallest item of the scene by
+        ``CARRY_CLEARANCE`` (it is never dragged through another), or the release point if
+        that is higher. Released over an item, the assistance therefore lowers the gripper
+        straight onto it.
+        """
+        goals = self.goals()
+        eef = self.eef_pos()
+        pos = np.array(goals.positions)
+        if self._phase == "reach_item":
+            safe_z = pos[:, 2] + self.REACH_LIFT
+        else:
+            tallest = max(item.top_height for item in self.items.values())
+            carry_z = self.table_offset[2] + tallest + self.CARRY_CLEARANCE
+            carry_z += self.items[self.target].grasp_height
+            safe_z = np.maximum(pos[:, 2], carry_z)
+        lo, hi = self.OVER_RADIUS
+        sideways = np.linalg.norm(pos[:, :2] - eef[:2], axis=1)
+        lift = np.clip((sideways - lo) / (hi - lo), 0.0, 1.0)
+        pos[:, 2] += lift * (safe_z - pos[:, 2])
+        return GoalSet(goals.names, pos)
 
     @property
     def intended_goal(self) -> str:

@@ -29,7 +29,7 @@ ROTATION_DEADBAND = 1e-6
 #: held orientation, but OSC lags it while the arm accelerates (UR5e: 2.7 degrees within 200
 #: steps of assisted motion); 2 keeps Panda and UR5e within 1.8 degrees, 3 within 1.4.
 HOLD_GAIN = 2.0
-_SA_API = ("goals", "task_phase", "intended_goal", "eef_pos", "set_goal_markers")
+_SA_API = ("goals", "assist_targets", "task_phase", "intended_goal", "eef_pos", "set_goal_markers")
 
 
 def base_env(env: Any) -> Any:
@@ -153,7 +153,7 @@ class SharedAutonomyWrapper(Wrapper):
         """Reset the env, the belief (from the uniform prior), alpha and the held orientation."""
         obs = self.env.reset()
         self._check_robot()  # robosuite builds new robot and controller objects on reset
-        self.assist.reset(self._base.goals())
+        self.assist.reset(self._base.assist_targets())
         self._held_ori = self._eef_mat()  # hold from the very first step
         self._last = None
         self._base.set_goal_markers(self.assist.belief if self.config.shows_belief else None)
@@ -174,7 +174,9 @@ class SharedAutonomyWrapper(Wrapper):
         if not np.isfinite(a).all():
             raise InvalidInput(f"`action` must be finite (no NaN or inf), got {a.tolist()}")
         base = self._base
-        goals_changed = self.assist.set_goals(base.goals())
+        # The core infers and steers over the approach targets (where a robot can safely go
+        # for each goal), not the goals themselves (the item, the place: what the markers show).
+        goals_changed = self.assist.set_goals(base.assist_targets())
         # The controller reads translations in its base frame; the goals are in the world's.
         r_base = self._base_rotation()
         human = a[self._pos].copy()

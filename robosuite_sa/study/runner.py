@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import logging
 import time
+import zlib
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
@@ -30,6 +31,7 @@ __all__ = [
     "StudyResult",
     "StudySpec",
     "build_episodes",
+    "condition_key",
     "run_study",
     "study_preset",
 ]
@@ -95,10 +97,13 @@ def study_preset(
 ) -> StudySpec:
     """The paper's studies.
 
-    - ``study1``: ReachCube in its three layouts, ``learning`` (no interface) against
-      ``communication`` (interface), 10 participants (the in-person study).
-    - ``study2``: Seasoning, Drink and Utensil in ``learning``, ``communication`` and
-      ``aligned``, 12 participants.
+    - ``study1``: ReachCube in its three layouts, ``teleop`` (no assistance), ``learning``
+      (no interface) and ``communication`` (interface), 10 participants (the in-person
+      study).
+    - ``study2``: Seasoning, Drink and Utensil in ``teleop``, ``learning``,
+      ``communication`` and ``aligned``, 12 participants.
+
+    ``teleop`` is the reference every claim of help is measured against.
 
     ``tasks`` filters the conditions by task name (or condition label, e.g. ``ReachCube/1``).
     """
@@ -106,10 +111,10 @@ def study_preset(
         conditions = tuple(
             Condition(f"ReachCube/{i}", "ReachCube", (("layout", i),)) for i in range(3)
         )
-        default_modes, default_n = ("learning", "communication"), 10
+        default_modes, default_n = ("teleop", "learning", "communication"), 10
     elif name == "study2":
         conditions = tuple(Condition(t, t) for t in KITCHEN_TASKS)
-        default_modes, default_n = ("learning", "communication", "aligned"), 12
+        default_modes, default_n = ("teleop", "learning", "communication", "aligned"), 12
     else:
         raise unknown_name("study", name, STUDIES)
     if tasks:
@@ -128,12 +133,19 @@ def study_preset(
     )
 
 
+def condition_key(label: str) -> int:
+    """A stable 32-bit key of a condition's label (CRC-32 of its UTF-8 bytes), for seeding."""
+    return zlib.crc32(label.encode("utf-8"))
+
+
 def build_episodes(spec: StudySpec) -> list[EpisodeSpec]:
     """Every participant x condition x mode, with seeds and the participant's order.
 
     Participant ``p`` draws its parameters from ``SeedSequence(seed, spawn_key=(p, 0))`` and
-    its condition order from ``(p, 1)``; the env and operator seeds of condition ``c`` come
-    from ``(p, 2, c)`` and do not depend on the mode.
+    its condition order from ``(p, 1)``; the env and operator seeds of a condition come from
+    ``(p, 2, condition_key(label))``, keyed by the condition's label, not its position, and do
+    not depend on the mode: a study run on a subset of tasks (``--tasks Utensil``) or modes
+    reproduces the full study's episodes of that subset.
     """
     episodes: list[EpisodeSpec] = []
     cells = [(c, m) for c in range(len(spec.conditions)) for m in spec.modes]
@@ -145,7 +157,8 @@ def build_episodes(spec: StudySpec) -> list[EpisodeSpec]:
         position = {int(cell): i for i, cell in enumerate(order)}
         for idx, (c, mode) in enumerate(cells):
             cond = spec.conditions[c]
-            seeds = np.random.SeedSequence(spec.seed, spawn_key=(p, 2, c)).generate_state(2)
+            key = (p, 2, condition_key(cond.label))
+            seeds = np.random.SeedSequence(spec.seed, spawn_key=key).generate_state(2)
             episodes.append(
                 EpisodeSpec(
                     participant=p,

@@ -1,4 +1,4 @@
-"""Paired statistics of a study: t-tests per task and pair of methods."""
+"""Paired statistics of a study: t-tests and Wilcoxon signed-rank tests per task and pair."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from scipy import stats
 
 from robosuite_sa.errors import InvalidInput
 
-__all__ = ["paired_tests", "paired_ttest", "pivot"]
+__all__ = ["paired_tests", "paired_ttest", "pivot", "wilcoxon_signed_rank"]
 
 
 def paired_ttest(a: ArrayLike, b: ArrayLike) -> dict[str, float]:
@@ -54,6 +54,31 @@ def paired_ttest(a: ArrayLike, b: ArrayLike) -> dict[str, float]:
     return out
 
 
+def wilcoxon_signed_rank(a: ArrayLike, b: ArrayLike) -> dict[str, float]:
+    """Wilcoxon signed-rank test of ``a`` against ``b`` (``scipy.stats.wilcoxon``), two-sided.
+
+    The rank test beside the paired t-test: it does not assume normal differences, which
+    heavy-tailed episode counts (a few long episodes) are not. Zero differences are dropped
+    (``zero_method="wilcox"``); ``w`` is the smaller of the signed rank sums. With no non-zero
+    difference ``w`` and ``p`` are NaN.
+
+    Returns:
+        ``n_nonzero``, ``w``, ``p``.
+    """
+    x = np.asarray(a, dtype=np.float64)
+    y = np.asarray(b, dtype=np.float64)
+    if x.shape != y.shape or x.ndim != 1:
+        raise InvalidInput(f"paired samples must be equal-length 1-D arrays: {x.shape}, {y.shape}")
+    d = x - y
+    nz = int(np.count_nonzero(d))
+    out: dict[str, float] = {"n_nonzero": nz, "w": math.nan, "p": math.nan}
+    if nz == 0:
+        return out
+    res = stats.wilcoxon(x, y, zero_method="wilcox")
+    out["w"], out["p"] = float(res.statistic), float(res.pvalue)
+    return out
+
+
 def pivot(
     rows: Sequence[dict[str, Any]], metric: str, group: str, key: Sequence[str] = ("participant",)
 ) -> dict[str, dict[str, dict[tuple[Any, ...], float]]]:
@@ -72,19 +97,42 @@ def paired_tests(
     group: str = "task",
     key: Sequence[str] = ("participant",),
     modes: Sequence[str] | None = None,
+    completed_only: bool = False,
 ) -> list[dict[str, Any]]:
-    """Paired t-tests of ``metric`` for every ``group`` value and pair of modes.
+    """Paired t-tests and Wilcoxon signed-rank tests of ``metric`` per ``group`` and pair.
 
     Pairs are matched on ``key`` (the participant, plus the condition when a group holds
     several, e.g. the three ReachCube layouts of Study 1). In each pair of modes ``(a, b)``
-    the order follows ``modes``; ``t > 0`` means more of ``metric`` under ``a``.
+    the order follows ``modes``; ``t > 0`` means more of ``metric`` under ``a``. With
+    ``completed_only`` a pair counts only if both of its episodes succeeded (the comparison
+    of effort on tasks both methods completed, free of the horizon's cut).
+
+    Each test has the keys of :func:`paired_ttest`, plus ``w`` and ``p_wilcoxon`` of
+    :func:`wilcoxon_signed_rank` and ``completed_only``.
     """
     table = pivot(rows, metric, group, key)
+    done = pivot(rows, "success", group, key) if completed_only else None
     tests: list[dict[str, Any]] = []
     for g, by_mode in table.items():
         present = [m for m in (modes or list(by_mode)) if m in by_mode]
         for a, b in itertools.combinations(present, 2):
             common = sorted(set(by_mode[a]) & set(by_mode[b]))
-            res = paired_ttest([by_mode[a][k] for k in common], [by_mode[b][k] for k in common])
-            tests.append({group: g, "metric": metric, "a": a, "b": b, **res})
+            if done is not None:
+                common = [k for k in common if done[g][a][k] and done[g][b][k]]
+            xa = [by_mode[a][k] for k in common]
+            xb = [by_mode[b][k] for k in common]
+            res = paired_ttest(xa, xb)
+            rank = wilcoxon_signed_rank(xa, xb)
+            tests.append(
+                {
+                    group: g,
+                    "metric": metric,
+                    "a": a,
+                    "b": b,
+                    **res,
+                    "w": rank["w"],
+                    "p_wilcoxon": rank["p"],
+                    "completed_only": completed_only,
+                }
+            )
     return tests

@@ -66,6 +66,10 @@ def run_sweep(
         a = [by[(*k, last)]["total_inputs"] for k in keys]
         b = [by[(*k, first)]["total_inputs"] for k in keys]
         test = paired_ttest(a, b)
+        per_mode: dict[str, float] = {}
+        for m in modes:  # every mode's success and mean inputs, not only the two compared
+            per_mode[f"success_{m}"] = float(np.mean([by[(*k, m)]["success"] for k in keys]))
+            per_mode[f"inputs_{m}"] = float(np.mean([by[(*k, m)]["total_inputs"] for k in keys]))
         cells.append(
             {
                 **fixed,
@@ -74,6 +78,7 @@ def run_sweep(
                 **test,
                 "success_a": float(np.mean([by[(*k, last)]["success"] for k in keys])),
                 "success_b": float(np.mean([by[(*k, first)]["success"] for k in keys])),
+                **per_mode,
                 "wall_time_s": result.wall_time_s,
             }
         )
@@ -109,6 +114,21 @@ def run_sweep(
             + " | ".join(f"{c[n]:g}" for n in names)
             + f" | {c['mean_diff']:.0f} | {c['t']:.2f} | {c['p']:.3g} | {c['success_a']:.0%} | "
             f"{c['success_b']:.0%} |"
+        )
+    lines += [
+        "",
+        "Every mode, per cell: success and mean total inputs.",
+        "",
+        "| " + " | ".join(names) + " | " + " | ".join(modes) + " |",
+        "|" + "---|" * (len(names) + len(modes)),
+    ]
+    for c in cells:
+        lines.append(
+            "| "
+            + " | ".join(f"{c[n]:g}" for n in names)
+            + " | "
+            + " | ".join(f"{c[f'success_{m}']:.0%}, {c[f'inputs_{m}']:.0f}" for m in modes)
+            + " |"
         )
     paths["md"].write_text("\n".join(lines) + "\n")
     return paths

@@ -37,3 +37,30 @@ def test_paired_tests_pair_by_participant_per_task() -> None:
     (test,) = paired_tests(rows, modes=["aligned", "learning"])
     assert (test["task"], test["a"], test["b"], test["df"]) == ("T", "aligned", "learning", 2)
     assert test["t"] < 0  # fewer inputs with the first mode
+
+
+def test_wilcoxon_beside_the_t_test_and_nan_without_differences() -> None:
+    from scipy import stats as sps
+
+    from robosuite_sa.study.stats import wilcoxon_signed_rank
+
+    a, b = [10.0, 12.0, 9.0, 14.0, 11.0, 30.0], [12.0, 15.0, 10.0, 18.0, 12.0, 31.0]
+    res = wilcoxon_signed_rank(a, b)
+    ref = sps.wilcoxon(a, b)
+    assert (res["w"], res["p"], res["n_nonzero"]) == (ref.statistic, ref.pvalue, 6)
+    assert math.isnan(wilcoxon_signed_rank([1.0, 2.0], [1.0, 2.0])["p"])
+
+
+def test_completed_only_pairs_need_both_episodes_to_succeed() -> None:
+    rows = [
+        {"participant": p, "task": "T", "mode": m, "total_inputs": v, "success": ok}
+        for p, (x, y, ok_a, ok_b) in enumerate(
+            [(5, 9, True, True), (6, 8, True, False), (4, 9, True, True), (3, 7, False, True)]
+        )
+        for m, v, ok in (("aligned", x, ok_a), ("teleop", y, ok_b))
+    ]
+    (every,) = paired_tests(rows, modes=["aligned", "teleop"])
+    (both,) = paired_tests(rows, modes=["aligned", "teleop"], completed_only=True)
+    assert (every["n"], both["n"]) == (4, 2)
+    assert both["mean_a"] == pytest.approx(4.5) and both["mean_b"] == pytest.approx(9.0)
+    assert both["completed_only"] and "p_wilcoxon" in both

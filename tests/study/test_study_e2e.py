@@ -31,12 +31,19 @@ def test_a_short_study_writes_every_output(first_run) -> None:
     ):
         assert (first_run / name).stat().st_size > 0, name
     lines = (first_run / "episodes.csv").read_text().splitlines()
-    assert len(lines) == 1 + 2 * 3  # header, 2 participants x 3 modes
+    assert len(lines) == 1 + 2 * 4  # header, 2 participants x 4 modes (teleop by default)
     summary = json.loads((first_run / "summary.json").read_text())
     assert {t["df"] for t in summary["tests"]} == {1}
-    assert len(summary["tests"]) == 3  # three pairs of methods for one task
+    assert len(summary["tests"]) == 6  # six pairs of methods for one task, teleop included
+    assert {t["b"] for t in summary["tests"] if t["a"] == "aligned"} == {
+        "communication",
+        "learning",
+        "teleop",
+    }
+    assert all("p_wilcoxon" in t for t in summary["tests_completed_by_both"])
     report = (first_run / "report.md").read_text()
     assert "t(11) = 9.636" in report and "Utensil" in report
+    assert "Wilcoxon" in report and "teleop" in report
 
 
 def test_the_same_seed_gives_the_same_csv_with_two_workers(first_run, tmp_path) -> None:
@@ -47,10 +54,10 @@ def test_the_same_seed_gives_the_same_csv_with_two_workers(first_run, tmp_path) 
 def test_the_design_is_paired_and_the_order_randomised() -> None:
     spec = study_preset("study1", participants=4)
     episodes = build_episodes(spec)
-    assert len(episodes) == 4 * 3 * 2
+    assert len(episodes) == 4 * 3 * 3  # layouts x (teleop, learning, communication)
     for p in range(4):
         mine = [e for e in episodes if e.participant == p]
-        assert sorted(e.order for e in mine) == list(range(6))
+        assert sorted(e.order for e in mine) == list(range(9))
         for cond in {e.condition for e in mine}:
             pair = [e for e in mine if e.condition == cond]
             assert len({(e.env_seed, e.operator_seed) for e in pair}) == 1  # same seeds
@@ -62,3 +69,18 @@ def test_unknown_modes_fail_before_any_simulation(capsys) -> None:
     with pytest.raises(SystemExit):
         study.parse_args(["study2", "--modes", "auto"])
     assert "auto" in capsys.readouterr().err
+
+
+def test_seeds_are_keyed_by_the_condition_not_its_position() -> None:
+    # A subset run (`--tasks Utensil`) reproduces the full study's Utensil episodes.
+    def seeds(spec):
+        return {
+            (e.participant, e.condition, e.mode): (e.env_seed, e.operator_seed, e.params)
+            for e in build_episodes(spec)
+        }
+
+    full = seeds(study_preset("study2", participants=3))
+    for task in ("Utensil", "Drink"):
+        subset = seeds(study_preset("study2", participants=3, tasks=[task], modes=["aligned"]))
+        assert subset and all(full[k] == v for k, v in subset.items())
+    assert len({v[0] for k, v in full.items() if k[0] == 0}) == 3  # one env seed per task

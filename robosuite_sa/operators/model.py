@@ -30,6 +30,7 @@ __all__ = [
     "radial_deadzone",
     "sample_direction",
     "saturate",
+    "stable_slow_radius",
     "thumb_to_stick",
 ]
 
@@ -142,7 +143,8 @@ class ParticipantDistribution:
     rationality                  logN(20, 0.4), [4, 100]    RMS aiming error ~ 10-35 degrees
     reaction_delay_s             U(0.15, 0.35)              human simple reaction times
     effort                       U(0.55, 0.95)              people rarely push a stick fully
-    slow_radius                  U(0.07, 0.12)              stable under the delay (see doc)
+    slow_radius                  U(0.07, 0.12), at least    stable under one's own delay and
+                                 stable_slow_radius()       thumb lag (20 degrees of margin)
     deadzone_compensation        U(0.6, 1.0)                practice time with the pad
     smoothing_s                  U(0.05, 0.15)              thumb bandwidth ~ 1-3 Hz
     release_threshold            U(0.45, 0.80)              "confident enough" differs by user
@@ -194,7 +196,42 @@ class ParticipantDistribution:
             "motion_attribution": float(u(0.6, 1.0)),
         }
         drawn.update(dict(self.fixed))
+        if "slow_radius" not in dict(self.fixed):
+            # People with a long reaction delay and a slow thumb steer more gently: no one
+            # keeps a gain that makes them oscillate about a waypoint under plain teleop.
+            stable = stable_slow_radius(drawn["reaction_delay_s"], drawn["smoothing_s"])
+            drawn["slow_radius"] = float(min(max(drawn["slow_radius"], stable), 0.3))
         return OperatorParams(**drawn)
+
+
+#: Phase margin (rad) the operator's position loop keeps under its delay and thumb lag.
+STABILITY_MARGIN = math.radians(20.0)
+#: m/s of end-effector speed per unit of stick (robosuite's Panda OSC_POSE at 20 Hz).
+_ARM_SPEED = 0.256
+
+
+def stable_slow_radius(
+    delay_s: float, smoothing_s: float, margin: float = STABILITY_MARGIN
+) -> float:
+    """The smallest ``slow_radius`` (m) whose position loop keeps ``margin`` of phase.
+
+    Pushing ``(waypoint - s) / slow_radius`` moves the arm at ``v = 0.256 m/s`` per unit of
+    stick: an integrator with gain ``omega = 0.256 / slow_radius`` (1/s), seen through the
+    reaction delay ``tau_d`` and the thumb's first-order lag ``tau_s``. Its phase at the
+    crossover ``omega`` is ``-pi/2 - omega tau_d - atan(omega tau_s)``; keeping ``margin`` from
+    ``-pi`` needs ``omega tau_d + atan(omega tau_s) <= pi/2 - margin``, solved for the largest
+    ``omega`` by bisection. (A participant with 0.35 s of delay, a 0.15 s thumb and a 7 cm
+    radius oscillated about the hover point for a whole teleop episode.)
+    """
+    budget = math.pi / 2.0 - margin
+    lo, hi = 0.0, 1e3
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if mid * delay_s + math.atan(mid * smoothing_s) <= budget:
+            lo = mid
+        else:
+            hi = mid
+    return _ARM_SPEED / max(lo, 1e-9)
 
 
 # ------------------------------------------------------------------------------ aiming

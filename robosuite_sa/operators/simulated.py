@@ -65,6 +65,14 @@ PAD_DEADZONE = 0.1
 #: Height (m) above a grasp point from which the operator descends: higher than the oracle's
 #: 0.08, since assistance pulling toward the grasp point makes the arm sag below the hover.
 PLAN_HOVER = 0.12
+#: m sideways from the grasp point beyond which the operator, descending, stops going lower
+#: and centres over the item first.
+DESCEND_XY = 0.01
+#: A standing item (grasp point more than TALL_ITEM m above the table) is grasped once the
+#: gripper is within CLOSE_ABOVE m above its grasp point: the Panda's hand meets a shaker's
+#: top about 1.5 cm above its middle.
+TALL_ITEM = 0.03
+CLOSE_ABOVE = 0.025
 #: m sideways from the grasp point within which the operator presses "close".
 GRASP_TOLERANCE = 0.012
 #: m sideways from the place within which the operator presses "open" to put an item down.
@@ -161,6 +169,13 @@ class _Planner(Oracle):
         if self._mode == "travel" and dist < DIRECT_APPROACH and eef[2] > goal[2] - 0.005:
             if xy < GRASP_TOLERANCE:
                 self._switch("descend")
+        tall = goal[2] - self.env.table_offset[2] > TALL_ITEM
+        if self._mode == "descend" and grasp and tall and xy < GRASP_TOLERANCE:
+            if eef[2] - goal[2] < CLOSE_ABOVE:
+                # The fingers already span a standing item's middle: close before the hand
+                # comes down on its top (pressing on a shaker's rim tips it).
+                Oracle._switch(self, "close")
+                return goal
         if self._mode == "descend" and grasp:
             # Blocked just short of the grasp point (fingers on the item): close there.
             self._best = min(getattr(self, "_best", dist), dist)
@@ -173,7 +188,12 @@ class _Planner(Oracle):
         else:
             self._best_hist = []
             self._best = dist
-        return super()._reach(eef, goal, grasp)
+        target = super()._reach(eef, goal, grasp)
+        if self._mode == "descend" and xy > DESCEND_XY and eef[2] > goal[2] + 0.01:
+            # Off-centre on the way down: a person stops going lower and centres first
+            # (coming down 2-3 cm off, the fingers hit the item's side and tip it).
+            return np.array([goal[0], goal[1], eef[2]])
+        return target
 
     @staticmethod
     def _via_height(

@@ -115,3 +115,22 @@ def test_params_round_trip_through_a_dict() -> None:
     p = OperatorParams(effort=0.6)
     assert OperatorParams.from_dict(p.to_dict()) == p
     assert p.replace(effort=0.7).effort == 0.7
+
+
+def test_stable_slow_radius_keeps_the_phase_margin_and_the_distribution_uses_it() -> None:
+    import math
+
+    from robosuite_sa.operators.model import STABILITY_MARGIN, stable_slow_radius
+
+    for delay, lag in ((0.35, 0.15), (0.25, 0.1), (0.15, 0.05)):
+        r = stable_slow_radius(delay, lag)
+        omega = 0.256 / r
+        phase = omega * delay + math.atan(omega * lag)
+        assert phase == pytest.approx(math.pi / 2 - STABILITY_MARGIN, abs=1e-6)
+    assert stable_slow_radius(0.35, 0.15) > stable_slow_radius(0.15, 0.05)  # laggier: gentler
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        p = ParticipantDistribution().sample(rng)
+        assert p.slow_radius >= stable_slow_radius(p.reaction_delay_s, p.smoothing_s) - 1e-12
+    pinned = ParticipantDistribution.with_fixed(slow_radius=0.05).sample(rng)
+    assert pinned.slow_radius == 0.05  # a pinned value is left alone (the sweep)

@@ -73,9 +73,19 @@ class SharedAutonomy:
        forms ``u = k * a_H``;
     2. updates the belief with the Boltzmann likelihood of ``u`` under every goal, with effort
        weight ``w_i = 1`` (`teleop`, `learning`, `communication`) or ``w_i = b(theta_i)``
-       (`aligned`), and the exact normaliser unless ``normalizer="none"``;
-    3. computes the robot action from the updated belief and blends it with ``a_H`` by alpha;
-    4. moves alpha by the schedule (and the confidence gate, if configured).
+       (`aligned`), and the exact normaliser unless ``normalizer="none"``. In `aligned` with
+       ``aligned_model="release"`` the normaliser is ``Z_i(w = b)`` while the operator lets go
+       (``|a_H| < input_threshold``: letting go confirms the leading goal) and ``Z_i(w = 1)``
+       while they push, so a push's effort term ``b_i |u|`` only counts against the leader and
+       a steady push toward another goal always wins (no lock-in);
+    3. computes the robot action from the updated belief (limited by its norm to the full
+       stick) and blends it with ``a_H`` by alpha;
+    4. moves alpha by the schedule (and the confidence gate, if configured); a push against
+       the robot (``cos(a_H, a_R) < yield_cos``) lowers it by ``step_yield`` toward 0 through
+       any floor, so the robot yields and regains authority only as the operator lets go.
+
+    The goals given to :meth:`reset` / :meth:`set_goals` are where the robot steers: with
+    robosuite-sa's envs, the approach targets of ``env.assist_targets()``, not the items.
 
     In `teleop` mode the belief is still inferred (for metrics) but alpha is 0 and the
     blended action is the operator's own.

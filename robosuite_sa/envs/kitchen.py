@@ -87,9 +87,9 @@ class KitchenEnv(SharedAutonomyEnv):
     ABOVE_RADIUS: ClassVar[dict[str, float]] = {"plate": 0.07, "mug": 0.05}
     RETURN_TOLERANCE: ClassVar[float] = 0.03  # m, "within 3 cm of its base position"
     # Approach targets (assist_targets): above the item or place until the gripper is over it.
-    REACH_LIFT: ClassVar[float] = 0.10  # m above a grasp point while the gripper is not over it
+    REACH_LIFT: ClassVar[float] = 0.12  # m above a grasp point while the gripper is not over it
     CARRY_CLEARANCE: ClassVar[float] = 0.03  # m a carried item's bottom clears the tallest item
-    OVER_RADIUS: ClassVar[tuple[float, float]] = (0.015, 0.04)  # m sideways: fully down, fully up
+    OVER_RADIUS: ClassVar[tuple[float, float]] = (0.01, 0.03)  # m sideways: fully down, fully up
     MAX_JITTER: ClassVar[float] = 0.03  # m; more and neighbouring items could overlap
 
     def __init__(
@@ -307,9 +307,10 @@ class KitchenEnv(SharedAutonomyEnv):
 
         A goal's target is its position lifted to a safe height while the gripper is not
         over it, lowered onto it as the gripper comes over it: with ``x`` the gripper's
-        sideways distance to the goal, the lift is full beyond ``OVER_RADIUS[1]`` (4 cm),
-        zero within ``OVER_RADIUS[0]`` (1.5 cm), linear between. The safe height is
-        ``REACH_LIFT`` (10 cm) above a grasp point while empty-handed (the fingers come down
+        sideways distance to the goal, the lift is full beyond ``OVER_RADIUS[1]`` (3 cm),
+        zero within ``OVER_RADIUS[0]`` (1 cm), linear between. The safe height is
+        ``REACH_LIFT`` (12 cm, the simulated operator's own hover) above a grasp point while
+        empty-handed (the fingers come down
         on an item from above, never against its side), and, while carrying, high enough for
         the carried item's bottom to clear the tallest item of the scene by
         ``CARRY_CLEARANCE`` (it is never dragged through another), or the release point if

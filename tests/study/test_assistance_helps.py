@@ -1,0 +1,39 @@
+"""Assistance helps: on the same seeds and participants, no assisted mode succeeds less often
+than plain teleoperation (issue 11), on Seasoning and Utensil.
+
+A short, seeded version of Study 2 (the default study's first participants, its seeds, a
+shortened horizon): it fails if any assisted mode completes fewer of these episodes than
+``teleop`` does, and it requires teleop itself to complete some (so that the comparison
+means something).
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from robosuite_sa.study.runner import run_study, study_preset
+
+pytestmark = pytest.mark.sim
+
+PARTICIPANTS = 2
+HORIZON = 600  # 30 s; the full study allows 50 s
+
+
+@pytest.fixture(scope="module")
+def rows():
+    spec = study_preset(
+        "study2", participants=PARTICIPANTS, tasks=["Seasoning", "Utensil"], horizon=HORIZON
+    )
+    assert "teleop" in spec.modes  # teleop is a default condition
+    return run_study(spec, workers=1, progress=False).rows
+
+
+@pytest.mark.parametrize("task", ["Seasoning", "Utensil"])
+def test_no_assisted_mode_succeeds_less_often_than_teleop(rows, task) -> None:
+    done = {
+        m: sum(bool(r["success"]) for r in rows if r["task"] == task and r["mode"] == m)
+        for m in ("teleop", "learning", "communication", "aligned")
+    }
+    assert done["teleop"] >= 1, done
+    for mode in ("learning", "communication", "aligned"):
+        assert done[mode] >= done["teleop"], (mode, done)

@@ -29,7 +29,7 @@ ROTATION_DEADBAND = 1e-6
 #: held orientation, but OSC lags it while the arm accelerates (UR5e: 2.7 degrees within 200
 #: steps of assisted motion); 2 keeps Panda and UR5e within 1.8 degrees, 3 within 1.4.
 HOLD_GAIN = 2.0
-_SA_API = ("goals", "assist_targets", "task_phase", "intended_goal", "eef_pos", "set_goal_markers")
+_SA_API = ("goals", "task_phase", "intended_goal", "eef_pos", "set_goal_markers")
 
 
 def base_env(env: Any) -> Any:
@@ -60,8 +60,10 @@ class SharedAutonomyWrapper(Wrapper):
     Args:
         env: a robosuite-sa env (``Seasoning``, ``Drink``, ``Utensil``, ``ReachCube``), or
             any env offering ``goals()``, ``task_phase``, ``intended_goal``, ``eef_pos()`` and
-            ``set_goal_markers()``, possibly under other robosuite wrappers (for example
-            ``DataCollectionWrapper``, which then records the executed, blended actions).
+            ``set_goal_markers()`` (and optionally ``assist_targets()``, the approach to each
+            goal the assistance steers toward and infers over; ``goals()`` if absent),
+            possibly under other robosuite wrappers (for example ``DataCollectionWrapper``,
+            which then records the executed, blended actions).
         config: the assistance configuration; ``AssistConfig.paper("aligned")`` if None.
         hold_orientation: hold the orientation while the operator gives no rotation; None:
             on in every mode but ``teleop``.
@@ -143,6 +145,11 @@ class SharedAutonomyWrapper(Wrapper):
     def _eef_mat(self) -> NDArray[np.float64]:
         return self._base.sim.data.site_xmat[self._eef_site].reshape(3, 3).copy()
 
+    def _targets(self) -> Any:
+        """Where the assistance steers: the env's ``assist_targets()``, else its ``goals()``."""
+        targets = getattr(self._base, "assist_targets", None)
+        return targets() if targets is not None else self._base.goals()
+
     # ----------------------------------------------------------------------------- API
     @property
     def last_step(self) -> AssistStep | None:
@@ -153,7 +160,7 @@ class SharedAutonomyWrapper(Wrapper):
         """Reset the env, the belief (from the uniform prior), alpha and the held orientation."""
         obs = self.env.reset()
         self._check_robot()  # robosuite builds new robot and controller objects on reset
-        self.assist.reset(self._base.assist_targets())
+        self.assist.reset(self._targets())
         self._held_ori = self._eef_mat()  # hold from the very first step
         self._last = None
         self._base.set_goal_markers(self.assist.belief if self.config.shows_belief else None)
@@ -176,7 +183,7 @@ class SharedAutonomyWrapper(Wrapper):
         base = self._base
         # The core infers and steers over the approach targets (where a robot can safely go
         # for each goal), not the goals themselves (the item, the place: what the markers show).
-        goals_changed = self.assist.set_goals(base.assist_targets())
+        goals_changed = self.assist.set_goals(self._targets())
         # The controller reads translations in its base frame; the goals are in the world's.
         r_base = self._base_rotation()
         human = a[self._pos].copy()

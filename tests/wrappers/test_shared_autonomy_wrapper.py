@@ -149,7 +149,7 @@ def test_belief_restarts_when_the_phase_changes() -> None:
         _, _, _, info = wrapper.step(action)
         if env.goals().names != names_before:
             # The env moved on during this step; the next step restarts the belief.
-            pending = env.goals()
+            pending = env.assist_targets()  # the core infers over the approach targets
             action = oracle.act()
             fresh = SharedAutonomy(wrapper.config)
             fresh.reset(pending)

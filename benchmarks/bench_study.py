@@ -1,13 +1,16 @@
-"""Study throughput: simulated episodes per minute, process pool and Ray, 1 and 2 workers.
+"""Study throughput: simulated episodes per minute, process pool and Ray, 1 and 2 workers, and
+the full Study 2's wall time.
 
-Run: ``python benchmarks/bench_study.py [--participants 4] [--horizon 300] [--no-ray]`` (prints a
-table; no assertions). Every run is the same small study (Utensil, three modes) measured in
-this one process, so the ratios are meaningful even on a shared machine; the parallel
-efficiency of an executor is ``(rate with 2 workers) / (2 x rate with 1 worker)``. Each run
-includes starting its workers (a forked pool worker inherits the imports; a Ray actor imports
-robosuite itself, a few seconds once per actor), so a short study understates Ray's steady
-rate. Episodes end at success or the horizon, so the rate depends on the operator as much as on
-the simulator.
+Run: ``python benchmarks/bench_study.py [--participants 4] [--horizon 300] [--no-ray] [--no-full]``
+(prints a table; no assertions). Every small run is the same study (Utensil, the four default
+modes) measured in this one process, so the ratios are meaningful even on a shared machine; the
+parallel efficiency of an executor is ``(rate with 2 workers) / (2 x rate with 1 worker)``. Each
+run includes starting its workers (a forked pool worker inherits the imports; a Ray actor imports
+robosuite itself, a few seconds once per actor), so a short study understates Ray's steady rate.
+Then, unless ``--no-full``, the full default Study 2 (12 participants x 3 tasks x 4 modes, teleop
+included, horizon 1000) with 2 workers: the target is at most 5 minutes on an idle 2-core
+machine. Episodes end at success or the horizon, so the rate depends on the operator and the
+assistance as much as on the simulator.
 """
 
 from __future__ import annotations
@@ -108,16 +111,35 @@ def bench_journal(n: int = 200) -> float:
     return each
 
 
+def bench_full_study2() -> float:
+    """Wall time (s) of the full default Study 2 on the process pool with 2 workers."""
+    spec = study_preset("study2")
+    print(f"load average before the full Study 2: {os.getloadavg()}")
+    started = time.perf_counter()
+    result = run_study(spec, workers=2, progress=False)
+    wall = time.perf_counter() - started
+    steps = sum(r["steps"] for r in result.rows)
+    print(
+        f"full Study 2 ({spec.participants} participants x {len(spec.conditions)} tasks x "
+        f"{len(spec.modes)} modes = {len(result.rows)} episodes, {steps} steps), 2 workers: "
+        f"{wall / 60:.2f} min (target <= 5 min idle)"
+    )
+    return wall
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--participants", type=int, default=4)
     parser.add_argument("--horizon", type=int, default=300)
     parser.add_argument("--task", default="Utensil")
     parser.add_argument("--no-ray", action="store_true", help="only the process pool")
+    parser.add_argument("--no-full", action="store_true", help="skip the full Study 2 run")
     args = parser.parse_args()
     print(f"CPUs: {os.cpu_count()}, load average: {os.getloadavg()}")
     bench_executors(args)
     bench_journal()
+    if not args.no_full:
+        bench_full_study2()
     print(f"load average after: {os.getloadavg()}")
 
 

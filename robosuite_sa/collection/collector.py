@@ -351,6 +351,23 @@ def build_env(settings: CollectionSettings, *, offscreen: bool = False) -> tuple
     return env, json.dumps({k: kwargs[k] for k in _ENV_INFO_KEYS if k in kwargs})
 
 
+#: The env attributes that change what a restored state's reward or episode is.
+_PREBUILT_KWARGS = ("reward_shaping", "reward_scale", "control_freq", "horizon", "ignore_done")
+
+
+def _prebuilt_env_kwargs(env: Any, env_info: str) -> dict[str, Any]:
+    """robomimic's ``env_kwargs`` for an env made by the caller: ``env_info``'s arguments and
+    what the env says of its reward and timing (a shaped reward is lost otherwise)."""
+    base = env
+    while hasattr(base, "env") and not hasattr(base, "reward_shaping"):
+        base = base.env
+    kwargs = dict(json.loads(env_info))
+    for name in _PREBUILT_KWARGS:
+        if hasattr(base, name):
+            kwargs[name] = getattr(base, name)
+    return kwargs
+
+
 def _read_manifest(path: Path) -> dict[str, Any]:
     try:
         data = json.loads(path.read_text())
@@ -452,6 +469,8 @@ class Collector:
             env_kwargs = env_make_kwargs(settings, offscreen=want_window)
         elif env_info is None:
             raise InvalidConfig("`env_info` is required with a prebuilt `env`")
+        else:
+            env_kwargs = _prebuilt_env_kwargs(env, str(env_info))
         self.env = env
         self.env_info = str(env_info)
         self.session_attrs = {
@@ -460,7 +479,7 @@ class Collector:
             "repository_version": robosuite.__version__,
         }
         if env_kwargs is not None:  # robomimic's env_kwargs: every robosuite.make argument
-            env_kwargs.pop("env_name")
+            env_kwargs.pop("env_name", None)
             self.session_attrs["env_kwargs"] = json.dumps(env_kwargs)
         self._check_resumed_env()
         self.assist_config = AssistConfig.preset(settings.preset, settings.mode)

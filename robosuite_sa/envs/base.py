@@ -92,6 +92,9 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
     MAX_GOALS: ClassVar[int] = 1
     """The largest number of candidate goals in any phase (one marker each)."""
     TABLE_TOP_Z: ClassVar[float] = 0.8
+    # Approach targets (assist_targets): above a goal until the gripper is over it.
+    REACH_LIFT: ClassVar[float] = 0.12  # m above a goal while the gripper is not over it
+    OVER_RADIUS: ClassVar[tuple[float, float]] = (0.01, 0.03)  # m sideways: fully down, fully up
     MARKER_FOOTPRINT: ClassVar[dict[str, float]] = {}
     """Radius (m) of the item or place each goal marks; its marker disc reaches beyond it."""
     DEFAULT_FOOTPRINT: ClassVar[float] = 0.02
@@ -171,14 +174,33 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         """Where the assistance steers for each of :meth:`goals`: the same names, in order.
 
         :meth:`goals` is what the operator wants (the item, the place); this is where a robot
-        can safely go toward it now, an approach that a grasp or a release can follow (for
-        the kitchen, above the item until the gripper is over it; see
-        :meth:`~robosuite_sa.envs.kitchen.KitchenEnv.assist_targets`). The
+        can safely go toward it now, an approach that a grasp or a release can follow. The
         shared-autonomy wrapper asks for it every step and both infers the goal and steers
-        over these positions. The base returns :meth:`goals` itself (ReachCube: reaching a
-        cube is the goal, nothing is grasped).
+        over these positions. Here (ReachCube) each goal is approached from above: it is
+        lifted by ``REACH_LIFT`` while the gripper is not over it and lowered onto it as the
+        gripper comes over it (:meth:`_approach`), so the fingers never push a cube along the
+        table (measured: steering straight at the cube centre pushed the green cube 25 cm and
+        the episode never ended). The kitchen adds a carrying height
+        (:meth:`~robosuite_sa.envs.kitchen.KitchenEnv.assist_targets`).
         """
-        return self.goals()
+        goals = self.goals()
+        pos = np.array(goals.positions)
+        return GoalSet(goals.names, self._approach(pos, pos[:, 2] + self.REACH_LIFT))
+
+    def _approach(
+        self, positions: NDArray[np.float64], safe_z: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
+        """``positions`` lifted toward ``safe_z`` by how far the gripper is from over them.
+
+        With ``x`` the gripper's sideways distance to a goal, the lift is full beyond
+        ``OVER_RADIUS[1]`` (3 cm), zero within ``OVER_RADIUS[0]`` (1 cm), linear between.
+        """
+        pos = np.array(positions, dtype=np.float64)
+        lo, hi = self.OVER_RADIUS
+        sideways = np.linalg.norm(pos[:, :2] - self.eef_pos()[:2], axis=1)
+        lift = np.clip((sideways - lo) / (hi - lo), 0.0, 1.0)
+        pos[:, 2] += lift * (np.asarray(safe_z, dtype=np.float64) - pos[:, 2])
+        return pos
 
     def forget_goals(self) -> None:
         """Drop the cached :meth:`goals` (after moving objects without stepping)."""

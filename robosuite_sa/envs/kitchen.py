@@ -91,10 +91,8 @@ class KitchenEnv(SharedAutonomyEnv):
     SIDE_OFFSET: ClassVar[float] = 0.15  # m from the plate's centre to plate_left/plate_right
     ABOVE_RADIUS: ClassVar[dict[str, float]] = {"plate": 0.07, "mug": 0.05}
     RETURN_TOLERANCE: ClassVar[float] = 0.03  # m, "within 3 cm of its base position"
-    # Approach targets (assist_targets): above the item or place until the gripper is over it.
-    REACH_LIFT: ClassVar[float] = 0.12  # m above a grasp point while the gripper is not over it
+    # Approach targets (assist_targets; REACH_LIFT and OVER_RADIUS in the base).
     CARRY_CLEARANCE: ClassVar[float] = 0.03  # m a carried item's bottom clears the tallest item
-    OVER_RADIUS: ClassVar[tuple[float, float]] = (0.01, 0.03)  # m sideways: fully down, fully up
     MAX_JITTER: ClassVar[float] = 0.03  # m; more and neighbouring items could overlap
     TASK_STATE: ClassVar[dict[str, int]] = {
         "phase": 1,
@@ -373,7 +371,6 @@ class KitchenEnv(SharedAutonomyEnv):
         straight onto it.
         """
         goals = self.goals()
-        eef = self.eef_pos()
         pos = np.array(goals.positions)
         if self._phase == "reach_item":
             safe_z = pos[:, 2] + self.REACH_LIFT
@@ -382,11 +379,7 @@ class KitchenEnv(SharedAutonomyEnv):
             carry_z = self.table_offset[2] + tallest + self.CARRY_CLEARANCE
             carry_z += self.items[self.target].grasp_height
             safe_z = np.maximum(pos[:, 2], carry_z)
-        lo, hi = self.OVER_RADIUS
-        sideways = np.linalg.norm(pos[:, :2] - eef[:2], axis=1)
-        lift = np.clip((sideways - lo) / (hi - lo), 0.0, 1.0)
-        pos[:, 2] += lift * (safe_z - pos[:, 2])
-        return GoalSet(goals.names, pos)
+        return GoalSet(goals.names, self._approach(pos, safe_z))
 
     @property
     def intended_goal(self) -> str:

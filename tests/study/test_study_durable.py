@@ -17,9 +17,10 @@ from robosuite_sa.scripts import study
 from robosuite_sa.study.executor import LocalExecutor, RayExecutor, cap_workers
 from robosuite_sa.study.journal import JOURNAL_FILE, StudyJournal
 from robosuite_sa.study.report import write_csv
-from robosuite_sa.study.runner import run_study, study_preset
+from robosuite_sa.study.runner import build_episodes, run_study, study_preset
 
-# One participant, three modes: three episodes long enough to kill a worker in the middle.
+# One participant, every default mode (teleop included): episodes long enough to kill a worker
+# in the middle.
 RUN = ["study2", "--participants", "1", "--tasks", "Utensil", "--horizon", "80"]
 REPO = Path(__file__).resolve().parents[2]
 
@@ -90,12 +91,13 @@ def test_a_killed_worker_keeps_finished_episodes_and_resume_gives_the_same_csv(
     assert "a worker died" in err and f"--resume {out}" in err
     assert "Traceback" not in err
     saved = (out / JOURNAL_FILE).read_text().count("\n")
-    assert 1 <= saved < 3
+    episodes = len(build_episodes(_spec()))
+    assert 1 <= saved < episodes
     assert not (out / "episodes.csv").exists()
     _assert_no_worker_left(proc.pid)
     assert study.main(["--resume", str(out), "--no-progress"]) == 0
     assert (out / "episodes.csv").read_text() == reference_csv
-    assert (out / JOURNAL_FILE).read_text().count("\n") == 3  # nothing run twice
+    assert (out / JOURNAL_FILE).read_text().count("\n") == episodes  # nothing run twice
 
 
 @pytest.mark.sim
@@ -114,7 +116,7 @@ def test_ctrl_c_or_sigterm_stops_at_once_keeps_the_finished_episodes_and_says_ho
     assert proc.returncode == 130, err
     assert f"robosuite-sa-study --resume {out}" in err and "Traceback" not in err
     lines = (out / JOURNAL_FILE).read_text().splitlines()
-    assert 1 <= len(lines) < 3
+    assert 1 <= len(lines) < len(build_episodes(_spec()))
     assert all(json.loads(line)["row"]["task"] == "Utensil" for line in lines)
     _assert_no_worker_left(proc.pid)
 
@@ -262,9 +264,9 @@ def test_the_pool_starts_no_more_workers_than_episodes(monkeypatch: pytest.Monke
     episodes = build_episodes(study_preset("study2", participants=1, tasks=["Utensil"]))
     one = list(LocalExecutor(2).run(episodes[:1]))
     assert [row["pid"] for _, (row, _) in one] == [os.getpid()]  # one episode: no pool at all
-    three = list(LocalExecutor(2).run(episodes))
-    assert sorted(i for i, _ in three) == [0, 1, 2]
-    pids = {row["pid"] for _, (row, _) in three}
+    every = list(LocalExecutor(2).run(episodes))
+    assert sorted(i for i, _ in every) == list(range(len(episodes)))
+    pids = {row["pid"] for _, (row, _) in every}
     assert os.getpid() not in pids and 1 <= len(pids) <= 2
 
 

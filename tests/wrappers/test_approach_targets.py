@@ -91,3 +91,30 @@ def test_letting_go_over_an_item_lowers_onto_it_and_tips_nothing(wrapped, item) 
     tilts = {n: tilt_deg(env, n) for n in GRASPABLE if n not in ("spoon", "fork")}
     tilts.update({n: tilt_deg(env, n) for n in ("spoon", "fork")})
     assert max(tilts.values()) < MAX_TILT_DEG, f"{robot}/{item}: {tilts}"
+
+
+def test_a_cube_is_approached_from_above_and_never_pushed() -> None:
+    """ReachCube: the approach rule holds for cubes too (steering at a cube's centre pushed the
+    green cube 25 cm along the table in Study 1, participant 2, layout 1, with the interface)."""
+    from robosuite_sa.study.episode import run_episode
+    from robosuite_sa.study.runner import build_episodes, study_preset
+
+    spec = next(
+        e
+        for e in build_episodes(study_preset("study1"))
+        if (e.participant, e.condition, e.mode) == (2, "ReachCube/1", "communication")
+    )
+    env = suite.make(
+        "ReachCube", robots="Panda", has_renderer=False, has_offscreen_renderer=False,
+        use_camera_obs=False, layout=1, seed=0,
+    )  # fmt: skip
+    env.reset()
+    goals, targets = env.goals(), env.assist_targets()
+    eef = env.eef_pos()
+    for g, t in zip(goals.positions, targets.positions, strict=True):
+        assert np.linalg.norm(eef[:2] - g[:2]) > env.OVER_RADIUS[1]
+        np.testing.assert_allclose(t, g + np.array([0.0, 0.0, env.REACH_LIFT]))
+    env.close()
+    row, _ = run_episode(spec)
+    assert row["success"], row
+    assert row["steps"] < 200, row["steps"]

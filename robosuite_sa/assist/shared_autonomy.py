@@ -242,19 +242,18 @@ class SharedAutonomy:
             and cfg.alpha_unconfident is not None
             and _top_margin(self._belief) < cfg.confidence_margin
         )
-        if gated and not opposed:
-            return min(float(cfg.alpha_unconfident), self._schedule_alpha)  # type: ignore[arg-type]
-        self._schedule_alpha = model.update_alpha(
-            self._schedule_alpha,
-            human_norm,
-            input_threshold=cfg.input_threshold,
-            step_up=cfg.step_up,
-            step_down=cfg.step_down,
-            alpha_min=cfg.alpha_min,
-            alpha_max=cfg.alpha_max,
-            opposed=opposed,
-            step_yield=cfg.step_yield,
-        )
+        if opposed or not gated:  # a closed gate holds the schedule, unless the robot yields
+            self._schedule_alpha = model.update_alpha(
+                self._schedule_alpha,
+                human_norm,
+                input_threshold=cfg.input_threshold,
+                step_up=cfg.step_up,
+                step_down=cfg.step_down,
+                alpha_min=cfg.alpha_min,
+                alpha_max=cfg.alpha_max,
+                opposed=opposed,
+                step_yield=cfg.step_yield,
+            )
         if gated:
             return min(float(cfg.alpha_unconfident), self._schedule_alpha)  # type: ignore[arg-type]
         return self._schedule_alpha

@@ -227,22 +227,11 @@ class RayExecutor:
         actor_cls = ray.remote(num_cpus=1, max_restarts=-1, max_task_retries=-1)(_EpisodeActor)
         self._actors = [actor_cls.remote() for _ in range(n)]
         self._pids = list(ray.get([a.pid.remote() for a in self._actors]))
-        queue = list(range(len(episodes)))[::-1]
-        in_flight: dict[Any, tuple[int, Any]] = {}
+        # Ray's own ActorPool hands each actor the next episode as it finishes one.
+        pool = ray.util.ActorPool(self._actors)
+        jobs = list(enumerate(episodes))
         try:
-            for actor in self._actors:
-                if queue:
-                    i = queue.pop()
-                    in_flight[actor.run.remote(episodes[i])] = (i, actor)
-            while in_flight:
-                ready, _ = ray.wait(list(in_flight), num_returns=1)
-                ref = ready[0]
-                i, actor = in_flight.pop(ref)
-                result = ray.get(ref)
-                if queue:
-                    j = queue.pop()
-                    in_flight[actor.run.remote(episodes[j])] = (j, actor)
-                yield i, result
+            yield from pool.map_unordered(lambda actor, job: actor.run.remote(*job), jobs)
         finally:
             self._kill_actors()
 
@@ -284,8 +273,8 @@ def _probe(address: str, timeout_s: float = 5.0) -> None:
 class _EpisodeActor:
     """A Ray actor: a worker process whose env cache lives as long as the actor."""
 
-    def run(self, spec: EpisodeSpec) -> EpisodeResult:
-        return run_episode(spec)
+    def run(self, index: int, spec: EpisodeSpec) -> tuple[int, EpisodeResult]:
+        return index, run_episode(spec)
 
     def pid(self) -> int:
         return os.getpid()

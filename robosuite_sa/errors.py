@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 import numbers
+import os
+from pathlib import Path
 
 __all__ = [
     "InvalidConfig",
@@ -16,6 +18,7 @@ __all__ = [
     "RobosuiteSAError",
     "UnknownName",
     "check_number",
+    "check_output_dir",
     "is_number",
 ]
 
@@ -76,3 +79,21 @@ def check_number(
     if (x <= lo if lo_open else x < lo) or (x >= hi if hi_open else x > hi):
         raise InvalidConfig(f"`{name}` must be in the range {allowed}, got {value!r}")
     return x
+
+
+def check_output_dir(directory: Path, flag: str = "--out") -> Path:
+    """``directory`` as an output directory, created now (before any simulation starts).
+
+    Raises:
+        InvalidConfig: if it is a file, cannot be created or is not writable; the message
+            names ``flag``.
+    """
+    if directory.exists() and not directory.is_dir():
+        raise InvalidConfig(f"{flag} {directory} is a file; give a directory")
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InvalidConfig(f"{flag} {directory}: cannot create it ({exc.strerror})") from exc
+    if not os.access(directory, os.W_OK | os.X_OK):
+        raise InvalidConfig(f"{flag} {directory} is not writable")
+    return directory

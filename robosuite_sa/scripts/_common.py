@@ -12,7 +12,8 @@ from typing import Any
 
 from robosuite_sa.assist.config import MODES, PRESETS
 from robosuite_sa.envs import TASKS
-from robosuite_sa.errors import unknown_name
+from robosuite_sa.errors import InvalidConfig, unknown_name
+from robosuite_sa.errors import check_output_dir as _check_output_dir
 
 __all__ = [
     "CAMERAS",
@@ -130,15 +131,10 @@ def make_session_env(cfg: SessionConfig, **overrides: Any) -> Any:
 def check_output_dir(parser: argparse.ArgumentParser, path: Path, flag: str = "--out") -> Path:
     """``path`` as an output directory, created now; exits with a clear message if it is a
     file, cannot be created or is not writable (before any simulation starts)."""
-    if path.exists() and not path.is_dir():
-        parser.error(f"{flag} {path} is a file; give a directory")
     try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        parser.error(f"{flag} {path}: cannot create it ({exc.strerror})")
-    if not os.access(path, os.W_OK | os.X_OK):
-        parser.error(f"{flag} {path} is not writable")
-    return path
+        return _check_output_dir(path, flag)
+    except InvalidConfig as exc:
+        parser.error(str(exc))
 
 
 def check_output_file(parser: argparse.ArgumentParser, path: Path, flag: str) -> Path:

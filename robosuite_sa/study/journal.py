@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from robosuite_sa.errors import InvalidConfig
+from robosuite_sa.errors import check_output_dir as _check_output_dir
 from robosuite_sa.locking import DirectoryLock
 from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace
 from robosuite_sa.study.metrics import input_magnitude_per_step
@@ -59,14 +60,7 @@ def check_output_dir(directory: Path, names: Iterable[str] = ()) -> None:
         InvalidConfig: if it is a file, cannot be created or written, or one of ``names``
             inside it is a directory.
     """
-    if directory.exists() and not directory.is_dir():
-        raise InvalidConfig(f"--out {directory} is a file; give a directory")
-    try:
-        directory.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InvalidConfig(f"--out {directory}: cannot create it ({exc.strerror})") from exc
-    if not os.access(directory, os.W_OK | os.X_OK):
-        raise InvalidConfig(f"--out {directory} is not writable")
+    _check_output_dir(directory, "--out")
     for name in names:
         if (directory / name).is_dir():
             raise InvalidConfig(f"--out {directory}: {name} is a directory; move it away")

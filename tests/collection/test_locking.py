@@ -13,6 +13,7 @@ from typing import Any
 
 import h5py
 import pytest
+from collect_cli import paced_collect_args
 
 from robosuite_sa.collection import CollectionSettings, Collector, check_hdf5, list_episode_files
 from robosuite_sa.collection import collector as collector_module
@@ -21,23 +22,7 @@ from robosuite_sa.scripts.collect import main
 
 REPO = Path(__file__).resolve().parents[2]
 # Paced at 10 steps/s, two ReachCube episodes take several seconds: long enough to race.
-COLLECT = [
-    "-m",
-    "robosuite_sa.scripts.collect",
-    "--device",
-    "sim",
-    "--task",
-    "reachcube",
-    "--episodes",
-    "2",
-    "--horizon",
-    "60",
-    "--max_fr",
-    "10",
-    "--keep",
-    "all",
-    "--quiet",
-]
+COLLECT = paced_collect_args(2, "--keep", "all")
 
 
 def _collector(directory: Path, seed: int) -> subprocess.Popen[str]:

@@ -13,6 +13,7 @@ from typing import Any
 
 import h5py
 import pytest
+from collect_cli import paced_collect_args
 
 from robosuite_sa.collection import (
     CollectionSettings,
@@ -27,21 +28,7 @@ pytestmark = pytest.mark.sim
 
 # Paced at 10 steps/s, an episode of ReachCube (about 35 steps) lasts over 3 s, so a signal
 # sent as soon as the second episode file appears lands in the third episode.
-COLLECT = [
-    "-m",
-    "robosuite_sa.scripts.collect",
-    "--device",
-    "sim",
-    "--task",
-    "reachcube",
-    "--episodes",
-    "5",
-    "--horizon",
-    "60",
-    "--max_fr",
-    "10",
-    "--quiet",
-]
+COLLECT = paced_collect_args(5)
 
 
 def _start_collector(directory: Path) -> subprocess.Popen[str]:

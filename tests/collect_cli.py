@@ -1,0 +1,24 @@
+"""The collect command line the subprocess tests of collection start (tests/ is on sys.path)."""
+
+from __future__ import annotations
+
+
+def paced_collect_args(episodes: int, *extra: str) -> list[str]:
+    """``python -m robosuite_sa.scripts.collect`` arguments for sim ReachCube episodes, paced at
+    10 steps/s: an episode (about 35 steps) lasts over 3 s, long enough to race or signal."""
+    return [
+        "-m",
+        "robosuite_sa.scripts.collect",
+        "--device",
+        "sim",
+        "--task",
+        "reachcube",
+        "--episodes",
+        str(episodes),
+        "--horizon",
+        "60",
+        "--max_fr",
+        "10",
+        *extra,
+        "--quiet",
+    ]

@@ -225,12 +225,20 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         self.sim.data.qpos[self._task_state_adr[name]] = value
         self.sim.data.qvel[self._task_state_vel[name]] = 0.0
 
+    def _task_choice(self, name: str, choices: tuple[str, ...]) -> str:
+        """The value ``name`` of :attr:`TASK_STATE` read as an index into ``choices``."""
+        index = round(float(self._task_state(name)[0]))
+        return choices[min(max(index, 0), len(choices) - 1)]
+
+    def _task_flag(self, name: str) -> bool:
+        """The value ``name`` of :attr:`TASK_STATE` read as a flag."""
+        return bool(self._task_state(name)[0] > 0.5)
+
     @property
     def _phase(self) -> str:
         if not self._task_state_adr:  # before the first model is loaded
             return self.PHASES[0]
-        index = round(float(self._task_state("phase")[0]))
-        return self.PHASES[min(max(index, 0), len(self.PHASES) - 1)]
+        return self._task_choice("phase", self.PHASES)
 
     @_phase.setter
     def _phase(self, phase: str) -> None:

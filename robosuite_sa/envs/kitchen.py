@@ -128,8 +128,7 @@ class KitchenEnv(SharedAutonomyEnv):
         """The item the task wants this episode, one of :attr:`TARGETS` (simulation state)."""
         if not self._task_state_adr:
             return self._drawn_target
-        index = round(float(self._task_state("target")[0]))
-        return self.TARGETS[min(max(index, 0), len(self.TARGETS) - 1)]
+        return self._task_choice("target", self.TARGETS)
 
     @target.setter
     def target(self, name: str) -> None:
@@ -139,7 +138,7 @@ class KitchenEnv(SharedAutonomyEnv):
 
     @property
     def _held(self) -> bool:
-        return bool(self._task_state("held")[0] > 0.5)
+        return self._task_flag("held")
 
     @_held.setter
     def _held(self, value: bool) -> None:
@@ -155,7 +154,7 @@ class KitchenEnv(SharedAutonomyEnv):
 
     @property
     def _visited(self) -> bool:
-        return bool(self._task_state("visited")[0] > 0.5)
+        return self._task_flag("visited")
 
     @_visited.setter
     def _visited(self, value: bool) -> None:

@@ -47,7 +47,7 @@ SEED = 7  # every episode of both stacks starts from the same placements
 def operator_actions(env: object, steps: int) -> list[np.ndarray]:
     """The sim operator's actions for one episode, recorded once, to replay in both stacks."""
     wrapper = SharedAutonomyWrapper(env, AssistConfig.paper("aligned"))
-    env.rng = np.random.default_rng(SEED)  # type: ignore[attr-defined]
+    env.reseed(SEED)
     wrapper.reset()
     operator = make_sim_operator(env)
     operator.reset()
@@ -62,7 +62,7 @@ def operator_actions(env: object, steps: int) -> list[np.ndarray]:
 def run_plain(
     wrapper: SharedAutonomyWrapper, env: object, actions: list[np.ndarray]
 ) -> tuple[float, float]:
-    env.rng = np.random.default_rng(SEED)  # type: ignore[attr-defined]
+    env.reseed(SEED)
     started = time.perf_counter()
     wrapper.reset()
     reset_s = time.perf_counter() - started
@@ -75,7 +75,7 @@ def run_plain(
 def run_collect(
     wrapper: SharedAutonomyWrapper, env: object, actions: list[np.ndarray]
 ) -> tuple[float, float, EpisodeBuffer]:
-    env.rng = np.random.default_rng(SEED)  # type: ignore[attr-defined]
+    env.reseed(SEED)
     started = time.perf_counter()
     wrapper.reset()
     reset_s = time.perf_counter() - started

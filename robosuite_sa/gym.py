@@ -107,8 +107,7 @@ class SharedAutonomyGymEnv(GymWrapper):
         """Reset; with ``seed``, the env's generator restarts from it (placements, intent)."""
         gymnasium.Env.reset(self, seed=seed)
         if seed is not None:
-            # robosuite rebuilds its placement samplers from env.rng on every hard reset.
-            self.robosuite_env.rng = np.random.default_rng(seed)
+            self.robosuite_env.reseed(seed)
         obs = self._flatten_obs(self.env.reset())
         return obs, {"task_phase": self.robosuite_env.task_phase}
 

@@ -5,7 +5,8 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, replace
 from typing import Any, Literal
 
-from ..errors import InvalidConfig, check_number, is_number, unknown_name
+from ..checks import check_choice, check_number, is_number
+from ..errors import InvalidConfig, unknown_name
 
 __all__ = [
     "ALIGNED_MODELS",
@@ -53,21 +54,12 @@ _NUMBER_FIELDS = (
 )
 
 
-def _check_range(name: str, value: float, lo: float, hi: float, *, lo_open: bool = False) -> None:
-    check_number(name, value, lo, hi, lo_open=lo_open)
-
-
 def _as_floats(config: Any, names: tuple[str, ...]) -> None:
     """Store numpy scalars (np.int64(60)) as plain floats: the config stays JSON-able."""
     for name in names:
         value = getattr(config, name)
         if value is not None and is_number(value):
             object.__setattr__(config, name, float(value))
-
-
-def _check_choice(name: str, value: object, allowed: tuple[str, ...]) -> None:
-    if not isinstance(value, str) or value not in allowed:
-        raise unknown_name(name, value, allowed)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -122,22 +114,22 @@ class AssistConfig:
     """Alpha applied while the confidence gate is closed; required with the margin; [0, 1]."""
 
     def __post_init__(self) -> None:
-        _check_choice("mode", self.mode, MODES)  # a list or None: the same clear error
-        _check_choice("normalizer", self.normalizer, NORMALIZERS)
-        _check_choice("target", self.target, TARGETS)
-        _check_choice("aligned_model", self.aligned_model, ALIGNED_MODELS)
-        _check_range("beta", self.beta, 0.0, 1e6, lo_open=True)
-        _check_range("k", self.k, 0.0, 1.0, lo_open=True)
-        _check_range("max_belief", self.max_belief, 0.5, 1.0, lo_open=True)
-        _check_range("gain", self.gain, 0.0, 10.0, lo_open=True)
-        _check_range("alpha_min", self.alpha_min, 0.0, 1.0)
-        _check_range("alpha_max", self.alpha_max, self.alpha_min, 1.0)
-        _check_range("alpha_start", self.alpha_start, self.alpha_min, self.alpha_max)
-        _check_range("step_up", self.step_up, 0.0, 1.0)
-        _check_range("step_down", self.step_down, 0.0, 1.0)
-        _check_range("input_threshold", self.input_threshold, 0.0, 1.0)
-        _check_range("step_yield", self.step_yield, 0.0, 1.0, lo_open=True)
-        _check_range("yield_cos", self.yield_cos, -1.0, 1.0)
+        check_choice("mode", self.mode, MODES)  # a list or None: the same clear error
+        check_choice("normalizer", self.normalizer, NORMALIZERS)
+        check_choice("target", self.target, TARGETS)
+        check_choice("aligned_model", self.aligned_model, ALIGNED_MODELS)
+        check_number("beta", self.beta, 0.0, 1e6, lo_open=True)
+        check_number("k", self.k, 0.0, 1.0, lo_open=True)
+        check_number("max_belief", self.max_belief, 0.5, 1.0, lo_open=True)
+        check_number("gain", self.gain, 0.0, 10.0, lo_open=True)
+        check_number("alpha_min", self.alpha_min, 0.0, 1.0)
+        check_number("alpha_max", self.alpha_max, self.alpha_min, 1.0)
+        check_number("alpha_start", self.alpha_start, self.alpha_min, self.alpha_max)
+        check_number("step_up", self.step_up, 0.0, 1.0)
+        check_number("step_down", self.step_down, 0.0, 1.0)
+        check_number("input_threshold", self.input_threshold, 0.0, 1.0)
+        check_number("step_yield", self.step_yield, 0.0, 1.0, lo_open=True)
+        check_number("yield_cos", self.yield_cos, -1.0, 1.0)
         if self.input_threshold >= 1.0:
             raise InvalidConfig("`input_threshold` must be in the range [0, 1), got 1.0")
         if (self.confidence_margin is None) != (self.alpha_unconfident is None):
@@ -145,8 +137,8 @@ class AssistConfig:
                 "`confidence_margin` and `alpha_unconfident` go together: set both or neither"
             )
         if self.confidence_margin is not None and self.alpha_unconfident is not None:
-            _check_range("confidence_margin", self.confidence_margin, 0.0, 1.0)
-            _check_range("alpha_unconfident", self.alpha_unconfident, 0.0, 1.0)
+            check_number("confidence_margin", self.confidence_margin, 0.0, 1.0)
+            check_number("alpha_unconfident", self.alpha_unconfident, 0.0, 1.0)
         _as_floats(self, _NUMBER_FIELDS)
 
     @property

@@ -32,6 +32,7 @@ from typing import Any, Literal, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from robosuite_sa.checks import has_display, is_number
 from robosuite_sa.collection.episode import (
     EPISODE_GROUP,
     Episode,
@@ -127,13 +128,13 @@ class CollectionSettings:
             raise InvalidConfig(f"`horizon` must be at least 1, got {self.horizon}")
         if self.success_hold < 0:
             raise InvalidConfig(f"`success_hold` must be >= 0, got {self.success_hold}")
-        if self.max_fr is not None and not (_is_number(self.max_fr) and 0 < self.max_fr < 1e6):
+        if self.max_fr is not None and not (is_number(self.max_fr) and 0 < self.max_fr < 1e6):
             raise InvalidConfig(
                 f"`max_fr` must be a positive number of steps/s, got {self.max_fr!r}"
             )
         for name in ("pos_sensitivity", "rot_sensitivity"):
             value = getattr(self, name)
-            if not (_is_number(value) and 0 < value <= 10):
+            if not (is_number(value) and 0 < value <= 10):
                 raise InvalidConfig(f"`{name}` must be in the range (0, 10], got {value!r}")
         if not (isinstance(self.seed, int) and not isinstance(self.seed, bool) and self.seed >= 0):
             raise InvalidConfig(f"`seed` must be an integer >= 0, got {self.seed!r}")
@@ -203,12 +204,6 @@ class ActionSource(Protocol):
 
     def end_reason(self) -> EndReason:
         """After :meth:`action` returned None: save, discard or quit."""
-
-
-def _is_number(value: object) -> bool:
-    import math
-
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
 
 
 def make_sim_operator(env: Any, *, seed: int = 0, assisted: bool = True) -> Any:
@@ -460,7 +455,7 @@ class Collector:
             self.episodes_dir.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise DemoFileError(f"cannot create {self.episodes_dir}: {exc.strerror}") from exc
-        want_window = settings.device != "sim" and settings.window and _has_display()
+        want_window = settings.device != "sim" and settings.window and has_display()
         if settings.device == "gamepad" and settings.window and not want_window:
             logger.warning("no display (DISPLAY, WAYLAND_DISPLAY): collecting without a window")
         env_kwargs: dict[str, Any] | None = None
@@ -589,7 +584,7 @@ class Collector:
             )
             listeners.append(gamepad.notify_belief)
             return GamepadSource(self.env, gamepad)
-        if not _has_display() or not self.settings.window:
+        if not has_display() or not self.settings.window:
             raise InvalidConfig(
                 "--device keyboard reads keys from the pygame window, which needs a display "
                 "(DISPLAY or WAYLAND_DISPLAY); use --device gamepad or sim headless"
@@ -620,8 +615,7 @@ class Collector:
         attempt = self.next_attempt
         self.next_attempt += 1
         seed = self.settings.seed + attempt
-        # robosuite builds its placement samplers from env.rng on every hard reset.
-        self.env.rng = np.random.default_rng(seed)
+        self.env.reseed(seed)
         self.wrapper.reset()
         self.source.start()
         buffer = EpisodeBuffer()
@@ -809,12 +803,6 @@ def lock_collection(directory: Path, purpose: str) -> DirectoryLock:
             f"--directory {directory} is not writable ({exc.strerror}); give a directory you "
             "can write"
         ) from exc
-
-
-def _has_display() -> bool:
-    import os
-
-    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
 class _Window:

@@ -18,6 +18,8 @@ import os
 import sys
 from pathlib import Path
 
+from robosuite_sa.checks import has_display
+
 __all__ = [
     "SDL_INIT_GAMECONTROLLER",
     "SDL_INIT_JOYSTICK",
@@ -69,10 +71,6 @@ class VirtualJoystickDesc(ctypes.Structure):
     )
 
 
-def _has_display() -> bool:
-    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
-
-
 def prepare_headless_environment() -> None:
     """Set environment defaults that let robosuite's devices and pygame load without a display.
 
@@ -84,7 +82,7 @@ def prepare_headless_environment() -> None:
     # SDL drops joystick updates while it has windows none of which has focus; the operator
     # looks at robosuite's viewer (not an SDL window), so background events must be allowed.
     os.environ.setdefault("SDL_JOYSTICK_ALLOW_BACKGROUND_EVENTS", "1")
-    if sys.platform.startswith("linux") and not _has_display():
+    if sys.platform.startswith("linux") and not has_display():
         # robosuite.devices imports pynput, whose X backend fails to import without X.
         os.environ.setdefault("PYNPUT_BACKEND", "dummy")
         # pygame's event queue needs the video subsystem; SDL's dummy driver needs no display.

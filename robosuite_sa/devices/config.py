@@ -4,21 +4,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from robosuite_sa.checks import check_number
 from robosuite_sa.devices.profiles import GamepadProfile, get_profile
-from robosuite_sa.errors import InvalidConfig, is_number, unknown_name
+from robosuite_sa.errors import InvalidConfig, unknown_name
 
 __all__ = ["OUTPUT_AXES", "GamepadConfig"]
 
 OUTPUT_AXES: tuple[str, ...] = ("x", "y", "z", "roll", "pitch", "yaw")
 """Names of the six commanded axes, the keys of ``GamepadConfig.invert``."""
-
-
-def _check_range(name: str, value: object, low: float, high: float, *, open_low: bool) -> None:
-    ok = is_number(value)  # numpy scalars too
-    ok = ok and (low < value if open_low else low <= value) and value <= high
-    if not ok:
-        bracket = "(" if open_low else "["
-        raise InvalidConfig(f"`{name}` must be in the range {bracket}{low}, {high}], got {value!r}")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -70,11 +63,11 @@ class GamepadConfig:
             raise InvalidConfig(
                 f"`profile` must be None, a profile name or a GamepadProfile, got {self.profile!r}"
             )
-        _check_range("deadzone", self.deadzone, 0.0, 1.0, open_low=False)
+        check_number("deadzone", self.deadzone, 0.0, 1.0, lo_open=False)
         if self.deadzone >= 1.0:
             raise InvalidConfig(f"`deadzone` must be in the range [0, 1), got {self.deadzone!r}")
-        _check_range("pos_sensitivity", self.pos_sensitivity, 0.0, 10.0, open_low=True)
-        _check_range("rot_sensitivity", self.rot_sensitivity, 0.0, 10.0, open_low=True)
+        check_number("pos_sensitivity", self.pos_sensitivity, 0.0, 10.0, lo_open=True)
+        check_number("rot_sensitivity", self.rot_sensitivity, 0.0, 10.0, lo_open=True)
         if isinstance(self.invert, str):
             raise InvalidConfig(f"`invert` must be a set of axis names, got {self.invert!r}")
         invert = frozenset(self.invert)
@@ -84,13 +77,13 @@ class GamepadConfig:
         object.__setattr__(self, "invert", invert)
         if not isinstance(self.rumble, bool):
             raise InvalidConfig(f"`rumble` must be True or False, got {self.rumble!r}")
-        _check_range("rumble_threshold", self.rumble_threshold, 0.0, 1.0, open_low=True)
-        _check_range("rumble_margin", self.rumble_margin, 0.0, 1.0, open_low=False)
+        check_number("rumble_threshold", self.rumble_threshold, 0.0, 1.0, lo_open=True)
+        check_number("rumble_margin", self.rumble_margin, 0.0, 1.0, lo_open=False)
         if self.rumble_margin >= 1.0:
             raise InvalidConfig(
                 f"`rumble_margin` must be in the range [0, 1), got {self.rumble_margin!r}"
             )
-        _check_range("rumble_strength", self.rumble_strength, 0.0, 1.0, open_low=False)
+        check_number("rumble_strength", self.rumble_strength, 0.0, 1.0, lo_open=False)
         duration = self.rumble_duration_ms
         if isinstance(duration, bool) or not isinstance(duration, int) or not 1 <= duration <= 5000:
             raise InvalidConfig(

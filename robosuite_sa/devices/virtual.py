@@ -20,12 +20,12 @@ from __future__ import annotations
 
 import ctypes
 import logging
-import math
 from types import TracebackType
 from typing import Literal
 
 import pygame
 
+from robosuite_sa.checks import check_number
 from robosuite_sa.devices import _sdl
 from robosuite_sa.devices.profiles import (
     STANDARD_AXES,
@@ -52,12 +52,6 @@ class VirtualPadError(RobosuiteSAError, RuntimeError):
 
 def _to_int16(value: float) -> int:
     return max(-32768, min(32767, round(value * 32767.0)))
-
-
-def _check_unit(name: str, value: float, low: float = -1.0) -> float:
-    if not isinstance(value, int | float) or not math.isfinite(value) or not low <= value <= 1.0:
-        raise InvalidInput(f"`{name}` must be a finite number in [{low}, 1], got {value!r}")
-    return float(value)
 
 
 class VirtualPad:
@@ -157,15 +151,15 @@ class VirtualPad:
         if stick not in _STICKS:
             raise unknown_name("stick", stick, tuple(_STICKS))
         x_axis, y_axis = _STICKS[stick]
-        self.set_axis(x_axis, _check_unit("x", x))
-        self.set_axis(y_axis, -_check_unit("y", y))
+        self.set_axis(x_axis, check_number("x", x, -1.0, 1.0, error=InvalidInput))
+        self.set_axis(y_axis, -check_number("y", y, -1.0, 1.0, error=InvalidInput))
 
     def set_trigger(self, trigger: Literal["left", "right"], value: float) -> None:
         """Pull a trigger, ``value`` in [0, 1] (a digital trigger counts as pressed above 0.5)."""
         if trigger not in _TRIGGERS:
             raise unknown_name("trigger", trigger, tuple(_TRIGGERS))
         name = _TRIGGERS[trigger]
-        value = _check_unit("value", value, low=0.0)
+        value = check_number("value", value, 0.0, 1.0, error=InvalidInput)
         if self.profile is not None and name not in self.profile.axes:
             if name in self.profile.buttons:
                 self.set_button(name, value > 0.5)
@@ -176,7 +170,7 @@ class VirtualPad:
         """Set a standard axis to ``value`` in [-1, 1], in SDL's convention (down positive)."""
         if axis not in STANDARD_AXES:
             raise unknown_name("axis", axis, STANDARD_AXES)
-        value = _check_unit("value", value)
+        value = check_number("value", value, -1.0, 1.0, error=InvalidInput)
         if not self._has_axis(axis):
             return
         if self.profile is not None and axis in self.profile.inverted_axes:

@@ -381,6 +381,27 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
             m.body_name2id(obj.root_body) for obj in self._observed_objects().values()
         ]
 
+    def reseed(self, seed: int | np.random.Generator) -> None:
+        """Restart the env's generator from ``seed`` (an int >= 0, or a Generator to use).
+
+        The next reset's placements and intent then follow from ``seed`` alone, whatever the
+        env ran before and whether or not that reset rebuilds the model: robosuite makes the
+        placement samplers from ``env.rng`` on a hard reset only, so they are pointed at the new
+        generator here too. Every app, the study and the Gymnasium env seed through this.
+        """
+        if isinstance(seed, np.random.Generator):
+            self.rng = seed
+        elif isinstance(seed, int | np.integer) and not isinstance(seed, bool) and seed >= 0:
+            self.rng = np.random.default_rng(int(seed))
+        else:
+            raise InvalidInput(f"`seed` must be an int >= 0 or a numpy Generator, got {seed!r}")
+        for sampler in self._placement_samplers():
+            sampler.rng = self.rng
+
+    def _placement_samplers(self) -> list[Any]:
+        """The task's placement samplers, each holding its own reference to ``self.rng``."""
+        return []
+
     def _reset_internal(self) -> None:
         self._goals_cache = None
         super()._reset_internal()

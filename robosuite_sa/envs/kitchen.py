@@ -30,9 +30,10 @@ from robosuite.models.objects import MujocoObject
 from robosuite.utils.placement_samplers import UniformRandomSampler
 
 from robosuite_sa.assist.goals import GoalSet
+from robosuite_sa.checks import check_number
 from robosuite_sa.envs import objects as kobj
 from robosuite_sa.envs.base import SharedAutonomyEnv
-from robosuite_sa.errors import check_number, unknown_name
+from robosuite_sa.errors import unknown_name
 
 __all__ = ["KitchenEnv"]
 
@@ -191,6 +192,9 @@ class KitchenEnv(SharedAutonomyEnv):
             for name, item in self.items.items()
         ]
         return [item.obj for item in self.items.values()]
+
+    def _placement_samplers(self) -> list[Any]:
+        return list(getattr(self, "_samplers", []))
 
     def _sample_placements(self) -> None:
         by_obj = {item.obj.name: item for item in self.items.values()}

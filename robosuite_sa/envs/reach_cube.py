@@ -80,6 +80,10 @@ class ReachCube(SharedAutonomyEnv):
         )
         return list(self.cubes.values())
 
+    def _placement_samplers(self) -> list[Any]:
+        sampler = getattr(self, "_sampler", None)
+        return [] if sampler is None else [sampler]
+
     def _sample_placements(self) -> None:
         if self.layout is None:
             for pos, quat, obj in self._sampler.sample().values():

@@ -18,6 +18,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from robosuite_sa.checks import check_number
 from robosuite_sa.errors import InvalidConfig
 
 __all__ = [
@@ -39,13 +40,6 @@ DECISIONS: tuple[str, ...] = ("steer", "release", "intervene", "take_over")
 """What the operator does with the stick this step (see :func:`interface_decision`)."""
 
 FloatArray = NDArray[np.float64]
-
-
-def _check(name: str, value: float, lo: float, hi: float) -> None:
-    if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
-        raise InvalidConfig(f"`{name}` must be a finite number, got {value!r}")
-    if not lo <= value <= hi:
-        raise InvalidConfig(f"`{name}` must be in the range [{lo}, {hi}], got {value!r}")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -97,20 +91,20 @@ class OperatorParams:
     all motion, its own included, for the robot's); [0, 1]."""
 
     def __post_init__(self) -> None:
-        _check("rationality", self.rationality, 0.5, 1000.0)
-        _check("reaction_delay_s", self.reaction_delay_s, 0.0, 1.0)
-        _check("effort", self.effort, 0.2, 1.0)
-        _check("slow_radius", self.slow_radius, 0.03, 0.3)
-        _check("deadzone_compensation", self.deadzone_compensation, 0.0, 1.0)
-        _check("smoothing_s", self.smoothing_s, 0.0, 1.0)
-        _check("release_threshold", self.release_threshold, 0.0, 1.0)
-        _check("intervene_margin", self.intervene_margin, 0.0, 1.0)
-        _check("intervene_gain", self.intervene_gain, 1.0, 5.0)
-        _check("take_over_distance", self.take_over_distance, 0.0, 0.5)
-        _check("motion_trust", self.motion_trust, -1.0, 1.0)
-        _check("motion_margin", self.motion_margin, 0.0, 2.0)
-        _check("motion_window_s", self.motion_window_s, 0.05, 2.0)
-        _check("motion_attribution", self.motion_attribution, 0.0, 1.0)
+        check_number("rationality", self.rationality, 0.5, 1000.0)
+        check_number("reaction_delay_s", self.reaction_delay_s, 0.0, 1.0)
+        check_number("effort", self.effort, 0.2, 1.0)
+        check_number("slow_radius", self.slow_radius, 0.03, 0.3)
+        check_number("deadzone_compensation", self.deadzone_compensation, 0.0, 1.0)
+        check_number("smoothing_s", self.smoothing_s, 0.0, 1.0)
+        check_number("release_threshold", self.release_threshold, 0.0, 1.0)
+        check_number("intervene_margin", self.intervene_margin, 0.0, 1.0)
+        check_number("intervene_gain", self.intervene_gain, 1.0, 5.0)
+        check_number("take_over_distance", self.take_over_distance, 0.0, 0.5)
+        check_number("motion_trust", self.motion_trust, -1.0, 1.0)
+        check_number("motion_margin", self.motion_margin, 0.0, 2.0)
+        check_number("motion_window_s", self.motion_window_s, 0.05, 2.0)
+        check_number("motion_attribution", self.motion_attribution, 0.0, 1.0)
 
     def to_dict(self) -> dict[str, float]:
         """Every field as a plain dict (JSON-serialisable)."""

@@ -18,6 +18,7 @@ from robosuite_sa.errors import unknown_name
 
 __all__ = ["INTERFACE_MODES", "MODES", "check_mode", "shows_interface"]
 
+
 def check_mode(mode: object) -> str:
     """Return ``mode`` as one of :data:`MODES`.
 

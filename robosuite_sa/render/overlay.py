@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from robosuite_sa.assist.goals import check_goal_names
+from robosuite_sa.checks import check_color, check_number
 from robosuite_sa.errors import InvalidConfig, InvalidInput, unknown_name
 from robosuite_sa.render.frames import check_frame
 from robosuite_sa.render.glyphs import GlyphCache, default_font_paths
@@ -72,25 +73,6 @@ _MAX_STAMP_BYTES = 64 * 2**20  # bounds memory when callers feed ever-new string
 
 
 # ----------------------------------------------------------------------------------- style
-
-
-def _check_unit(name: str, value: float, *, low_open: bool = False) -> float:
-    value = float(value)
-    ok = (0.0 < value <= 1.0) if low_open else (0.0 <= value <= 1.0)
-    if not ok or not math.isfinite(value):
-        interval = "(0, 1]" if low_open else "[0, 1]"
-        raise InvalidConfig(f"`{name}` must be in the range {interval}, got {value!r}")
-    return value
-
-
-def _check_color(name: str, value: Sequence[int]) -> Color:
-    try:
-        rgb = tuple(int(c) for c in value)
-    except (TypeError, ValueError) as exc:
-        raise InvalidConfig(f"`{name}` must be three integers in [0, 255], got {value!r}") from exc
-    if len(rgb) != 3 or any(not 0 <= c <= 255 for c in rgb):
-        raise InvalidConfig(f"`{name}` must be three integers in [0, 255], got {value!r}")
-    return (rgb[0], rgb[1], rgb[2])
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -156,10 +138,10 @@ class OverlayStyle:
         set_(
             self,
             "confident_threshold",
-            _check_unit("confident_threshold", self.confident_threshold, low_open=True),
+            check_number("confident_threshold", self.confident_threshold, 0.0, 1.0, lo_open=True),
         )
-        set_(self, "panel_opacity", _check_unit("panel_opacity", self.panel_opacity))
-        set_(self, "opacity", _check_unit("opacity", self.opacity))
+        set_(self, "panel_opacity", check_number("panel_opacity", self.panel_opacity, 0.0, 1.0))
+        set_(self, "opacity", check_number("opacity", self.opacity, 0.0, 1.0))
         text_height = float(self.text_height)
         if not (math.isfinite(text_height) and 0.0 < text_height <= 0.25):
             raise InvalidConfig(f"`text_height` must be in (0, 0.25], got {self.text_height!r}")
@@ -170,7 +152,7 @@ class OverlayStyle:
             raise InvalidConfig(f"`min_text_px` must be in [4, 200], got {self.min_text_px}")
         for f in dataclasses.fields(self):
             if f.name.endswith("_color"):
-                set_(self, f.name, _check_color(f.name, getattr(self, f.name)))
+                set_(self, f.name, check_color(f.name, getattr(self, f.name)))
 
 
 # ------------------------------------------------------------------------------- HUD state

@@ -11,9 +11,9 @@ from pathlib import Path
 from typing import Any
 
 from robosuite_sa.assist.config import MODES, PRESETS
+from robosuite_sa.checks import check_output_dir as _check_output_dir
 from robosuite_sa.envs import TASKS
 from robosuite_sa.errors import InvalidConfig, unknown_name
-from robosuite_sa.errors import check_output_dir as _check_output_dir
 
 __all__ = [
     "CAMERAS",

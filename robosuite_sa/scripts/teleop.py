@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import argparse
 import logging
-import os
 import sys
 import time
 from collections.abc import Sequence
@@ -20,6 +19,7 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from robosuite_sa.checks import has_display
 from robosuite_sa.devices.keyboard import KeyboardInput, device_action_vector
 from robosuite_sa.scripts._common import (
     SessionConfig,
@@ -105,11 +105,6 @@ class GamepadInput:
     @property
     def quit_requested(self) -> bool:
         return self._quit
-
-
-def has_display() -> bool:
-    """Whether a window can be shown (X11 or Wayland)."""
-    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
 def run_loop(

@@ -107,8 +107,7 @@ def run_episode(spec: EpisodeSpec) -> tuple[dict[str, Any], EpisodeTrace]:
 
     started = time.perf_counter()
     env = make_env(spec.task, spec.env_options, spec.horizon)
-    env.rng = np.random.default_rng(spec.env_seed)
-    _reseed_samplers(env)
+    env.reseed(spec.env_seed)
     config = AssistConfig.preset(spec.preset, spec.mode)
     wrapper = SharedAutonomyWrapper(env, config)
     wrapper.reset()
@@ -163,16 +162,6 @@ def run_episode(spec: EpisodeSpec) -> tuple[dict[str, Any], EpisodeTrace]:
     }
     trace.wall_time_s = time.perf_counter() - started  # not in the row: the CSV is reproducible
     return row, trace
-
-
-def _reseed_samplers(env: Any) -> None:
-    """Point the env's placement samplers at its (new) generator."""
-    samplers = list(getattr(env, "_samplers", []))
-    if getattr(env, "_sampler", None) is not None:
-        samplers.append(env._sampler)
-    for sampler in samplers:
-        if hasattr(sampler, "rng"):
-            sampler.rng = env.rng
 
 
 def summarise(rows: list[dict[str, Any]]) -> dict[str, float]:

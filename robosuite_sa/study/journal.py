@@ -20,8 +20,8 @@ from typing import Any
 
 import numpy as np
 
+from robosuite_sa.checks import check_output_dir as _check_output_dir
 from robosuite_sa.errors import InvalidConfig
-from robosuite_sa.errors import check_output_dir as _check_output_dir
 from robosuite_sa.locking import DirectoryLock
 from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace
 from robosuite_sa.study.metrics import input_magnitude_per_step

@@ -89,3 +89,37 @@ def test_data_collection_wrapper_keeps_intent_and_base(tmp_path: Any) -> None:
         assert inner.get_ep_meta()["robosuite_sa"]["target"] == inner.target
         env.step(np.zeros(7))
     env.close()
+
+
+@pytest.mark.parametrize("hard_reset", [True, False], ids=["hard-reset", "soft-reset"])
+@pytest.mark.parametrize("task", ["Seasoning", "ReachCube"])
+def test_reseed_makes_the_next_episode_depend_on_the_seed_alone(
+    task: str, hard_reset: bool
+) -> None:
+    """``reseed(s)`` then ``reset()`` gives the same episode whatever the env ran before, with
+    or without a hard reset (without one robosuite keeps its samplers, which must follow)."""
+    env = make_env(task, seed=0, hard_reset=hard_reset)
+    try:
+        episodes = []
+        for warmup in (0, 3):  # a different history before each reseed
+            for _ in range(warmup):
+                env.reset()
+            env.reseed(11)
+            env.reset()
+            episodes.append((_object_pos(env).copy(), env.intended_goal))
+        np.testing.assert_array_equal(episodes[0][0], episodes[1][0])
+        assert episodes[0][1] == episodes[1][1]
+        env.reseed(12)
+        env.reset()
+        assert np.abs(_object_pos(env) - episodes[0][0]).max() > 1e-4
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("seed", [-1, 1.5, "3", None, True])
+def test_reseed_refuses_what_is_no_seed(seed: object) -> None:
+    from robosuite_sa.envs.base import SharedAutonomyEnv
+    from robosuite_sa.errors import InvalidInput
+
+    with pytest.raises(InvalidInput, match="`seed` must be an int >= 0"):
+        SharedAutonomyEnv.reseed(object.__new__(SharedAutonomyEnv), seed)  # type: ignore[arg-type]

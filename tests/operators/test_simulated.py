@@ -60,7 +60,7 @@ def test_the_operator_reacts_to_the_interface_after_its_delay(reach_env: Any) ->
 def test_same_seed_same_actions(reach_env: Any) -> None:
     runs = []
     for _ in range(2):
-        reach_env.rng = np.random.default_rng(5)
+        reach_env.reseed(5)
         reach_env.reset()
         rng = np.random.default_rng(9)
         op = SimulatedOperator(reach_env, OperatorParams(), rng, assisted=False)

@@ -6,12 +6,10 @@ from dataclasses import dataclass, field
 
 from robosuite_sa.checks import check_number
 from robosuite_sa.devices.profiles import GamepadProfile, get_profile
+from robosuite_sa.devices.sticks import DEFAULT_DEADZONE, OUTPUT_AXES
 from robosuite_sa.errors import InvalidConfig, unknown_name
 
 __all__ = ["OUTPUT_AXES", "GamepadConfig"]
-
-OUTPUT_AXES: tuple[str, ...] = ("x", "y", "z", "roll", "pitch", "yaw")
-"""Names of the six commanded axes, the keys of ``GamepadConfig.invert``."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -44,7 +42,7 @@ class GamepadConfig:
 
     index: int = 0
     profile: str | GamepadProfile | None = None
-    deadzone: float = 0.1
+    deadzone: float = DEFAULT_DEADZONE
     pos_sensitivity: float = 1.0
     rot_sensitivity: float = 1.0
     invert: frozenset[str] = field(default_factory=frozenset)

@@ -3,7 +3,8 @@
 A simulated participant is one :class:`OperatorParams`, drawn by
 :meth:`ParticipantDistribution.sample` from an explicit :class:`numpy.random.Generator`. The
 functions here are the parts of the model that need no simulator: noisy-rational aiming
-(:func:`sample_direction`), the thumb on a gamepad stick (:func:`thumb_to_stick`), and the
+(:func:`sample_direction`), the thumb on a gamepad stick (:func:`thumb_to_stick`; the pad's
+gate and deadzone are the pad's own, :mod:`robosuite_sa.devices.sticks`), and the
 decision rules of the paper's first study (:func:`interface_decision`,
 :func:`motion_decision`). :class:`~robosuite_sa.operators.simulated.SimulatedOperator` puts
 them together around a robosuite env.
@@ -19,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from robosuite_sa.checks import check_number
+from robosuite_sa.devices.sticks import PANDA_SPEED
 from robosuite_sa.errors import InvalidConfig
 
 __all__ = [
@@ -28,9 +30,7 @@ __all__ = [
     "ParticipantDistribution",
     "interface_decision",
     "motion_decision",
-    "radial_deadzone",
     "sample_direction",
-    "saturate",
     "stable_slow_radius",
     "thumb_to_stick",
 ]
@@ -124,6 +124,25 @@ class OperatorParams:
         return OperatorParams.from_dict({**self.to_dict(), **changes})
 
 
+#: The uniform draws of :class:`ParticipantDistribution`, in the order they are drawn (the
+#: order fixes what a seed gives).
+_UNIFORM_DRAWS: dict[str, tuple[float, float]] = {
+    "reaction_delay_s": (0.15, 0.35),
+    "effort": (0.55, 0.95),
+    "slow_radius": (0.07, 0.12),
+    "deadzone_compensation": (0.6, 1.0),
+    "smoothing_s": (0.05, 0.15),
+    "release_threshold": (0.45, 0.80),
+    "intervene_margin": (0.02, 0.10),
+    "intervene_gain": (1.3, 2.0),
+    "take_over_distance": (0.04, 0.08),
+    "motion_trust": (0.88, 0.97),
+    "motion_margin": (0.05, 0.15),
+    "motion_window_s": (0.2, 0.5),
+    "motion_attribution": (0.6, 1.0),
+}
+
+
 @dataclass(frozen=True, kw_only=True)
 class ParticipantDistribution:
     """Where simulated participants' parameters come from; every draw is documented here.
@@ -171,24 +190,10 @@ class ParticipantDistribution:
 
     def sample(self, rng: np.random.Generator) -> OperatorParams:
         """Draw one participant. Draws happen in a fixed order, so a seed fixes them all."""
-        u = rng.uniform
         kappa = float(np.clip(math.exp(rng.normal(math.log(20.0), 0.4)), 4.0, 100.0))
-        drawn: dict[str, float] = {
-            "rationality": kappa,
-            "reaction_delay_s": float(u(0.15, 0.35)),
-            "effort": float(u(0.55, 0.95)),
-            "slow_radius": float(u(0.07, 0.12)),
-            "deadzone_compensation": float(u(0.6, 1.0)),
-            "smoothing_s": float(u(0.05, 0.15)),
-            "release_threshold": float(u(0.45, 0.80)),
-            "intervene_margin": float(u(0.02, 0.10)),
-            "intervene_gain": float(u(1.3, 2.0)),
-            "take_over_distance": float(u(0.04, 0.08)),
-            "motion_trust": float(u(0.88, 0.97)),
-            "motion_margin": float(u(0.05, 0.15)),
-            "motion_window_s": float(u(0.2, 0.5)),
-            "motion_attribution": float(u(0.6, 1.0)),
-        }
+        drawn: dict[str, float] = {"rationality": kappa}
+        for name, (lo, hi) in _UNIFORM_DRAWS.items():
+            drawn[name] = float(rng.uniform(lo, hi))
         drawn.update(dict(self.fixed))
         if "slow_radius" not in dict(self.fixed):
             # People with a long reaction delay and a slow thumb steer more gently: no one
@@ -200,8 +205,6 @@ class ParticipantDistribution:
 
 #: Phase margin (rad) the operator's position loop keeps under its delay and thumb lag.
 STABILITY_MARGIN = math.radians(20.0)
-#: m/s of end-effector speed per unit of stick (robosuite's Panda OSC_POSE at 20 Hz).
-_ARM_SPEED = 0.256
 
 
 def stable_slow_radius(
@@ -209,8 +212,8 @@ def stable_slow_radius(
 ) -> float:
     """The smallest ``slow_radius`` (m) whose position loop keeps ``margin`` of phase.
 
-    Pushing ``(waypoint - s) / slow_radius`` moves the arm at ``v = 0.256 m/s`` per unit of
-    stick: an integrator with gain ``omega = 0.256 / slow_radius`` (1/s), seen through the
+    Pushing ``(waypoint - s) / slow_radius`` moves the arm at ``v = PANDA_SPEED`` (0.256 m/s)
+    per unit of stick: an integrator with gain ``omega = v / slow_radius`` (1/s), seen through the
     reaction delay ``tau_d`` and the thumb's first-order lag ``tau_s``. Its phase at the
     crossover ``omega`` is ``-pi/2 - omega tau_d - atan(omega tau_s)``; keeping ``margin`` from
     ``-pi`` needs ``omega tau_d + atan(omega tau_s) <= pi/2 - margin``, solved for the largest
@@ -225,7 +228,7 @@ def stable_slow_radius(
             lo = mid
         else:
             hi = mid
-    return _ARM_SPEED / max(lo, 1e-9)
+    return PANDA_SPEED / max(lo, 1e-9)
 
 
 # ------------------------------------------------------------------------------ aiming
@@ -266,28 +269,6 @@ def sample_direction(mean: ArrayLike, kappa: float, rng: np.random.Generator) ->
     if vn < 1e-12:
         return mu
     return w * mu + math.sqrt(max(0.0, 1.0 - w * w)) * (v / vn)
-
-
-def saturate(stick: ArrayLike) -> FloatArray:
-    """The stick's gate: the deflection's norm is at most 1, and each axis within [-1, 1]."""
-    s = np.asarray(stick, dtype=np.float64)
-    n = float(np.linalg.norm(s))
-    if n > 1.0:
-        s = s / n
-    return np.clip(s, -1.0, 1.0)
-
-
-def radial_deadzone(stick: ArrayLike, deadzone: float) -> FloatArray:
-    """The pad's scaled radial deadzone, as :func:`robosuite_sa.devices.gamepad.radial_deadzone`.
-
-    With ``r = |x|``: zero if ``r <= deadzone``; otherwise the direction is kept and the
-    magnitude becomes ``min(1, (r - deadzone) / (1 - deadzone))``.
-    """
-    x = np.asarray(stick, dtype=np.float64)
-    r = float(np.linalg.norm(x))
-    if r <= deadzone or r == 0.0:
-        return np.zeros_like(x)
-    return x * (min(1.0, (r - deadzone) / (1.0 - deadzone)) / r)
 
 
 def thumb_to_stick(intended: ArrayLike, deadzone: float, compensation: float) -> FloatArray:

@@ -43,15 +43,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from robosuite_sa.assist.goals import GoalSet
+from robosuite_sa.devices.sticks import DEFAULT_DEADZONE, PANDA_SPEED, saturate, scaled_deadzone
 from robosuite_sa.envs.oracle import Oracle
 from robosuite_sa.operators.model import (
     Decision,
     OperatorParams,
     interface_decision,
     motion_decision,
-    radial_deadzone,
     sample_direction,
-    saturate,
     thumb_to_stick,
 )
 from robosuite_sa.render import HudState
@@ -60,8 +59,6 @@ __all__ = ["SimulatedOperator"]
 
 logger = logging.getLogger(__name__)
 
-#: The pad's default deadzone (GamepadConfig.deadzone).
-PAD_DEADZONE = 0.1
 #: Height (m) above a grasp point from which the operator descends: higher than the oracle's
 #: 0.08, since assistance pulling toward the grasp point makes the arm sag below the hover.
 PLAN_HOVER = 0.12
@@ -80,9 +77,6 @@ PLACE_TOLERANCE = 0.015
 #: Plan steps done carefully (descending onto an item, lowering it) at FINE_EFFORT x effort.
 FINE_MODES = ("descend", "close", "lower", "release")
 FINE_EFFORT = 0.5
-#: m/s of end-effector speed per unit of stick, as a practised operator expects it (the
-#: measured 0.256 m/s per unit action of robosuite's Panda OSC_POSE at 20 Hz, DESIGN.md).
-ARM_SPEED = 0.256
 #: m from the grasp point within which the operator descends onto it directly.
 DIRECT_APPROACH = 0.05
 #: m sideways from a waypoint within which the operator heads straight for it.
@@ -235,7 +229,7 @@ class SimulatedOperator:
         assisted: whether a robot shares control (every mode but ``teleop``). The operator
             knows the study condition, not the assistance's state: with ``False`` it never
             lets go.
-        deadzone: the pad's radial deadzone (GamepadConfig's default 0.1).
+        deadzone: the pad's radial deadzone (GamepadConfig's default, 0.1).
 
     Attributes:
         last_decision: what it did with the stick at the last :meth:`act`.
@@ -249,7 +243,7 @@ class SimulatedOperator:
         rng: np.random.Generator | None = None,
         *,
         assisted: bool = True,
-        deadzone: float = PAD_DEADZONE,
+        deadzone: float = DEFAULT_DEADZONE,
     ) -> None:
         self.env = env
         self.params = params if params is not None else OperatorParams()
@@ -321,8 +315,8 @@ class SimulatedOperator:
                 intended = m * sample_direction(push, self.params.rationality, self.rng)
             raw = thumb_to_stick(intended, self.deadzone, self.params.deadzone_compensation)
             self._thumb += self._lag * (raw - self._thumb)
-            action[:3] = radial_deadzone(saturate(self._thumb), self.deadzone)
-        action[3:6] = radial_deadzone(saturate(plan[3:6]), self.deadzone)
+            action[:3] = scaled_deadzone(saturate(self._thumb), self.deadzone)
+        action[3:6] = scaled_deadzone(saturate(plan[3:6]), self.deadzone)
         action[-1] = 1.0 if grip > 0 else -1.0
         self._pushed.append(action[:3].copy())
         return action
@@ -380,10 +374,10 @@ class SimulatedOperator:
         if len(self._pushed) < d + w:
             return "steer"
         observed = (seen.eef - past.eef) / (w * self.dt)
-        # The operator knows what it pushed and how fast the arm answers a push: what the
-        # arm did beyond that is the robot's doing, the only cue to its intent.
+        # The operator knows what it pushed and how fast the arm answers a push (as practised,
+        # PANDA_SPEED per unit of stick): beyond that the arm moves by the robot's doing.
         pushed = list(self._pushed)[len(self._pushed) - d - w : len(self._pushed) - d]
-        own = p.motion_attribution * ARM_SPEED * np.mean(pushed, axis=0)
+        own = p.motion_attribution * PANDA_SPEED * np.mean(pushed, axis=0)
         robot_velocity = observed - own
         own_index = seen.goals.index(seen.intended)
         return motion_decision(robot_velocity, seen.eef, seen.goals.positions, own_index, p)

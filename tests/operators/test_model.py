@@ -7,15 +7,14 @@ import math
 import numpy as np
 import pytest
 
+from robosuite_sa.devices.sticks import saturate, scaled_deadzone
 from robosuite_sa.errors import InvalidConfig
 from robosuite_sa.operators.model import (
     OperatorParams,
     ParticipantDistribution,
     interface_decision,
     motion_decision,
-    radial_deadzone,
     sample_direction,
-    saturate,
     thumb_to_stick,
 )
 
@@ -40,9 +39,9 @@ def test_more_rational_operators_aim_better() -> None:
 
 def test_the_gate_and_the_deadzone_of_the_pad() -> None:
     np.testing.assert_allclose(saturate([3.0, 4.0, 0.0]), [0.6, 0.8, 0.0])
-    np.testing.assert_allclose(radial_deadzone([0.05, 0.05, 0.0], 0.1), 0.0)
-    np.testing.assert_allclose(radial_deadzone([1.0, 0.0, 0.0], 0.1), [1.0, 0.0, 0.0])
-    np.testing.assert_allclose(radial_deadzone([0.55, 0.0, 0.0], 0.1), [0.5, 0.0, 0.0])
+    np.testing.assert_allclose(scaled_deadzone([0.05, 0.05, 0.0], 0.1), 0.0)
+    np.testing.assert_allclose(scaled_deadzone([1.0, 0.0, 0.0], 0.1), [1.0, 0.0, 0.0])
+    np.testing.assert_allclose(scaled_deadzone([0.55, 0.0, 0.0], 0.1), [0.5, 0.0, 0.0])
 
 
 def test_the_thumb_pushes_past_the_deadzone_by_its_compensation() -> None:
@@ -51,7 +50,7 @@ def test_the_thumb_pushes_past_the_deadzone_by_its_compensation() -> None:
     np.testing.assert_allclose(thumb_to_stick([0.0, 0.0, 0.0], 0.1, 1.0), 0.0)
     # half compensation: a tiny intended push stays inside the deadzone
     tiny = thumb_to_stick([0.02, 0.0, 0.0], 0.1, 0.5)
-    np.testing.assert_allclose(radial_deadzone(tiny, 0.1), 0.0)
+    np.testing.assert_allclose(scaled_deadzone(tiny, 0.1), 0.0)
 
 
 NAMES = ("salt", "pepper", "can")

@@ -19,13 +19,12 @@ from robosuite_sa.devices import _sdl
 _sdl.prepare_headless_environment()
 
 from robosuite_sa.devices.config import OUTPUT_AXES, GamepadConfig  # noqa: E402
+from robosuite_sa.devices.profile_files import load_profile, profile_from_mapping  # noqa: E402
 from robosuite_sa.devices.profiles import (  # noqa: E402
     BUILTIN_PROFILES,
     PROFILE_NAMES,
     GamepadProfile,
     get_profile,
-    load_profile,
-    profile_from_mapping,
 )
 from robosuite_sa.devices.sticks import GamepadState, map_sticks, radial_deadzone  # noqa: E402
 

@@ -7,25 +7,17 @@ index each control has. Axis signs follow SDL: stick right and stick *down* are 
 ``inverted_axes`` lists the axes of a pad that report the opposite sign.
 
 Built-in layouts are those of the Linux drivers (``xpad`` for XInput mode, ``hid-generic`` for
-DirectInput mode), taken from SDL's game controller database.
+DirectInput mode), taken from SDL's game controller database. Reading a profile from a user's
+JSON or TOML file: :mod:`robosuite_sa.devices.profile_files`.
 """
 
 from __future__ import annotations
 
-import json
-import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
 from types import MappingProxyType
-from typing import Any
 
 from robosuite_sa.errors import InvalidConfig, unknown_name
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - exercised on Python 3.10 only
-    import tomli as tomllib
 
 __all__ = [
     "BUILTIN_PROFILES",
@@ -39,9 +31,8 @@ __all__ = [
     "STANDARD_AXES",
     "STANDARD_BUTTONS",
     "GamepadProfile",
+    "check_index",
     "get_profile",
-    "load_profile",
-    "profile_from_mapping",
     "select_profile",
 ]
 
@@ -83,20 +74,12 @@ REQUIRED_AXES: tuple[str, ...] = ("leftx", "lefty", "rightx", "righty")
 REQUIRED_BUTTONS: tuple[str, ...] = ("x", "y", "leftshoulder", "rightshoulder", "back", "start")
 """Buttons the default mapping reads: a profile must give all of them."""
 
-_PROFILE_KEYS: tuple[str, ...] = (
-    "name",
-    "match",
-    "axes",
-    "buttons",
-    "hat",
-    "inverted_axes",
-    "rumble",
-)
 _MAX_INDEX = 255
 _SINGULAR = {"axes": "axis", "buttons": "button"}
 
 
-def _check_index(key: str, value: object, where: str) -> int:
+def check_index(key: str, value: object, where: str) -> int:
+    """``value`` if it is a raw control index in [0, 255], else InvalidConfig naming ``key``."""
     # bool is an int subclass; `true` for an index is a typo, not button 1.
     if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= _MAX_INDEX:
         raise InvalidConfig(
@@ -116,7 +99,7 @@ def _check_controls(
             raise InvalidConfig(
                 f"{where}: unknown {_SINGULAR[kind]} `{kind}.{name}`; allowed: {', '.join(allowed)}"
             )
-        checked[name] = _check_index(f"{kind}.{name}", index, where)
+        checked[name] = check_index(f"{kind}.{name}", index, where)
     missing = [name for name in required if name not in checked]
     if missing:
         raise InvalidConfig(
@@ -173,7 +156,7 @@ class GamepadProfile:
         object.__setattr__(self, "axes", axes)
         object.__setattr__(self, "buttons", buttons)
         if self.hat is not None:
-            _check_index("hat", self.hat, where)
+            check_index("hat", self.hat, where)
         if isinstance(self.inverted_axes, str):
             raise InvalidConfig(f"{where}: `inverted_axes` must be a list of axis names")
         for axis in self.inverted_axes:
@@ -215,7 +198,9 @@ class GamepadProfile:
 
 
 _XPAD_AXES = {"leftx": 0, "lefty": 1, "lefttrigger": 2, "rightx": 3, "righty": 4, "righttrigger": 5}
-_XPAD_BUTTONS = {
+_STICK_AXES = {"leftx": 0, "lefty": 1, "rightx": 2, "righty": 3}
+# Face buttons, shoulders, Back and Start: the order XInput pads report them in.
+_XINPUT_BUTTONS = {
     "a": 0,
     "b": 1,
     "x": 2,
@@ -224,35 +209,32 @@ _XPAD_BUTTONS = {
     "rightshoulder": 5,
     "back": 6,
     "start": 7,
-    "guide": 8,
-    "leftstick": 9,
-    "rightstick": 10,
 }
+_XPAD_BUTTONS = {**_XINPUT_BUTTONS, "guide": 8, "leftstick": 9, "rightstick": 10}
 
-F310_XINPUT = GamepadProfile(
-    name="f310_xinput",
-    match=("Gamepad F310",),
-    axes=_XPAD_AXES,
-    buttons=_XPAD_BUTTONS,
-    hat=0,
-    rumble=False,  # the F310 has no motors
-)
+
+def _xpad_profile(model: str, *, rumble: bool) -> GamepadProfile:
+    """A Logitech pad in XInput mode: the ``xpad`` layout, picked by SDL's name of the pad."""
+    return GamepadProfile(
+        name=f"{model.lower()}_xinput",
+        match=(f"Gamepad {model}",),
+        axes=_XPAD_AXES,
+        buttons=_XPAD_BUTTONS,
+        hat=0,
+        rumble=rumble,
+    )
+
+
+F310_XINPUT = _xpad_profile("F310", rumble=False)  # the F310 has no motors
 """Logitech F310, switch on X (XInput, Linux ``xpad``: "Logitech Gamepad F310", 046d:c21d)."""
 
-F710_XINPUT = GamepadProfile(
-    name="f710_xinput",
-    match=("Gamepad F710",),
-    axes=_XPAD_AXES,
-    buttons=_XPAD_BUTTONS,
-    hat=0,
-    rumble=True,
-)
+F710_XINPUT = _xpad_profile("F710", rumble=True)
 """Logitech F710, switch on X (XInput, Linux ``xpad``: "Logitech Gamepad F710", 046d:c21f)."""
 
 F310_DINPUT = GamepadProfile(
     name="f310_dinput",
     match=("Dual Action", "F310 Gamepad (DInput)"),
-    axes={"leftx": 0, "lefty": 1, "rightx": 2, "righty": 3},
+    axes=_STICK_AXES,
     buttons={
         "x": 0,
         "a": 1,
@@ -275,20 +257,8 @@ F310_DINPUT = GamepadProfile(
 GENERIC = GamepadProfile(
     name="generic",
     match=(),
-    axes={"leftx": 0, "lefty": 1, "rightx": 2, "righty": 3, "lefttrigger": 4, "righttrigger": 5},
-    buttons={
-        "a": 0,
-        "b": 1,
-        "x": 2,
-        "y": 3,
-        "leftshoulder": 4,
-        "rightshoulder": 5,
-        "back": 6,
-        "start": 7,
-        "leftstick": 8,
-        "rightstick": 9,
-        "guide": 10,
-    },
+    axes={**_STICK_AXES, "lefttrigger": 4, "righttrigger": 5},
+    buttons={**_XINPUT_BUTTONS, "leftstick": 8, "rightstick": 9, "guide": 10},
     hat=0,
     rumble=True,
 )
@@ -325,81 +295,3 @@ def select_profile(joystick_name: str, num_axes: int) -> GamepadProfile:
         ):
             return profile
     return GENERIC
-
-
-def profile_from_mapping(data: Mapping[str, Any], source: str = "<mapping>") -> GamepadProfile:
-    """Build a profile from parsed JSON/TOML data, naming the bad key when it is malformed.
-
-    Args:
-        data: A mapping with the keys of :class:`GamepadProfile` (``name``, ``axes`` and
-            ``buttons`` required; ``match``, ``hat``, ``inverted_axes``, ``rumble`` optional).
-        source: Where the data came from, used in error messages.
-
-    Raises:
-        InvalidConfig: for an unknown key, a wrong type, an unknown control name, a bad index,
-            a missing required control or two controls on one index.
-    """
-    if not isinstance(data, Mapping):
-        raise InvalidConfig(f"{source}: a gamepad profile must be a table/object, got {data!r}")
-    for key in data:
-        if key not in _PROFILE_KEYS:
-            raise InvalidConfig(
-                f"{source}: unknown key `{key}`; allowed: {', '.join(_PROFILE_KEYS)}"
-            )
-    for key in ("name", "axes", "buttons"):
-        if key not in data:
-            raise InvalidConfig(f"{source}: missing key `{key}`")
-    # JSON can say `null`; TOML has no null, so "none" says the same.
-    hat = data.get("hat", 0)
-    hat = None if hat is None or hat == "none" else _check_index("hat", hat, source)
-    match = data.get("match", ())
-    inverted = data.get("inverted_axes", ())
-    for key, value in (("match", match), ("inverted_axes", inverted)):
-        if (
-            isinstance(value, str)
-            or not isinstance(value, list | tuple)
-            or not all(isinstance(v, str) for v in value)
-        ):
-            raise InvalidConfig(f"{source}: `{key}` must be a list of strings, got {value!r}")
-    try:
-        return GamepadProfile(
-            name=data["name"],
-            match=tuple(match),
-            axes=data["axes"],
-            buttons=data["buttons"],
-            hat=hat,
-            inverted_axes=frozenset(inverted),
-            rumble=data.get("rumble", False),
-        )
-    except InvalidConfig as exc:
-        raise InvalidConfig(f"{source}: {exc}") from None
-
-
-def load_profile(path: str | Path) -> GamepadProfile:
-    """Load a user profile from a ``.json`` or ``.toml`` file (format: ``docs/gamepad.md``).
-
-    Raises:
-        InvalidConfig: if the file cannot be parsed or the profile is malformed; the message
-            names the file and the bad key.
-        FileNotFoundError: if the file does not exist.
-    """
-    path = Path(path)
-    suffix = path.suffix.lower()
-    try:
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as exc:
-        raise InvalidConfig(
-            f"{path}: not UTF-8 text (byte {exc.start}); save the profile as UTF-8 JSON or TOML"
-        ) from None
-    try:
-        if suffix == ".json":
-            data = json.loads(text)
-        elif suffix == ".toml":
-            data = tomllib.loads(text)
-        else:
-            raise InvalidConfig(
-                f"{path}: unknown profile file type {suffix!r}; allowed: .json, .toml"
-            )
-    except (json.JSONDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise InvalidConfig(f"{path}: cannot parse {suffix[1:].upper()}: {exc}") from None
-    return profile_from_mapping(data, source=str(path))

@@ -51,7 +51,8 @@ def test_levels_and_events_read_in_standard_names(layout: str | None, kind: type
             assert ("button", "x", 1.0) in updates
             axes = {name: value for kind_, name, value in updates if kind_ == "axis"}
             assert axes["lefty"] == pytest.approx(-1.0, abs=1e-4)
+            pad.detach()
+            pygame.event.get()
+            assert not backend.attached()  # unplugged, seen before it is closed
         finally:
             backend.close()
-        pad.detach()
-        assert not backend.attached()

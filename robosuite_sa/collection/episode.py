@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import h5py
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -106,8 +107,6 @@ def atomic_write_hdf5(path: Path, fill: Callable[[Any], None]) -> Path:
     Returns:
         ``path``.
     """
-    import h5py
-
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp")
     try:
@@ -183,8 +182,6 @@ class Episode:
 
     def write_group(self, group: Any) -> None:
         """Write the attributes and datasets into an open (empty) h5py group."""
-        import h5py
-
         text = h5py.string_dtype()
         group.attrs["model_file"] = self.model_file
         group.attrs["ep_meta"] = json.dumps(self.ep_meta)
@@ -235,8 +232,6 @@ def read_session_attrs(path: Path) -> dict[str, str]:
     Raises:
         DemoFileError: for an unreadable file, or one without the episode layout.
     """
-    import h5py
-
     try:
         with h5py.File(path, "r") as f:
             missing = [k for k in ("env", "env_info") if k not in f.attrs]
@@ -320,20 +315,9 @@ class EpisodeBuffer:
         """
         states = np.asarray(states, dtype=np.float64)
         actions = np.asarray(actions, dtype=np.float64)
+        self._check_recorded(states, actions)
         steps = len(self)
-        if len(actions) != steps or len(states) != steps + 1:
-            raise DemoFileError(
-                f"recorded lengths disagree: {len(states)} states, {len(actions)} actions, "
-                f"{steps} assisted steps"
-            )
-        if steps and not np.allclose(actions, np.array(self.executed), atol=0.0, rtol=0.0):
-            raise DemoFileError("DataCollectionWrapper's actions differ from the executed ones")
-        width = max((len(n) for n, _ in self.beliefs), default=0)
-        belief = np.full((steps, width), np.nan)
-        goal_names = np.full((steps, width), "", dtype=object)
-        for t, (names, b) in enumerate(self.beliefs):
-            belief[t, : len(b)] = b
-            goal_names[t, : len(names)] = names
+        belief, goal_names = self._padded_beliefs()
         dones = np.zeros(steps, dtype=np.int64)
         if steps:
             dones[-1] = 1
@@ -358,3 +342,26 @@ class EpisodeBuffer:
             seed=seed,
             goal_names_by_phase=dict(self.goal_names_by_phase),
         )
+
+    def _check_recorded(self, states: NDArray[np.float64], actions: NDArray[np.float64]) -> None:
+        """Raise unless the recorder kept one action per step (the executed one) and
+        ``T + 1`` states."""
+        steps = len(self)
+        if len(actions) != steps or len(states) != steps + 1:
+            raise DemoFileError(
+                f"recorded lengths disagree: {len(states)} states, {len(actions)} actions, "
+                f"{steps} assisted steps"
+            )
+        if steps and not np.allclose(actions, np.array(self.executed), atol=0.0, rtol=0.0):
+            raise DemoFileError("DataCollectionWrapper's actions differ from the executed ones")
+
+    def _padded_beliefs(self) -> tuple[NDArray[np.float64], NDArray[Any]]:
+        """The per-step beliefs and goal names as ``(T, G)`` arrays, G the largest goal set:
+        NaN and empty names beyond a step's own goals."""
+        width = max((len(n) for n, _ in self.beliefs), default=0)
+        belief = np.full((len(self), width), np.nan)
+        goal_names = np.full((len(self), width), "", dtype=object)
+        for t, (names, b) in enumerate(self.beliefs):
+            belief[t, : len(b)] = b
+            goal_names[t, : len(names)] = names
+        return belief, goal_names

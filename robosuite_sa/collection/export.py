@@ -31,7 +31,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import h5py
 import numpy as np
+import robosuite
 
 from robosuite_sa.collection.episode import atomic_write_hdf5
 from robosuite_sa.collection.layout import (
@@ -73,10 +75,6 @@ class ExportResult:
 def make_env_from_env_args(env_args: dict[str, Any], *, reward_shaping: bool = True) -> Any:
     """The env of robomimic's ``env_args``, made as robomimic's ``EnvRobosuite`` makes it for
     data processing (no renderer, ``ignore_done``, object observations, no cameras)."""
-    import robosuite
-
-    import robosuite_sa  # noqa: F401  (registers the tasks)
-
     if env_args.get("type") != 1:
         raise InvalidConfig(f"env_args type {env_args.get('type')!r} is not robosuite's (1)")
     kwargs = dict(env_args["env_kwargs"])
@@ -161,18 +159,13 @@ def export_robomimic(
         DemoFileError: for a source that is not a demo file of this package.
         InvalidConfig: for a ``valid_fraction`` outside [0, 1) or ``out`` equal to ``source``.
     """
-    import h5py
-
     source, out = Path(source), Path(out)
     if not 0.0 <= valid_fraction < 1.0:
         raise InvalidConfig(f"`valid_fraction` must be in [0, 1), got {valid_fraction}")
     if out.resolve() == source.resolve():
         raise InvalidConfig(f"the export must not overwrite its source {source}")
     summary = check_hdf5(source)
-    with h5py.File(source, "r") as f:
-        if "env_args" not in f["data"].attrs:
-            raise DemoFileError(f"{source}: `data` has no `env_args`; gather it again")
-        env_args = json.loads(f["data"].attrs["env_args"])
+    env_args = _read_env_args(source)
     if reward_shaping is None:
         reward_shaping = bool(env_args["env_kwargs"].get("reward_shaping", False))
     env = make_env_from_env_args(env_args, reward_shaping=reward_shaping)
@@ -199,6 +192,14 @@ def export_robomimic(
         env.close()
     logger.info("exported %d demos (%d samples) to %s", len(demos), samples, out)
     return ExportResult(out, len(demos), samples, tuple(train), tuple(valid))
+
+
+def _read_env_args(source: Path) -> dict[str, Any]:
+    """robomimic's ``env_args`` that the gather stored in ``data``."""
+    with h5py.File(source, "r") as f:
+        if "env_args" not in f["data"].attrs:
+            raise DemoFileError(f"{source}: `data` has no `env_args`; gather it again")
+        return json.loads(f["data"].attrs["env_args"])
 
 
 def _export_demo(env: Any, src: Any, dst: Any) -> int:

@@ -173,8 +173,8 @@ def run_oracle(env: Any, max_steps: int | None = None) -> list[str]:
     phases: list[str] = []
     limit = env.horizon if max_steps is None else max_steps
     for _ in range(limit):
-        _, _, done, _ = env.step(oracle.act())
+        _, _, done, info = env.step(oracle.act())
         phases.append(env.task_phase)
-        if env._check_success() or done:
+        if info["success"] or done:
             break
     return phases

@@ -10,9 +10,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import robosuite as suite
+
 from robosuite_sa.assist.config import MODES, PRESETS
 from robosuite_sa.checks import check_output_dir as _check_output_dir
-from robosuite_sa.envs import TASKS
+from robosuite_sa.envs import TASKS, robot_options
 from robosuite_sa.errors import InvalidConfig, unknown_name
 
 __all__ = [
@@ -112,10 +114,6 @@ def make_session_env(cfg: SessionConfig, **overrides: Any) -> Any:
     ``overrides`` go to ``robosuite.make`` as well (e.g. ``horizon``, ``ignore_done``); the
     robot's recommended gripper (:func:`robosuite_sa.envs.robot_options`) is added.
     """
-    import robosuite as suite
-
-    from robosuite_sa.envs import robot_options
-
     kwargs: dict[str, Any] = {
         "robots": cfg.robot,
         "has_renderer": False,

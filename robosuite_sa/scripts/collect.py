@@ -29,7 +29,22 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from robosuite.controllers import load_composite_controller_config
+from robosuite.controllers.composite import ALL_COMPOSITE_CONTROLLERS
+
 from robosuite_sa.assist.config import MODES, PRESETS
+from robosuite_sa.collection import (
+    CollectionReport,
+    CollectionSettings,
+    Collector,
+    DemoFileError,
+    gather,
+    load_settings,
+)
+from robosuite_sa.collection.export import export_robomimic
+from robosuite_sa.collection.gather import describe
+from robosuite_sa.errors import InvalidConfig
+from robosuite_sa.locking import DirectoryLocked
 from robosuite_sa.scripts._common import (
     CAMERAS,
     ROBOTS,
@@ -86,13 +101,22 @@ def _collect_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: The names the collect flags take, each checked against its allowed values.
+_NAMES: dict[str, tuple[str, ...]] = {
+    "task": TASKS,
+    "mode": MODES,
+    "preset": PRESETS,
+    "device": _DEVICES,
+    "keep": _KEEP,
+    "camera": CAMERAS,
+}
+
+
 def parse_collect_args(argv: Sequence[str] | None = None) -> tuple[Any, Any]:
     """``(settings, args)`` for a collection run; names are matched case-insensitively.
 
     With ``--resume``, flags not given come from the session's ``collection.json``.
     """
-    from robosuite_sa.collection import CollectionSettings, DemoFileError, load_settings
-
     parser = _collect_parser()
     args = parser.parse_args(argv)
     base = CollectionSettings(device="gamepad")
@@ -101,16 +125,19 @@ def parse_collect_args(argv: Sequence[str] | None = None) -> tuple[Any, Any]:
             base = load_settings(args.directory)
         except DemoFileError as exc:
             parser.error(str(exc))
+    _check_counts(parser, args)
+    try:
+        settings = replace(base, **_flag_changes(parser, args))
+    except ValueError as exc:
+        parser.error(str(exc))
+    _check_settings(parser, settings, args)
+    return settings, args
+
+
+def _flag_changes(parser: argparse.ArgumentParser, args: argparse.Namespace) -> dict[str, Any]:
+    """The settings the command line gives (flags left out are not in it)."""
     changes: dict[str, Any] = {}
-    names = {
-        "task": TASKS,
-        "mode": MODES,
-        "preset": PRESETS,
-        "device": _DEVICES,
-        "keep": _KEEP,
-        "camera": CAMERAS,
-    }
-    for key, allowed in names.items():
+    for key, allowed in _NAMES.items():
         value = getattr(args, key)
         if value is not None:
             changes[key] = resolve_name(parser, key, value, allowed)
@@ -125,17 +152,24 @@ def parse_collect_args(argv: Sequence[str] | None = None) -> tuple[Any, Any]:
         changes["size"] = args.size
     if args.no_window:
         changes["window"] = False
+    return changes
+
+
+def _check_counts(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
+    """Exit unless --episodes and --max-attempts are counts the run can use."""
     if args.episodes is not None and args.episodes < (0 if args.resume else 1):
         parser.error(f"--episodes must be at least {0 if args.resume else 1}, got {args.episodes}")
     if args.max_attempts is not None and args.max_attempts < 1:
         parser.error(f"--max-attempts must be at least 1, got {args.max_attempts}")
-    try:
-        settings = replace(base, **changes)
-    except ValueError as exc:
-        parser.error(str(exc))
-    # names read back from a (hand-edited) collection.json are checked like the flags
+
+
+def _check_settings(
+    parser: argparse.ArgumentParser, settings: CollectionSettings, args: argparse.Namespace
+) -> None:
+    """Exit unless the merged settings name known values (those read back from a hand-edited
+    collection.json are checked like the flags)."""
     where = f" (in {args.directory}/collection.json)" if args.resume else ""
-    for key, allowed in names.items():
+    for key, allowed in _NAMES.items():
         value = getattr(settings, key)
         if value not in allowed:
             parser.error(f"unknown {key} {value!r}{where}; allowed: {', '.join(allowed)}")
@@ -146,14 +180,10 @@ def parse_collect_args(argv: Sequence[str] | None = None) -> tuple[Any, Any]:
         parser.error(f"one single-arm robot, got {list(settings.robots)}{where}")
     if settings.controller is not None:
         _check_controller(parser, settings.controller, settings.robots[0])
-    return settings, args
 
 
 def _check_controller(parser: argparse.ArgumentParser, controller: str, robot: str) -> None:
     """Exit with a clear message unless robosuite can load ``controller`` for ``robot``."""
-    from robosuite.controllers import load_composite_controller_config
-    from robosuite.controllers.composite import ALL_COMPOSITE_CONTROLLERS
-
     if controller.lower().endswith(".json") or "/" in controller:
         if not Path(controller).is_file():
             parser.error(f"--controller {controller}: no such controller JSON file")
@@ -183,10 +213,6 @@ def parse_gather_args(argv: Sequence[str]) -> argparse.Namespace:
 
 
 def _gather_main(argv: Sequence[str]) -> int:
-    from robosuite_sa.collection import DemoFileError, gather, load_settings
-    from robosuite_sa.collection.gather import describe
-    from robosuite_sa.locking import DirectoryLocked
-
     args = parse_gather_args(argv)
     keep = args.keep
     if keep is None:
@@ -227,10 +253,6 @@ def parse_export_args(argv: Sequence[str]) -> argparse.Namespace:
 
 
 def _export_main(argv: Sequence[str]) -> int:
-    from robosuite_sa.collection import DemoFileError
-    from robosuite_sa.collection.export import export_robomimic
-    from robosuite_sa.errors import InvalidConfig
-
     args = parse_export_args(argv)
     try:
         result = export_robomimic(
@@ -263,40 +285,54 @@ def main(argv: Sequence[str] | None = None) -> int:
     if argv and argv[0] == "export":
         return _export_main(argv[1:])
     settings, args = parse_collect_args(argv)
-    from robosuite_sa.collection import Collector, DemoFileError
-    from robosuite_sa.collection.gather import describe
-    from robosuite_sa.errors import InvalidConfig
-    from robosuite_sa.locking import DirectoryLocked
+    collector = _open_collector(settings, args)
+    if isinstance(collector, int):
+        return collector
+    print(
+        f"robosuite-sa collect: {settings.task} on {', '.join(settings.robots)}, mode "
+        f"{settings.mode}, device {settings.device}, keep {settings.keep} -> {args.directory}"
+    )
+    if settings.device in _HINTS:
+        print(_HINTS[settings.device])
+    report = _run_session(collector, settings, args)
+    return report if isinstance(report, int) else _summarise(collector, report)
 
+
+#: The keys that end an episode, printed when a person collects.
+_HINTS = {
+    "gamepad": "Back: stop and save; Start: discard and restart; Ctrl-C: quit",
+    "keyboard": "Enter: stop and save; R: discard and restart; Esc: quit",
+}
+
+
+def _open_collector(settings: CollectionSettings, args: argparse.Namespace) -> Collector | int:
+    """The session's collector, or the exit code (and a message) when it cannot start."""
     not_found: tuple[type[BaseException], ...] = ()
     if settings.device == "gamepad":
-        from robosuite_sa.devices import GamepadNotFound
+        from robosuite_sa.devices import GamepadNotFound  # pygame: only with a pad
 
         not_found = (GamepadNotFound,)
     try:
-        collector = Collector(args.directory, settings, resume=args.resume)
+        return Collector(args.directory, settings, resume=args.resume)
     except (DemoFileError, InvalidConfig, DirectoryLocked) as exc:
         print(f"robosuite-sa-collect: error: {exc}", file=sys.stderr)
         return 2
     except not_found as exc:  # its message lists what SDL sees
         print(f"robosuite-sa-collect: {exc}\nUse --device keyboard or sim.", file=sys.stderr)
         return 4
-    print(
-        f"robosuite-sa collect: {settings.task} on {', '.join(settings.robots)}, mode "
-        f"{settings.mode}, device {settings.device}, keep {settings.keep} -> {args.directory}"
-    )
-    if settings.device != "sim":
-        hints = {
-            "gamepad": "Back: stop and save; Start: discard and restart; Ctrl-C: quit",
-            "keyboard": "Enter: stop and save; R: discard and restart; Esc: quit",
-        }
-        print(hints[settings.device])
+
+
+def _run_session(
+    collector: Collector, settings: CollectionSettings, args: argparse.Namespace
+) -> CollectionReport | int:
+    """Run the session (SIGTERM as Ctrl-C), closing the collector; the report, or the exit
+    code (and a message) of an error or a second interrupt."""
     previous = signal.signal(signal.SIGTERM, _terminate_as_interrupt)
     max_attempts = args.max_attempts
     if max_attempts is None and settings.device == "sim" and args.episodes is not None:
         max_attempts = 3 * args.episodes  # a failing simulated operator must not loop forever
     try:
-        report = collector.run(
+        return collector.run(
             args.episodes,
             max_attempts=max_attempts,
             progress=settings.device == "sim" and not args.quiet,
@@ -315,6 +351,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     finally:
         signal.signal(signal.SIGTERM, previous)
         collector.close()
+
+
+def _summarise(collector: Collector, report: CollectionReport) -> int:
+    """Print what the session did; its exit code."""
     print(
         f"{report.attempts} episode(s), {report.successes} successful, {len(report.saved)} saved "
         f"to {collector.episodes_dir}, {report.kept} kept"

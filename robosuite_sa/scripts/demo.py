@@ -16,6 +16,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
+from robosuite_sa import AssistConfig, SharedAutonomyWrapper, episode
+from robosuite_sa.operators import SimulatedOperator
+from robosuite_sa.render import VideoRecorder, save_png
 from robosuite_sa.scripts._common import (
     TASKS,
     SessionConfig,
@@ -25,6 +30,8 @@ from robosuite_sa.scripts._common import (
     make_session_env,
     session_from_args,
 )
+from robosuite_sa.sources import SimSource
+from robosuite_sa.study.metrics import count_inputs
 
 __all__ = ["TASKS", "DemoConfig", "DemoResult", "main", "parse_args", "run_demo"]
 
@@ -69,45 +76,35 @@ def parse_args(argv: Sequence[str] | None = None) -> DemoConfig:
 
 def run_demo(cfg: DemoConfig) -> DemoResult:
     """Run one episode as ``cfg`` says and write its video and last frame."""
-    import numpy as np
-
-    from robosuite_sa import AssistConfig, SharedAutonomyWrapper
-    from robosuite_sa.operators import SimulatedOperator
-    from robosuite_sa.render import VideoRecorder, save_png
-    from robosuite_sa.study.metrics import count_inputs
-
     started = time.perf_counter()
     env = make_session_env(cfg, **({} if cfg.horizon is None else {"horizon": cfg.horizon}))
     assist = AssistConfig.preset(cfg.preset, cfg.mode)
     wrapper = SharedAutonomyWrapper(env, assist)
     wrapper.reset()
     operator = SimulatedOperator(env, rng=np.random.default_rng(cfg.seed), assisted=assist.assists)
-    operator.reset()
     cfg.out.mkdir(parents=True, exist_ok=True)
     stem = f"{cfg.task.lower()}_{cfg.mode}"
     video_path = cfg.out / f"{stem}.mp4"
     human: list[np.ndarray] = []
-    success = False
     with VideoRecorder(video_path, fps=env.control_freq) as video:
-        frame = wrapper.render_frame(cfg.camera, cfg.size, cfg.size)
-        video.add_frame(frame)
-        for _ in range(env.horizon):
-            hud = wrapper.hud_state() if assist.shows_belief else None
-            action = operator.act(hud)
-            human.append(action[:6].copy())
-            _, _, done, _ = wrapper.step(action)
-            frame = wrapper.render_frame(cfg.camera, cfg.size, cfg.size)
-            video.add_frame(frame)
-            success = bool(env._check_success())
-            if success or done:
-                break
-    png_path = save_png(cfg.out / f"{stem}.png", frame)
+        frames = [wrapper.render_frame(cfg.camera, cfg.size, cfg.size)]
+        video.add_frame(frames[0])
+
+        def record(step: episode.StepRecord) -> None:
+            human.append(step.action[:6].copy())
+            frames[0] = wrapper.render_frame(cfg.camera, cfg.size, cfg.size)
+            video.add_frame(frames[0])
+
+        # reset above, for the first frame: the loop only starts the operator
+        result = episode.run(
+            wrapper, SimSource(operator), horizon=env.horizon, reset=False, on_step=record
+        )
+    png_path = save_png(cfg.out / f"{stem}.png", frames[0])
     env.close()
-    steps = len(human)
     return DemoResult(
-        success=success,
-        steps=steps,
-        task_time_s=steps / env.control_freq,
+        success=result.success,
+        steps=result.steps,
+        task_time_s=result.steps / env.control_freq,
         operator_inputs=count_inputs(np.array(human), control_freq=env.control_freq),
         video=video_path,
         last_frame=png_path,

@@ -11,16 +11,14 @@ from __future__ import annotations
 import argparse
 import logging
 import sys
-import time
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Any, Protocol, runtime_checkable
 
-import numpy as np
-from numpy.typing import NDArray
-
+from robosuite_sa import AssistConfig, SharedAutonomyWrapper, episode
 from robosuite_sa.checks import has_display
-from robosuite_sa.devices.keyboard import KeyboardInput, device_action_vector
+from robosuite_sa.devices import Gamepad, GamepadNotFound, KeyboardInput
+from robosuite_sa.render.window import Window, show_frame
 from robosuite_sa.scripts._common import (
     SessionConfig,
     add_session_arguments,
@@ -29,8 +27,10 @@ from robosuite_sa.scripts._common import (
     resolve_name,
     session_from_args,
 )
+from robosuite_sa.sources import ActionSource, GamepadSource
 
 __all__ = [
+    "GamepadInput",
     "InputSource",
     "KeyboardInput",
     "LoopStats",
@@ -70,41 +70,21 @@ class LoopStats:
         return 1.0 / self.mean_busy_s if self.mean_busy_s > 0 else float("inf")
 
 
-class InputSource(Protocol):
-    """What the loop needs of a gamepad or the keyboard."""
-
-    def start(self) -> None:
-        """Start an episode (clear reset and quit signals)."""
-
-    def action(self) -> NDArray[np.float64] | None:
-        """The env action now, or None when a reset or quit was asked for."""
+@runtime_checkable
+class InputSource(ActionSource, Protocol):
+    """What teleop needs of a gamepad or the keyboard: an action source that also says when
+    the operator asked to leave (its discards are teleop's resets)."""
 
     @property
     def quit_requested(self) -> bool:
         """True once the operator asked to leave."""
 
 
-class GamepadInput:
-    """A :class:`~robosuite_sa.devices.Gamepad` as an :class:`InputSource` (Start/Back)."""
+class GamepadInput(GamepadSource):
+    """The pad as teleop reads it: Back quits the app, Start resets the episode."""
 
     def __init__(self, env: Any, gamepad: Any) -> None:
-        self.env = env
-        self.gamepad = gamepad
-        self._quit = False
-
-    def start(self) -> None:
-        self.gamepad.start_control()
-
-    def action(self) -> NDArray[np.float64] | None:
-        action_dict = self.gamepad.input2action()
-        if action_dict is None:
-            self._quit = bool(self.gamepad.episode_end_requested)
-            return None
-        return device_action_vector(self.env, action_dict)
-
-    @property
-    def quit_requested(self) -> bool:
-        return self._quit
+        super().__init__(env, gamepad, back="quit")
 
 
 def run_loop(
@@ -117,7 +97,8 @@ def run_loop(
     max_steps: int | None = None,
     realtime: bool = True,
 ) -> LoopStats:
-    """Step, render and show until the operator quits (or ``max_steps``).
+    """Step, render and show until the operator quits (or ``max_steps``), episode after
+    episode of :func:`robosuite_sa.episode.run`: a discard (Start, R) resets the episode.
 
     Args:
         wrapper: a reset :class:`~robosuite_sa.wrappers.SharedAutonomyWrapper`.
@@ -128,39 +109,36 @@ def run_loop(
         max_steps: stop after this many control steps (tests, benchmarks).
         realtime: wait out each control period (off: run as fast as possible).
     """
-    import pygame
-
     control_freq = float(wrapper.env.control_freq)
+    busy: list[float] = []
+    resets = 0
+
+    def show(step: episode.StepRecord) -> None:
+        show_frame(surface, wrapper.render_frame(camera, size, size))
+
+    reset = False  # the caller reset the wrapper; later episodes follow a discard
+    while not source.quit_requested and (max_steps is None or len(busy) < max_steps):
+        result = episode.run(
+            wrapper,
+            source,
+            horizon=None if max_steps is None else max_steps - len(busy),
+            reset=reset,
+            success_hold=None,  # teleop goes on after success until the operator resets
+            rate_hz=control_freq if realtime else None,
+            on_step=show,
+        )
+        busy.extend(result.step_busy_s)
+        if result.ended != "discard":
+            break
+        resets += 1
+        reset = True
     period = 1.0 / control_freq
-    steps = resets = late = 0
-    busy_total = 0.0
-    source.start()
-    while not source.quit_requested and (max_steps is None or steps < max_steps):
-        started = time.perf_counter()
-        action = source.action()
-        if action is None:
-            if source.quit_requested:
-                break
-            wrapper.reset()
-            source.start()
-            resets += 1
-            continue
-        wrapper.step(action)
-        frame = wrapper.render_frame(camera, size, size)
-        pygame.surfarray.blit_array(surface, frame.swapaxes(0, 1))
-        pygame.display.flip()
-        steps += 1
-        busy = time.perf_counter() - started
-        busy_total += busy
-        late += busy > period
-        if realtime and busy < period:
-            time.sleep(period - busy)
     return LoopStats(
-        steps=steps,
+        steps=len(busy),
         resets=resets,
         control_freq=control_freq,
-        mean_busy_s=busy_total / max(steps, 1),
-        late_steps=late,
+        mean_busy_s=sum(busy) / max(len(busy), 1),
+        late_steps=sum(b > period for b in busy),
     )
 
 
@@ -185,33 +163,17 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 3
-    import pygame
-
-    from robosuite_sa import AssistConfig, SharedAutonomyWrapper
-
     env = make_session_env(cfg, ignore_done=True)
-    pygame.init()
-    surface = pygame.display.set_mode((cfg.size, cfg.size))
-    pygame.display.set_caption(f"robosuite-sa: {cfg.task}, {cfg.mode}")
-    listeners = []
-    source: InputSource
-    if cfg.device == "gamepad":
-        from robosuite_sa.devices import Gamepad, GamepadNotFound
-
-        try:
-            gamepad = Gamepad(env)
-        except GamepadNotFound as exc:
-            print(f"{exc}\nUse --device keyboard to drive with the keyboard.", file=sys.stderr)
-            return 4
-        source = GamepadInput(env, gamepad)
-        listeners.append(gamepad.notify_belief)
-    else:
-        source = KeyboardInput(env.action_dim)
+    window = Window(cfg.size, f"robosuite-sa: {cfg.task}, {cfg.mode}")
+    source = _make_source(cfg, env)
+    if source is None:
+        return 4
+    listeners = [source.gamepad.notify_belief] if isinstance(source, GamepadSource) else []
     wrapper = SharedAutonomyWrapper(
         env, AssistConfig.preset(cfg.preset, cfg.mode), belief_listeners=listeners
     )
     wrapper.reset()
-    stats = run_loop(wrapper, source, surface, camera=cfg.camera, size=cfg.size)
+    stats = run_loop(wrapper, source, window.surface, camera=cfg.camera, size=cfg.size)
     logger.info(
         "%d steps, %d resets; the loop could sustain %.0f Hz (control rate %.0f Hz)",
         stats.steps,
@@ -219,9 +181,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         stats.max_rate_hz,
         stats.control_freq,
     )
-    pygame.quit()
+    window.close()
     env.close()
     return 0
+
+
+def _make_source(cfg: TeleopConfig, env: Any) -> InputSource | None:
+    """The input device of ``cfg``; None (and a message) when no gamepad is connected."""
+    if cfg.device == "keyboard":
+        return KeyboardInput(env.action_dim)  # R resets, Esc quits; Enter does nothing here
+    try:
+        return GamepadInput(env, Gamepad(env))
+    except GamepadNotFound as exc:
+        print(f"{exc}\nUse --device keyboard to drive with the keyboard.", file=sys.stderr)
+        return None
 
 
 if __name__ == "__main__":

@@ -10,14 +10,21 @@ from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+import robosuite as suite
 from numpy.typing import NDArray
 
+from robosuite_sa import episode as episode_loop
+from robosuite_sa.assist import AssistConfig
 from robosuite_sa.operators.model import OperatorParams
+from robosuite_sa.operators.simulated import SimulatedOperator
+from robosuite_sa.sources import SimSource
 from robosuite_sa.study import metrics
+from robosuite_sa.wrappers import SharedAutonomyWrapper
 
 __all__ = ["EpisodeSpec", "EpisodeTrace", "make_env", "run_episode", "summarise"]
 
@@ -71,16 +78,21 @@ class EpisodeTrace:
     magnitude: list[float] = field(default_factory=list)
     """Per-step input magnitude, when read back from a study's journal (``human`` is empty)."""
 
+    def record(self, human_action: NDArray[np.float64], assist: Mapping[str, Any]) -> None:
+        """Append one step: the operator's action and the step's ``info["assist"]``."""
+        self.human.append(np.asarray(human_action[:6], dtype=np.float64))
+        self.alpha.append(float(assist["alpha"]))
+        belief = assist["belief"]
+        intended = str(assist["intended_goal"])
+        self.belief_intended.append(float(belief.get(intended, 0.0)))
+        self.top_is_intended.append(max(belief, key=belief.get) == intended)
+
 
 def make_env(task: str, env_options: tuple[tuple[str, Any], ...], horizon: int) -> Any:
     """A camera-less env for ``task``, cached per process (building one costs ~0.5 s)."""
     key = (task, env_options, horizon)
     env = _ENV_CACHE.get(key)
     if env is None:
-        import robosuite as suite
-
-        import robosuite_sa  # noqa: F401  (registers the tasks)
-
         env = suite.make(
             task,
             robots="Panda",
@@ -99,46 +111,45 @@ def run_episode(spec: EpisodeSpec) -> tuple[dict[str, Any], EpisodeTrace]:
 
     The env is re-seeded from ``spec.env_seed`` before the reset (robosuite draws placements
     and intent from ``env.rng``), so the episode depends on the spec alone, not on what the
-    process ran before.
+    process ran before. The episode runs through :func:`robosuite_sa.episode.run`.
     """
-    from robosuite_sa.assist import AssistConfig
-    from robosuite_sa.operators.simulated import SimulatedOperator
-    from robosuite_sa.wrappers import SharedAutonomyWrapper
-
     started = time.perf_counter()
     env = make_env(spec.task, spec.env_options, spec.horizon)
-    env.reseed(spec.env_seed)
     config = AssistConfig.preset(spec.preset, spec.mode)
     wrapper = SharedAutonomyWrapper(env, config)
-    wrapper.reset()
+    env.reseed(spec.env_seed)
+    wrapper.reset()  # here, not in the loop: the target and first position are read first
     operator = SimulatedOperator(
         env, spec.params, np.random.default_rng(spec.operator_seed), assisted=config.assists
     )
-    operator.reset()
     trace = EpisodeTrace()
-    success = False
     target = str(getattr(env, "target", env.intended_goal))
-    for _ in range(spec.horizon):
-        hud = wrapper.hud_state() if config.shows_belief else None
-        action = operator.act(hud)
-        trace.eef.append(env.eef_pos())
-        _, _, done, info = wrapper.step(action)
-        step = info["assist"]
-        trace.human.append(np.asarray(action[:6], dtype=np.float64))
-        trace.alpha.append(float(step["alpha"]))
-        belief = step["belief"]
-        intended = str(step["intended_goal"])
-        trace.belief_intended.append(float(belief.get(intended, 0.0)))
-        trace.top_is_intended.append(max(belief, key=belief.get) == intended)
-        success = bool(env._check_success())
-        if success or done:
-            break
     trace.eef.append(env.eef_pos())
-    freq = float(env.control_freq)
+
+    def record(step: episode_loop.StepRecord) -> None:
+        trace.record(step.action, step.info["assist"])
+        trace.eef.append(env.eef_pos())
+
+    result = episode_loop.run(
+        wrapper, SimSource(operator), horizon=spec.horizon, reset=False, on_step=record
+    )
+    row = _row(spec, target, result.success, trace, operator.decisions, float(env.control_freq))
+    trace.wall_time_s = time.perf_counter() - started  # not in the row: the CSV is reproducible
+    return row, trace
+
+
+def _row(
+    spec: EpisodeSpec,
+    target: str,
+    success: bool,
+    trace: EpisodeTrace,
+    decisions: Mapping[str, int],
+    freq: float,
+) -> dict[str, Any]:
+    """The CSV row of a finished episode: the spec, then the metrics of its trace."""
     human = np.array(trace.human)
-    decisions = operator.decisions
     n = max(1, sum(decisions.values()))
-    row: dict[str, Any] = {
+    return {
         "participant": spec.participant,
         "task": spec.task,
         "condition": spec.condition,
@@ -160,8 +171,6 @@ def run_episode(spec: EpisodeSpec) -> tuple[dict[str, Any], EpisodeTrace]:
         "env_seed": spec.env_seed,
         "operator_seed": spec.operator_seed,
     }
-    trace.wall_time_s = time.perf_counter() - started  # not in the row: the CSV is reproducible
-    return row, trace
 
 
 def summarise(rows: list[dict[str, Any]]) -> dict[str, float]:

@@ -88,11 +88,11 @@ def test_gamepad_loop_through_the_sdl_virtual_pad(wrapper) -> None:
         calls = []
         read = source.action
 
-        def press_back_after_three():
+        def press_back_after_three(hud):  # every source takes the HUD (None in teleop)
             calls.append(None)
             if len(calls) == 3:
                 pad.press("back")
-            return read()
+            return read(hud)
 
         source.action = press_back_after_three
         stats = teleop.run_loop(

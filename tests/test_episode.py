@@ -1,0 +1,188 @@
+"""The one episode loop, with a fake wrapper and scripted sources: no MuJoCo is built."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pytest
+
+from robosuite_sa import episode
+from robosuite_sa.errors import InvalidConfig
+from robosuite_sa.sources import ActionSource, ReplaySource
+
+
+@dataclass
+class FakeConfig:
+    shows_belief: bool
+
+
+@dataclass
+class FakeWrapper:
+    """The part of SharedAutonomyWrapper the loop uses; success at the steps in ``succeed``.
+
+    Each step's phase is ``p<t>`` (t: steps so far), so a record shows whether it was read
+    before or after its step. There is no ``_check_success``: the loop must read the info.
+    """
+
+    shows_belief: bool = False
+    succeed: Sequence[int] = ()
+    done_at: int | None = None
+    success_key: bool = True
+    t: int = 0
+    seeds: list[int] = field(default_factory=list)
+    resets: int = 0
+    actions: list[np.ndarray] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.config = FakeConfig(self.shows_belief)
+
+    @property
+    def task_phase(self) -> str:
+        return f"p{self.t}"
+
+    @property
+    def intended_goal(self) -> str:
+        return f"g{self.t}"
+
+    def reseed(self, seed: int) -> None:
+        self.seeds.append(seed)
+
+    def reset(self) -> None:
+        self.resets += 1
+        self.t = 0
+
+    def hud_state(self) -> str:
+        return f"hud{self.t}"
+
+    def step(self, action: Any) -> tuple[None, float, bool, dict[str, Any]]:
+        self.actions.append(np.asarray(action))
+        self.t += 1
+        info: dict[str, Any] = {"assist": {"alpha": 0.5}}
+        if self.success_key:
+            info["success"] = self.t in self.succeed
+        return None, float(self.t), self.t == self.done_at, info
+
+
+class Scripted:
+    """A source that gives ``n`` actions, then None with ``reason``; it records the HUDs."""
+
+    operator = "scripted"
+
+    def __init__(self, n: int | None = None, reason: str = "save") -> None:
+        self.n, self.reason = n, reason
+        self.huds: list[Any] = []
+        self.starts = 0
+
+    def start(self) -> None:
+        self.starts += 1
+
+    def action(self, hud: Any) -> np.ndarray | None:
+        self.huds.append(hud)
+        if self.n is not None and len(self.huds) > self.n:
+            return None
+        return np.full(7, float(len(self.huds)))
+
+    def end_reason(self) -> str:
+        return self.reason
+
+
+def test_it_stops_at_the_horizon_without_success() -> None:
+    wrapper = FakeWrapper()
+    result = episode.run(wrapper, Scripted(), horizon=5)
+    assert (result.steps, result.success, result.ended) == (5, False, "horizon")
+    assert len(result.step_busy_s) == 5 and wrapper.resets == 1
+
+
+@pytest.mark.parametrize(("hold", "steps"), [(0, 3), (2, 5), (4, 7)], ids=["at-once", "2", "4"])
+def test_it_stops_after_the_success_hold(hold: int, steps: int) -> None:
+    # success only at step 3: a success that lapses still ends the episode after the hold
+    result = episode.run(FakeWrapper(succeed=[3]), Scripted(), horizon=50, success_hold=hold)
+    assert (result.steps, result.success, result.ended) == (steps, True, "success")
+
+
+def test_without_a_hold_success_does_not_end_it() -> None:
+    result = episode.run(FakeWrapper(succeed=[2]), Scripted(), horizon=6, success_hold=None)
+    assert (result.steps, result.success, result.ended) == (6, True, "horizon")
+
+
+def test_the_envs_done_ends_it() -> None:
+    result = episode.run(FakeWrapper(done_at=4), Scripted(), horizon=None)
+    assert (result.steps, result.success, result.ended) == (4, False, "done")
+
+
+@pytest.mark.parametrize("reason", ["save", "discard", "quit"])
+def test_a_source_ending_it_gives_its_reason(reason: str) -> None:
+    wrapper = FakeWrapper()
+    result = episode.run(wrapper, Scripted(n=3, reason=reason), horizon=None)
+    assert (result.steps, result.ended) == (3, reason)
+    assert len(wrapper.actions) == 3  # the None is never stepped
+
+
+@pytest.mark.parametrize("shown", [True, False], ids=["shown", "hidden"])
+def test_the_hud_goes_to_the_source_only_when_the_interface_shows_it(shown: bool) -> None:
+    source = Scripted()
+    episode.run(FakeWrapper(shows_belief=shown), source, horizon=3)
+    assert source.huds == (["hud0", "hud1", "hud2"] if shown else [None, None, None])
+
+
+def test_success_comes_from_the_step_info() -> None:
+    with pytest.raises(InvalidConfig, match="no `success`"):
+        episode.run(FakeWrapper(success_key=False), Scripted(), horizon=3)
+
+
+def test_on_step_sees_the_phase_and_goal_before_each_step() -> None:
+    records: list[episode.StepRecord] = []
+    episode.run(FakeWrapper(succeed=[2]), Scripted(), horizon=9, on_step=records.append)
+    assert [r.index for r in records] == [0, 1]
+    assert [(r.phase, r.intended_goal) for r in records] == [("p0", "g0"), ("p1", "g1")]
+    assert [r.reward for r in records] == [1.0, 2.0]
+    assert [r.info["success"] for r in records] == [False, True]
+    np.testing.assert_array_equal(records[1].action, np.full(7, 2.0))
+
+
+def test_reseed_reset_and_start_happen_as_asked() -> None:
+    wrapper, source = FakeWrapper(), Scripted()
+    episode.run(wrapper, source, horizon=1, seed=11)
+    episode.run(wrapper, source, horizon=1)  # no seed: the env's generator goes on
+    episode.run(wrapper, source, horizon=1, reset=False)  # the caller reset it
+    assert wrapper.seeds == [11] and wrapper.resets == 2 and source.starts == 3
+
+
+def test_pacing_waits_out_the_period(monkeypatch: pytest.MonkeyPatch) -> None:
+    waits: list[float] = []
+    monkeypatch.setattr(episode.time, "sleep", waits.append)
+    episode.run(FakeWrapper(), Scripted(), horizon=3, rate_hz=20.0)
+    assert len(waits) == 3 and all(0.0 < w <= 0.05 for w in waits)
+    waits.clear()
+    episode.run(FakeWrapper(), Scripted(), horizon=3)  # unpaced
+    assert waits == []
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"horizon": 0}, "horizon"),
+        ({"horizon": 2.5}, "horizon"),
+        ({"horizon": 3, "success_hold": -1}, "success_hold"),
+        ({"horizon": 3, "rate_hz": 0.0}, "rate_hz"),
+        ({"horizon": 3, "seed": 1, "reset": False}, "seed"),
+    ],
+    ids=["horizon-0", "horizon-float", "hold-negative", "rate-0", "seed-without-reset"],
+)
+def test_bad_arguments_name_what_is_wrong(kwargs: dict[str, Any], match: str) -> None:
+    with pytest.raises(InvalidConfig, match=match):
+        episode.run(FakeWrapper(), Scripted(), **kwargs)
+
+
+def test_a_replay_plays_its_actions_then_saves() -> None:
+    actions = np.arange(12.0).reshape(4, 3)
+    wrapper, source = FakeWrapper(), ReplaySource(actions)
+    assert isinstance(source, ActionSource)
+    result = episode.run(wrapper, source, horizon=None)
+    assert (result.steps, result.ended) == (4, "save")
+    np.testing.assert_array_equal(np.array(wrapper.actions), actions)
+    result = episode.run(wrapper, source, horizon=2)  # start() rewinds it
+    np.testing.assert_array_equal(np.array(wrapper.actions[4:]), actions[:2])

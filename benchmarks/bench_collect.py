@@ -30,7 +30,7 @@ os.environ.setdefault("PYNPUT_BACKEND", "dummy")
 
 import numpy as np
 
-from robosuite_sa import AssistConfig, SharedAutonomyWrapper
+from robosuite_sa import AssistConfig, SharedAutonomyWrapper, episode
 from robosuite_sa.collection import (
     CollectionSettings,
     EpisodeBuffer,
@@ -40,6 +40,7 @@ from robosuite_sa.collection import (
     make_sim_operator,
 )
 from robosuite_sa.collection.episode import episode_path, write_episode
+from robosuite_sa.sources import ReplaySource, SimSource
 
 SEED = 7  # every episode of both stacks starts from the same placements
 
@@ -47,44 +48,50 @@ SEED = 7  # every episode of both stacks starts from the same placements
 def operator_actions(env: object, steps: int) -> list[np.ndarray]:
     """The sim operator's actions for one episode, recorded once, to replay in both stacks."""
     wrapper = SharedAutonomyWrapper(env, AssistConfig.paper("aligned"))
-    env.reseed(SEED)
-    wrapper.reset()
-    operator = make_sim_operator(env)
-    operator.reset()
-    actions = []
-    for _ in range(steps):
-        action = operator.act(wrapper.hud_state())
-        wrapper.step(action)
-        actions.append(action)
+    actions: list[np.ndarray] = []
+    episode.run(
+        wrapper,
+        SimSource(make_sim_operator(env)),
+        horizon=steps,
+        seed=SEED,
+        success_hold=None,  # the full length, also after success
+        on_step=lambda step: actions.append(step.action),
+    )
     return actions
+
+
+def _reset(wrapper: SharedAutonomyWrapper, env: object) -> float:
+    """Reseed and reset; the seconds the reset took."""
+    env.reseed(SEED)  # type: ignore[attr-defined]
+    started = time.perf_counter()
+    wrapper.reset()
+    return time.perf_counter() - started
 
 
 def run_plain(
     wrapper: SharedAutonomyWrapper, env: object, actions: list[np.ndarray]
 ) -> tuple[float, float]:
-    env.reseed(SEED)
+    """The actions replayed through the one episode loop, nothing recorded: (reset s, step s)."""
+    reset_s = _reset(wrapper, env)
     started = time.perf_counter()
-    wrapper.reset()
-    reset_s = time.perf_counter() - started
-    started = time.perf_counter()
-    for action in actions:
-        wrapper.step(action)
+    episode.run(wrapper, ReplaySource(actions), horizon=None, reset=False, success_hold=None)
     return reset_s, (time.perf_counter() - started) / len(actions)
 
 
 def run_collect(
     wrapper: SharedAutonomyWrapper, env: object, actions: list[np.ndarray]
 ) -> tuple[float, float, EpisodeBuffer]:
-    env.reseed(SEED)
-    started = time.perf_counter()
-    wrapper.reset()
-    reset_s = time.perf_counter() - started
+    """The same through the recording stack, each step into the episode's buffer."""
+    reset_s = _reset(wrapper, env)
     buffer = EpisodeBuffer()
+
+    def record(step: episode.StepRecord) -> None:
+        buffer.record(step.action, step.phase, step.intended_goal, step.reward, step.info)
+
     started = time.perf_counter()
-    for action in actions:
-        phase, intended = env.task_phase, env.intended_goal  # type: ignore[attr-defined]
-        _, reward, _, info = wrapper.step(action)
-        buffer.record(action, phase, intended, reward, info)
+    episode.run(
+        wrapper, ReplaySource(actions), horizon=None, reset=False, success_hold=None, on_step=record
+    )
     return reset_s, (time.perf_counter() - started) / len(actions), buffer
 
 
@@ -149,7 +156,7 @@ def main() -> None:
             collect_step.append(s)
         assert buffer is not None
         work_s = recording_work_s(env, buffer)
-        episode = buffer.finish(
+        finished = buffer.finish(
             states=recorder.recorded_states(),
             actions=recorder.recorded_actions(),
             model_file=recorder.model_xml,
@@ -167,7 +174,7 @@ def main() -> None:
         write_s = []
         for index in range(1, args.episodes + 1):
             started = time.perf_counter()
-            path = write_episode(episode_path(episodes, index), episode, session)
+            path = write_episode(episode_path(episodes, index), finished, session)
             write_s.append(time.perf_counter() - started)
         size_kb = path.stat().st_size / 1024
         started = time.perf_counter()

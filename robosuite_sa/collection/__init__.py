@@ -1,7 +1,8 @@
 """Demonstration collection under shared autonomy, in robosuite's hdf5 layout, and playback.
 
 - :class:`Collector` runs a session (:mod:`~robosuite_sa.collection.collector`), its
-  settings and manifest in :mod:`~.settings`, its env in :mod:`~.env`; the action sources are
+  settings and manifest in :mod:`~.settings`, its env in :mod:`~.env`, its directory's
+  policy and lock in :mod:`~.directory`; the action sources are
   :mod:`robosuite_sa.sources` (re-exported here), shared with teleop.
 - Each finished episode is written durably to its own file
   (:mod:`~robosuite_sa.collection.episode`) before the next starts, and :func:`gather`
@@ -10,12 +11,8 @@
 - :func:`playback_demo` restores or replays a demo and reports the largest state divergence.
 """
 
-from robosuite_sa.collection.collector import (
-    CollectionReport,
-    Collector,
-    EpisodeOutcome,
-    lock_collection,
-)
+from robosuite_sa.collection.collector import CollectionReport, Collector, EpisodeOutcome
+from robosuite_sa.collection.directory import lock_collection
 from robosuite_sa.collection.env import build_env, env_make_kwargs
 from robosuite_sa.collection.episode import Episode, EpisodeBuffer, list_episode_files
 from robosuite_sa.collection.gather import KEEP_POLICIES, GatherResult, gather

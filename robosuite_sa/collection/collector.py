@@ -1,4 +1,4 @@
-"""A collection session in one directory: its directory and resume policy, its lock, the run.
+"""A collection session in one directory: its set-up, its episodes, the run.
 
 The stack, from the outside in::
 
@@ -16,32 +16,36 @@ One collection directory holds one session::
 Every finished episode is written durably before the next one starts; ``demo.hdf5`` is
 assembled when the session ends (normally, on Ctrl-C or on an error) and can be rebuilt from
 the episode files at any time (:func:`~robosuite_sa.collection.gather.gather`). Each episode
-runs through the one loop, :func:`robosuite_sa.episode.run`; the settings and manifest are in
+runs through the one loop, :func:`robosuite_sa.episode.run`. The settings and manifest are in
 :mod:`~robosuite_sa.collection.settings`, the env in :mod:`~robosuite_sa.collection.env`, the
-action sources in :mod:`robosuite_sa.sources`, the window in :mod:`robosuite_sa.render.window`.
+directory's policy and lock in :mod:`~robosuite_sa.collection.directory`, the action sources
+in :mod:`robosuite_sa.sources`, the window in :mod:`robosuite_sa.render.window`.
 """
 
 from __future__ import annotations
 
 import json
 import logging
-import os
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import h5py
 import robosuite
 from tqdm import tqdm
 
 from robosuite_sa import episode as episode_loop
 from robosuite_sa.assist import AssistConfig
 from robosuite_sa.checks import has_display
+from robosuite_sa.collection.directory import (
+    check_directory,
+    check_resumed_env,
+    lock_collection,
+    next_attempt,
+)
 from robosuite_sa.collection.env import build_env, env_make_kwargs, prebuilt_env_kwargs
 from robosuite_sa.collection.episode import (
-    EPISODE_GROUP,
     Episode,
     EpisodeBuffer,
     episode_path,
@@ -50,16 +54,14 @@ from robosuite_sa.collection.episode import (
     write_episode,
 )
 from robosuite_sa.collection.gather import GatherResult, Keep, check_keep, gather
-from robosuite_sa.collection.layout import DEMO_FILE, EPISODES_DIR, DemoFileError
+from robosuite_sa.collection.layout import EPISODES_DIR, DemoFileError
 from robosuite_sa.collection.recording import RecordingWrapper
 from robosuite_sa.collection.settings import (
     MANIFEST,
     CollectionSettings,
-    read_manifest,
     write_json_durably,
 )
 from robosuite_sa.errors import InvalidConfig
-from robosuite_sa.locking import DirectoryLock, DirectoryLocked
 from robosuite_sa.render.window import Window
 from robosuite_sa.sources import (
     ActionSource,
@@ -165,7 +167,7 @@ class Collector:
 
     def _setup(self, resume: bool, source: Any, env: Any, env_info: str | None) -> None:
         settings = self.settings
-        self._check_directory(resume)
+        check_directory(self.directory, settings, resume=resume)
         try:
             self.episodes_dir.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
@@ -191,7 +193,7 @@ class Collector:
         if env_kwargs is not None:  # robomimic's env_kwargs: every robosuite.make argument
             env_kwargs.pop("env_name", None)
             self.session_attrs["env_kwargs"] = json.dumps(env_kwargs)
-        self._check_resumed_env()
+        check_resumed_env(self.directory, self.session_attrs["env"], self.env_info)
         self.assist_config = AssistConfig.preset(settings.preset, settings.mode)
         self.recorder = RecordingWrapper(env, str(self.episodes_dir))
         listeners = []
@@ -204,58 +206,11 @@ class Collector:
         self._write_manifest()
         existing = list_episode_files(self.episodes_dir)
         self.next_index = (existing[-1][0] + 1) if existing else 1
-        self.next_attempt = self._next_attempt(existing)
+        self.next_attempt = next_attempt(existing, settings.seed)
         self.last_save_s = 0.0
         """Seconds the last :meth:`save` took to make its episode durable."""
 
     # ------------------------------------------------------------------ set-up
-    def _check_directory(self, resume: bool) -> None:
-        manifest = self.directory / MANIFEST
-        if resume:
-            if not manifest.is_file() and not list_episode_files(self.episodes_dir):
-                raise DemoFileError(
-                    f"--resume: {self.directory} holds no collection session ({MANIFEST} "
-                    "and episode files are missing)"
-                )
-            if manifest.is_file():
-                previous = CollectionSettings.from_dict(read_manifest(manifest)["settings"])
-                differ = [
-                    f"{name} {getattr(previous, name)!r} (now {getattr(self.settings, name)!r})"
-                    for name in CollectionSettings.ENV_FIELDS
-                    if getattr(previous, name) != getattr(self.settings, name)
-                ]
-                if differ:
-                    raise DemoFileError(
-                        f"--resume: the session in {self.directory} was collected with "
-                        f"{', '.join(differ)}; one demo.hdf5 holds one env and mode"
-                    )
-            return
-        found = []
-        if (self.directory / DEMO_FILE).exists():
-            found.append(DEMO_FILE)
-        if manifest.exists():
-            found.append(MANIFEST)
-        episodes = list_episode_files(self.episodes_dir)
-        if episodes:
-            found.append(f"{len(episodes)} episode file(s)")
-        if found:
-            raise DemoFileError(
-                f"{self.directory} holds a collection already ({', '.join(found)}); continue it "
-                "with --resume, rebuild demo.hdf5 with `robosuite-sa-collect gather "
-                f"{self.directory}`, or choose another --directory"
-            )
-
-    def _check_resumed_env(self) -> None:
-        manifest = self.directory / MANIFEST
-        if not manifest.is_file():
-            return
-        data = read_manifest(manifest)
-        if data["env_info"] != self.env_info or data["env"] != self.session_attrs["env"]:
-            raise DemoFileError(
-                f"--resume: {manifest} records env {data['env']} with other env_info than "
-                f"this run's ({self.session_attrs['env']}); one demo.hdf5 holds one env"
-            )
-
     def _write_manifest(self) -> None:
         write_json_durably(
             self.directory / MANIFEST,
@@ -267,16 +222,6 @@ class Collector:
                 "assist_config": self.assist_config.to_dict(),
             },
         )
-
-    def _next_attempt(self, existing: list[tuple[int, Path]]) -> int:
-        largest = -1
-        for _, path in existing:
-            try:
-                with h5py.File(path, "r") as f:
-                    largest = max(largest, int(f[EPISODE_GROUP].attrs["seed"]) - self.settings.seed)
-            except (OSError, KeyError):
-                logger.warning("cannot read the seed of %s", path)
-        return largest + 1
 
     def _make_source(self, listeners: list[Any]) -> ActionSource:
         device = self.settings.device
@@ -470,31 +415,3 @@ class Collector:
                 self.env.close()
         finally:
             self.lock.release()
-
-
-def lock_collection(directory: Path, purpose: str) -> DirectoryLock:
-    """Create ``directory`` if needed and take its lock for ``purpose``.
-
-    Raises:
-        DemoFileError: if it is a file, cannot be created or written (unwritable, immutable).
-        DirectoryLocked: if a live collector or gather holds it, naming its pid.
-    """
-    if directory.exists() and not directory.is_dir():
-        raise DemoFileError(f"--directory {directory} is a file; give a directory")
-    lock = DirectoryLock(directory, purpose)
-    try:
-        directory.mkdir(parents=True, exist_ok=True)
-        lock.acquire()
-        # an immutable or read-only directory may still let the lock file be opened: probe it
-        probe = directory / f".write-test-{os.getpid()}"
-        probe.write_bytes(b"")
-        probe.unlink()
-        return lock
-    except DirectoryLocked:
-        raise
-    except OSError as exc:
-        lock.release()
-        raise DemoFileError(
-            f"--directory {directory} is not writable ({exc.strerror}); give a directory you "
-            "can write"
-        ) from exc

@@ -10,15 +10,18 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
 __all__ = [
     "BELIEF_FLOOR",
+    "GoalOffsets",
     "blend",
     "clip_belief",
     "cost",
+    "goal_offsets",
     "log_likelihood",
     "log_normalizer",
     "opposes",
@@ -44,28 +47,44 @@ def _gauss_legendre_unit(n: int) -> tuple[FloatArray, FloatArray]:
     return 0.5 * (x + 1.0), 0.5 * w
 
 
-def _distances(s: FloatArray, goals: FloatArray) -> FloatArray:
+class GoalOffsets(NamedTuple):
+    """Where the goals lie from the end-effector: computed once a step, read by every function.
+
+    Attributes:
+        diff: ``(G, 3)`` ``theta_i - s`` in metres.
+        distance: ``(G,)`` ``D_i = d(s, theta_i) = |theta_i - s|`` in metres.
+    """
+
+    diff: FloatArray
+    distance: FloatArray
+
+
+def goal_offsets(s: FloatArray, goals: FloatArray) -> GoalOffsets:
+    """The offsets of ``goals`` (``(G, 3)``, m) from the end-effector position ``s`` (``(3,)``)."""
     diff = goals - s
-    return np.sqrt(np.einsum("ij,ij->i", diff, diff))
+    return GoalOffsets(diff, np.sqrt(np.einsum("ij,ij->i", diff, diff)))
 
 
-def cost(
-    s: FloatArray, u: FloatArray, goals: FloatArray, effort_weight: FloatArray | float
-) -> FloatArray:
+def cost(offsets: GoalOffsets, u: FloatArray, effort_weight: FloatArray | float) -> FloatArray:
     """The paper's cost Q for every goal at once (lower is better).
 
     ``Q_i(s, u) = d(s + u, theta_i) - d(s, theta_i) + w_i * |u|``
 
+    ``d(s + u, theta_i)^2 = D_i^2 - 2 u . (theta_i - s) + |u|^2`` reuses the offsets instead
+    of a second pass over the goals.
+
     Args:
-        s: ``(3,)`` end-effector position (m).
+        offsets: the goals seen from ``s`` (:func:`goal_offsets`).
         u: ``(3,)`` displacement asked for in one step (m).
-        goals: ``(G, 3)`` goal positions (m).
         effort_weight: ``w_i``, a scalar or ``(G,)``.
 
     Returns:
         ``(G,)`` costs in metres.
     """
-    return _distances(s + u, goals) - _distances(s, goals) + effort_weight * math.sqrt(float(u @ u))
+    diff, d_now = offsets
+    uu = float(np.dot(u, u))
+    d_next = np.sqrt(np.maximum(d_now * d_now - 2.0 * np.dot(diff, u) + uu, 0.0))
+    return d_next - d_now + effort_weight * math.sqrt(uu)
 
 
 def log_normalizer(
@@ -167,9 +186,8 @@ def _log_normalizer_two_panels(
 
 
 def log_likelihood(
-    s: FloatArray,
+    offsets: GoalOffsets,
     u: FloatArray,
-    goals: FloatArray,
     effort_weight: FloatArray,
     beta: float,
     radius: float,
@@ -184,40 +202,23 @@ def log_likelihood(
     zero carries no information. ``normalizer_weight`` is the effort weight inside ``Z_i``
     (``effort_weight`` if None); the aligned mode's release model
     (:class:`~robosuite_sa.assist.SharedAutonomy`) uses 1 there while the operator pushes.
+
+    Args:
+        offsets: the goals seen from ``s`` (:func:`goal_offsets`).
+        u: ``(3,)`` displacement asked for in one step (m).
+        effort_weight: ``(G,)`` ``w_i`` in the cost.
+        beta: rationality, > 0.
+        radius: ``U``, the ball's radius in metres (> 0).
+        normalize: subtract ``log Z_i`` (:func:`log_normalizer`).
+        normalizer_weight: ``(G,)`` ``w_i`` inside ``Z_i``; ``effort_weight`` if None.
+
+    Returns:
+        ``(G,)`` log-likelihoods.
     """
-    diff = goals - s
-    return _log_likelihood(
-        diff,
-        np.sqrt(np.einsum("ij,ij->i", diff, diff)),
-        u,
-        effort_weight,
-        beta,
-        radius,
-        normalize,
-        normalizer_weight,
-    )
-
-
-def _log_likelihood(
-    diff: FloatArray,
-    d_now: FloatArray,
-    u: FloatArray,
-    effort_weight: FloatArray,
-    beta: float,
-    radius: float,
-    normalize: bool,
-    normalizer_weight: FloatArray | None = None,
-) -> FloatArray:
-    """:func:`log_likelihood` from ``diff = goals - s`` and its norms, computed once a step.
-
-    ``d(s + u, theta)^2 = D^2 - 2 u . (theta - s) + |u|^2`` saves a second pass over goals.
-    """
-    uu = float(np.dot(u, u))
-    d_next = np.sqrt(np.maximum(d_now * d_now - 2.0 * np.dot(diff, u) + uu, 0.0))
-    ll = (d_now - d_next - effort_weight * math.sqrt(uu)) * beta
+    ll = -cost(offsets, u, effort_weight) * beta
     if normalize:
         zw = effort_weight if normalizer_weight is None else normalizer_weight
-        ll -= log_normalizer(d_now, zw, beta, radius)
+        ll -= log_normalizer(offsets.distance, zw, beta, radius)
     return ll
 
 
@@ -262,7 +263,7 @@ def update_belief(belief: FloatArray, log_lik: FloatArray, max_belief: float) ->
 
 
 def robot_action(
-    s: FloatArray, goals: FloatArray, belief: FloatArray, k: float, gain: float, target: str
+    offsets: GoalOffsets, belief: FloatArray, k: float, gain: float, target: str
 ) -> FloatArray:
     """The robot's translation command, in the operator's units (unit action = k m/step).
 
@@ -272,13 +273,15 @@ def robot_action(
     then scaled down, direction kept, so that its norm is at most 1: never faster than the
     operator's full stick in any direction (a per-component clip would let a diagonal reach
     ``sqrt(3)`` times that).
+
+    Args:
+        offsets: the goals seen from ``s`` (:func:`goal_offsets`).
+        belief: ``(G,)`` belief over the goals.
+        k: metres per unit of action per step.
+        gain: the assistance gain.
+        target: ``"expected"`` or ``"argmax"``.
     """
-    return _robot_action(goals - s, belief, k, gain, target)
-
-
-def _robot_action(
-    diff: FloatArray, belief: FloatArray, k: float, gain: float, target: str
-) -> FloatArray:
+    diff = offsets.diff
     delta = diff[int(belief.argmax())] if target == "argmax" else np.dot(belief, diff)
     a = delta * (gain / k)
     x, y, z = a.tolist()  # three entries: cheaper than numpy's norm

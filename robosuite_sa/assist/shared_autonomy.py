@@ -185,32 +185,13 @@ class SharedAutonomy:
         if self._goals is None:
             raise RuntimeError("SharedAutonomy.step() called before reset(goals)")
         cfg = self.config
-        s = as_vector(eef_pos, "eef_pos")
-        # Checked before any state changes: a bad step raises and leaves belief and alpha as
-        # they were, so the next valid step carries on.
-        if max(map(abs, s.tolist())) > MAX_POSITION_M:
-            check_position_range(s, "eef_pos")
-        # Three entries: plain floats are cheaper than numpy calls here.
-        hx, hy, hz = (
-            min(max(x, -1.0), 1.0)
-            for x in as_vector(human_translation, "human_translation").tolist()
-        )
-        a_h = np.array((hx, hy, hz))
-        norm = math.sqrt(hx * hx + hy * hy + hz * hz)
-        a_unit = a_h / norm if norm > 1.0 else a_h
-
-        diff = self._goals.positions - s
-        d_now = np.sqrt(np.einsum("ij,ij->i", diff, diff))
-        weight = self._belief if cfg.effort_weighted_by_belief else self._ones
-        z_weight = weight
-        if self._release_model and norm >= cfg.input_threshold:
-            z_weight = self._ones  # a push is judged by learning's normaliser: no lock-in
-        log_lik = model._log_likelihood(
-            diff, d_now, a_unit * cfg.k, weight, cfg.beta, cfg.k, self._normalize, z_weight
-        )
-        self._belief = model.update_belief(self._belief, log_lik, cfg.max_belief)
-        a_r = model._robot_action(diff, self._belief, cfg.k, cfg.gain, cfg.target)
-
+        # Both inputs are checked before any state changes: a bad step raises and leaves
+        # belief and alpha as they were, so the next valid step carries on.
+        s = _checked_position(eef_pos)
+        a_h, norm = _human_command(human_translation)
+        offsets = model.goal_offsets(s, self._goals.positions)
+        self._belief = self._infer(offsets, a_h, norm)
+        a_r = model.robot_action(offsets, self._belief, cfg.k, cfg.gain, cfg.target)
         if cfg.assists:
             opposed = model.opposes(a_h, a_r, cfg.yield_cos, cfg.input_threshold)
             alpha = self._next_alpha(min(norm, 1.0), opposed)
@@ -226,6 +207,30 @@ class SharedAutonomy:
             goal_names=self._goals.names,
             human_action=a_h,
         )
+
+    def _infer(
+        self, offsets: model.GoalOffsets, a_h: NDArray[np.float64], norm: float
+    ) -> NDArray[np.float64]:
+        """The belief after the operator's command ``a_h`` (of norm ``norm``), step 2 above.
+
+        ``a_H`` is taken into the unit ball (a full push is a unit vector), ``u = k * a_H``.
+        """
+        cfg = self.config
+        a_unit = a_h / norm if norm > 1.0 else a_h
+        weight = self._belief if cfg.effort_weighted_by_belief else self._ones
+        z_weight = weight
+        if self._release_model and norm >= cfg.input_threshold:
+            z_weight = self._ones  # a push is judged by learning's normaliser: no lock-in
+        log_lik = model.log_likelihood(
+            offsets,
+            a_unit * cfg.k,
+            weight,
+            cfg.beta,
+            cfg.k,
+            normalize=self._normalize,
+            normalizer_weight=z_weight,
+        )
+        return model.update_belief(self._belief, log_lik, cfg.max_belief)
 
     def _next_alpha(self, human_norm: float, opposed: bool) -> float:
         """Move the schedule, unless the confidence gate holds it; the gate caps alpha.
@@ -257,6 +262,23 @@ class SharedAutonomy:
         if gated:
             return min(float(cfg.alpha_unconfident), self._schedule_alpha)  # type: ignore[arg-type]
         return self._schedule_alpha
+
+
+def _checked_position(eef_pos: ArrayLike) -> NDArray[np.float64]:
+    """``eef_pos`` as a finite ``(3,)`` vector within :data:`MAX_POSITION_M` of the origin."""
+    s = as_vector(eef_pos, "eef_pos")
+    if max(map(abs, s.tolist())) > MAX_POSITION_M:
+        check_position_range(s, "eef_pos")
+    return s
+
+
+def _human_command(human_translation: ArrayLike) -> tuple[NDArray[np.float64], float]:
+    """The operator's translation clipped to [-1, 1] per component, and its norm."""
+    # Three entries: plain floats are cheaper than numpy calls here.
+    hx, hy, hz = (
+        min(max(x, -1.0), 1.0) for x in as_vector(human_translation, "human_translation").tolist()
+    )
+    return np.array((hx, hy, hz)), math.sqrt(hx * hx + hy * hy + hz * hz)
 
 
 def _top_margin(belief: NDArray[np.float64]) -> float:

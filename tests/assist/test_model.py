@@ -61,12 +61,12 @@ def test_cost_matches_its_definition() -> None:
         np.linalg.norm(s + u - g) - np.linalg.norm(s - g) + wi * np.linalg.norm(u)
         for g, wi in zip(goals, w, strict=True)
     ]
-    np.testing.assert_allclose(model.cost(s, u, goals, w), expected)
+    np.testing.assert_allclose(model.cost(model.goal_offsets(s, goals), u, w), expected)
 
 
 def test_moving_toward_a_goal_costs_less_for_it() -> None:
     goals = np.array([[0.4, 0.0, 0.0], [-0.4, 0.0, 0.0]])
-    q = model.cost(np.zeros(3), np.array([U, 0, 0]), goals, 1.0)
+    q = model.cost(model.goal_offsets(np.zeros(3), goals), np.array([U, 0, 0]), 1.0)
     assert q[0] < q[1]
     assert q[0] == pytest.approx(0.0, abs=1e-12)  # progress U, effort U
 
@@ -117,12 +117,12 @@ def test_update_alpha_schedule(alpha, norm, expected) -> None:
 
 def test_robot_action_keeps_direction_when_clipped() -> None:
     goals = np.array([[0.4, 0.2, 0.0]])
-    a = model.robot_action(np.zeros(3), goals, np.ones(1), U, 0.5, "expected")
+    a = model.robot_action(model.goal_offsets(np.zeros(3), goals), np.ones(1), U, 0.5, "expected")
     assert np.linalg.norm(a) == pytest.approx(1.0)  # the full stick, in any direction
     np.testing.assert_allclose(a / np.linalg.norm(a), goals[0] / np.linalg.norm(goals[0]))
 
 
 def test_robot_action_is_proportional_near_the_goal() -> None:
     goals = np.array([[0.004, 0.0, 0.0]])
-    a = model.robot_action(np.zeros(3), goals, np.ones(1), U, 0.5, "expected")
+    a = model.robot_action(model.goal_offsets(np.zeros(3), goals), np.ones(1), U, 0.5, "expected")
     np.testing.assert_allclose(a, [0.5 * 0.004 / U, 0.0, 0.0])

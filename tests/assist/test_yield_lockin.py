@@ -155,5 +155,7 @@ def test_opposes(human, robot, expected) -> None:
 )
 def test_robot_command_never_exceeds_the_full_stick_by_its_norm(s, goals, gain, target) -> None:
     g = np.array(goals).reshape(2, 3)
-    a = model.robot_action(np.array(s), g, np.array([0.5, 0.5]), 0.0128, gain, target)
+    a = model.robot_action(
+        model.goal_offsets(np.array(s), g), np.array([0.5, 0.5]), 0.0128, gain, target
+    )
     assert np.linalg.norm(a) <= 1.0 + 1e-12

@@ -6,10 +6,15 @@ name, intermediate bases included, and silently overwrites an existing entry on 
 (those whose body does not set ``_abstract = True``), refusing a name robosuite already uses
 for another class. Re-executing the same class definition (``importlib.reload``) replaces the
 entry, so importing twice is harmless.
+
+It is also an :class:`abc.ABCMeta`, so that the tasks' base declares its hooks with
+:func:`abc.abstractmethod`: a class missing one is still registered (robosuite lists it) but
+cannot be instantiated, and ``suite.make`` of it raises ``TypeError`` naming what is missing.
 """
 
 from __future__ import annotations
 
+from abc import ABCMeta
 from typing import Any
 
 from robosuite.environments.base import REGISTERED_ENVS, EnvMeta
@@ -30,8 +35,8 @@ def _same_definition(a: type, b: type) -> bool:
     return (a.__module__, a.__qualname__) == (b.__module__, b.__qualname__)
 
 
-class SAEnvMeta(EnvMeta):
-    """robosuite's env metaclass, with explicit, clash-checked registration.
+class SAEnvMeta(EnvMeta, ABCMeta):
+    """robosuite's env metaclass, with explicit, clash-checked registration and abstract methods.
 
     A class whose own body sets ``_abstract = True`` is not registered (robosuite would have
     registered it); any other class is registered under its name unless that name already

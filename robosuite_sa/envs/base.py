@@ -6,11 +6,16 @@ the simulation state (:meth:`SharedAutonomyEnv._phase_from_state`). This base tu
 into observables (``goal_pos``, ``phase_index``, ``object_pos``), a sparse or staged
 reward, and one visual-only marker disc per candidate goal, on the table around it, that
 :meth:`SharedAutonomyEnv.set_goal_markers` colours and sizes from a belief.
+
+Its parts live beside it: the task's state kept in slide joints (:mod:`.task_state`), the belief
+markers (:mod:`.goal_markers`), the observables (:mod:`.observables`) and the registration with
+robosuite (:mod:`._registry`, whose metaclass also makes the hooks here abstract).
 """
 
 from __future__ import annotations
 
 import logging
+from abc import abstractmethod
 from collections import OrderedDict
 from typing import Any, ClassVar
 
@@ -21,20 +26,15 @@ from robosuite.environments.manipulation.manipulation_env import ManipulationEnv
 from robosuite.models.arenas import TableArena
 from robosuite.models.objects import MujocoObject
 from robosuite.models.tasks import ManipulationTask
-from robosuite.utils.mjcf_utils import (
-    new_body,
-    new_element,
-    new_geom,
-    new_inertial,
-    new_joint,
-)
-from robosuite.utils.observables import Observable, sensor
+from robosuite.utils.mjcf_utils import new_element
+from robosuite.utils.observables import Observable
 from robosuite.utils.transform_utils import mat2quat
 
 from robosuite_sa.assist.goals import GoalSet
 from robosuite_sa.envs._registry import SAEnvMeta
 from robosuite_sa.envs.cameras import OPERATOR_VIEW, add_camera
-from robosuite_sa.envs.markers import MARKER_HALF_HEIGHT, MARKER_LIFT, marker_style
+from robosuite_sa.envs.goal_markers import GoalMarkersMixin
+from robosuite_sa.envs.observables import task_observables
 from robosuite_sa.envs.render_context import (
     cheap_model_settings,
     cheap_scene_settings,
@@ -42,32 +42,27 @@ from robosuite_sa.envs.render_context import (
     render_in_own_context,
 )
 from robosuite_sa.envs.robots import CONTACT_EXCLUDES, check_single_arm, default_gripper
+from robosuite_sa.envs.task_state import TaskStateMixin
 from robosuite_sa.errors import InvalidInput
 
 __all__ = ["SharedAutonomyEnv"]
 
 logger = logging.getLogger(__name__)
 
-_HIDDEN_MARKER_POS = np.array([0.0, 0.0, -5.0])  # below the floor, out of every camera's view
-_TASK_STATE_PREFIX = "robosuite_sa_task_"  # bodies and joints that hold the task's state
 
-
-class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
+class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metaclass=SAEnvMeta):
     """A single-arm table-top task with candidate goals, phases and belief markers.
 
     Subclasses set :attr:`PHASES` and :attr:`MAX_GOALS` and implement :meth:`_scene_objects`,
     :meth:`_sample_placements`, :meth:`_draw_intent`, :meth:`goals`, :attr:`intended_goal`,
-    :meth:`_phase_from_state` and :meth:`_check_success`.
+    :meth:`_current_goals`, :meth:`_phase_from_state` and :meth:`_check_success`, declared
+    abstract: a subclass missing one cannot be instantiated (``TypeError`` naming them).
 
     The task's state (the phase, and whatever else :attr:`TASK_STATE` lists) lives in the
-    MuJoCo state vector, so that restoring a recorded state (robosuite's
-    ``sim.set_state_from_flattened``, robomimic's ``reset_to``) restores the phase, the goals,
-    the reward and success with it: each value is the position of a slide joint of a body of
-    its own, with no geoms, outside every kinematic chain, whose axis is horizontal (gravity
-    does no work on it) and whose velocity is zero, so the physics never changes it and it
-    moves nothing else. The env writes it with :meth:`_set_task_state` and reads it with
-    :meth:`_task_state`. The joints come after every other joint, so the robot's and the
-    objects' ``qpos`` indices are those of a scene without them.
+    MuJoCo state vector (:mod:`robosuite_sa.envs.task_state`): a restored state restores the
+    phase, the goals, the reward and success with it. The env writes it with
+    :meth:`_set_task_state` and reads it with :meth:`_task_state`. The belief markers are
+    :class:`~robosuite_sa.envs.goal_markers.GoalMarkersMixin`.
 
     Robots whose default gripper cannot hold the kitchen items get the one in
     :data:`~robosuite_sa.envs.robots.RECOMMENDED_GRIPPERS` unless ``gripper_types`` is given
@@ -101,8 +96,6 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
     OPERATOR_VIEW: ClassVar[tuple[tuple[float, float, float], tuple[float, float, float], float]]
     OPERATOR_VIEW = ((0.45, 1.0, 1.9), (0.2, 0.0, 0.85), 45.0)
     """The ``operatorview`` camera: position, the point it looks at (world, m), fovy (deg)."""
-    TASK_STATE: ClassVar[dict[str, int]] = {"phase": 1}
-    """Names and sizes of the task's values kept in the MuJoCo state vector (see above)."""
 
     def __init__(
         self,
@@ -122,32 +115,27 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         self.use_object_obs = use_object_obs
         self.reward_scale = reward_scale
         self.reward_shaping = reward_shaping
-        self._task_state_adr: dict[str, slice] = {}  # qpos of each TASK_STATE value
-        self._task_state_vel: dict[str, slice] = {}  # and its qvel
-        self._marker_geom_ids: list[int] = []
-        self._marker_mocap_ids: list[int] = []
-        self._markers_shown = False
-        self._marker_belief: NDArray[np.float64] | None = None
+        self._init_task_state()
+        self._init_goal_markers()
         self._goals_cache: tuple[tuple[int, float, str], GoalSet] | None = None
-        self._markers_goals: GoalSet | None = None  # the goals the markers show now
         super().__init__(robots=robots, **kwargs)
 
     # ----------------------------------------------------------------- for subclasses
+    @abstractmethod
     def _scene_objects(self) -> list[MujocoObject]:
         """Build (fresh, on every model load) and return the task's objects."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _sample_placements(self) -> None:
         """Place the objects in the sim (random, from ``self.rng``); record base poses."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _draw_intent(self) -> None:
         """Choose what the task wants this episode (from ``self.rng`` when not fixed)."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _phase_from_state(self) -> str:
         """The phase that follows from the previous phase and the simulation state."""
-        raise NotImplementedError
 
     def _restore_episode(self, meta: dict[str, Any]) -> None:
         """Restore the intent and base poses from :meth:`get_ep_meta` output, if present."""
@@ -206,34 +194,20 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         """Drop the cached :meth:`goals` (after moving objects without stepping)."""
         self._goals_cache = None
 
+    @abstractmethod
     def _current_goals(self) -> GoalSet:
         """The goals computed from the simulation state now (tasks implement this)."""
-        raise NotImplementedError
 
     @property
+    @abstractmethod
     def intended_goal(self) -> str:
         """The name of the goal the task wants now; always one of ``goals().names``."""
-        raise NotImplementedError
+
+    @abstractmethod
+    def _check_success(self) -> bool:
+        """Whether the task is done (robosuite's hook; every step's ``info["success"]``)."""
 
     # ----------------------------------------------------------------- task state
-    def _task_state(self, name: str) -> NDArray[np.float64]:
-        """The value ``name`` of :attr:`TASK_STATE`, read from the simulation (a copy)."""
-        return np.array(self.sim.data.qpos[self._task_state_adr[name]])
-
-    def _set_task_state(self, name: str, value: ArrayLike) -> None:
-        """Write the value ``name`` of :attr:`TASK_STATE` into the simulation state."""
-        self.sim.data.qpos[self._task_state_adr[name]] = value
-        self.sim.data.qvel[self._task_state_vel[name]] = 0.0
-
-    def _task_choice(self, name: str, choices: tuple[str, ...]) -> str:
-        """The value ``name`` of :attr:`TASK_STATE` read as an index into ``choices``."""
-        index = round(float(self._task_state(name)[0]))
-        return choices[min(max(index, 0), len(choices) - 1)]
-
-    def _task_flag(self, name: str) -> bool:
-        """The value ``name`` of :attr:`TASK_STATE` read as a flag."""
-        return bool(self._task_state(name)[0] > 0.5)
-
     @property
     def _phase(self) -> str:
         if not self._task_state_adr:  # before the first model is loaded
@@ -265,37 +239,6 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         site = self.robots[0].eef_site_id[self.robots[0].arms[0]]
         return mat2quat(np.array(self.sim.data.site_xmat[site]).reshape(3, 3))
 
-    def set_goal_markers(self, belief: ArrayLike | None) -> None:
-        """Show the belief in the scene, one disc per candidate goal; ``None`` hides them.
-
-        Each disc lies on the table under its goal, wider than the item or place it marks
-        (:attr:`MARKER_FOOTPRINT`), so it shows as a ring around it without hiding it. The
-        discs are visual only (geom group 1, no collision) and follow the goals as they
-        move (updated every control step). Colour and ring width come from
-        :func:`~robosuite_sa.envs.markers.marker_style`. When the phase changes, and with it
-        the goal set, the shown markers switch to a uniform belief over the new goals until
-        the next call; a reset hides them.
-
-        Args:
-            belief: ``(len(goals()),)`` belief over the current goals, or ``None``.
-
-        Raises:
-            InvalidInput: if the belief's length is not the number of current goals, or it is
-                not a valid (non-negative, finite, positive-sum) vector.
-        """
-        if belief is None:
-            self._markers_shown = False
-            self._marker_belief = None
-        else:
-            b = np.asarray(belief, dtype=np.float64)
-            n = len(self.goals())
-            if b.shape != (n,):
-                raise InvalidInput(f"`belief` must have shape ({n},) for {n} goals, got {b.shape}")
-            marker_style(b)  # validates before anything changes
-            self._markers_shown = True
-            self._marker_belief = b.copy()
-        self._update_markers(now=True)
-
     # ----------------------------------------------------------------- robosuite hooks
     def _load_model(self) -> None:
         super()._load_model()
@@ -320,34 +263,8 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
             self.model.contact.append(
                 new_element("exclude", name=None, body1=prefix + body1, body2=prefix + body2)
             )
-        for i in range(self.MAX_GOALS):
-            body = new_body(name=f"goal_marker{i}", pos=tuple(_HIDDEN_MARKER_POS), mocap=True)
-            body.append(
-                new_geom(
-                    name=f"goal_marker{i}_vis",
-                    type="cylinder",
-                    size=(0.02, MARKER_HALF_HEIGHT),
-                    rgba=(1, 1, 1, 0),
-                    group=1,
-                    contype=0,
-                    conaffinity=0,
-                )
-            )
-            self.model.worldbody.append(body)
-        for name, size in self.TASK_STATE.items():
-            for k in range(size):
-                body = new_body(name=f"{_TASK_STATE_PREFIX}{name}{k}", pos=(0.0, 0.0, -5.0))
-                body.append(new_inertial(mass=1.0, diaginertia=(1.0, 1.0, 1.0)))
-                body.append(
-                    new_joint(
-                        name=f"{_TASK_STATE_PREFIX}{name}{k}",
-                        type="slide",
-                        axis=(1, 0, 0),
-                        limited="false",
-                        damping=0.0,
-                    )
-                )
-                self.model.worldbody.append(body)
+        self._add_goal_markers(self.model.worldbody)
+        self._add_task_state_joints(self.model.worldbody)
 
     def _initialize_sim(self, xml_string: str | None = None) -> None:
         # Free the old sim's render context now, in its own GL context (render_context.py),
@@ -364,19 +281,8 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
     def _setup_references(self) -> None:
         super()._setup_references()
         m = self.sim.model
-        self._task_state_adr, self._task_state_vel = {}, {}
-        for name, size in self.TASK_STATE.items():
-            ids = [m.joint_name2id(f"{_TASK_STATE_PREFIX}{name}{k}") for k in range(size)]
-            qpos, dof = int(m.jnt_qposadr[ids[0]]), int(m.jnt_dofadr[ids[0]])
-            # one slide joint per value, one after the other: one slice each
-            self._task_state_adr[name] = slice(qpos, qpos + size)
-            self._task_state_vel[name] = slice(dof, dof + size)
-        self._marker_geom_ids = [
-            m.geom_name2id(f"goal_marker{i}_vis") for i in range(self.MAX_GOALS)
-        ]
-        self._marker_mocap_ids = [
-            int(m.body_mocapid[m.body_name2id(f"goal_marker{i}")]) for i in range(self.MAX_GOALS)
-        ]
+        self._find_task_state(m)
+        self._find_goal_markers(m)
         self._observed_body_ids = [
             m.body_name2id(obj.root_body) for obj in self._observed_objects().values()
         ]
@@ -450,66 +356,12 @@ class SharedAutonomyEnv(ManipulationEnv, metaclass=SAEnvMeta):
         info["success"] = bool(self._check_success())
         return reward, done, info
 
-    def _update_markers(self, now: bool = False) -> None:
-        """Move and colour the marker geoms from the current goals and belief.
-
-        Args:
-            now: also write the geoms' world positions, so that a render before the next
-                physics step shows them (cheaper than a full ``mj_forward``).
-        """
-        m, d = self.sim.model, self.sim.data
-        self._markers_goals = None
-        if self._markers_shown and self._marker_belief is not None:
-            goals = self._markers_goals = self.goals()
-            if len(self._marker_belief) != len(goals):
-                self._marker_belief = np.full(len(goals), 1.0 / len(goals))
-            rgba, ring = marker_style(self._marker_belief)
-            radius = ring + np.array(
-                [self.MARKER_FOOTPRINT.get(n, self.DEFAULT_FOOTPRINT) for n in goals.names]
-            )
-            positions = np.array(goals.positions, dtype=np.float64)
-            positions[:, 2] = self.TABLE_TOP_Z + MARKER_LIFT  # on the table, under the goal
-        else:
-            rgba, radius, positions = np.zeros((0, 4)), np.zeros(0), np.zeros((0, 3))
-        ids = zip(self._marker_geom_ids, self._marker_mocap_ids, strict=True)
-        for i, (gid, mid) in enumerate(ids):
-            if i < len(radius):
-                m.geom_rgba[gid] = rgba[i]
-                m.geom_size[gid, 0] = radius[i]
-                d.mocap_pos[mid] = positions[i]
-            else:
-                m.geom_rgba[gid, 3] = 0.0
-                d.mocap_pos[mid] = _HIDDEN_MARKER_POS
-            if now:  # the marker geom sits at its mocap body's origin
-                d.geom_xpos[gid] = d.mocap_pos[mid]
-
     def _setup_observables(self) -> OrderedDict[str, Observable]:
         observables = super()._setup_observables()
         if not self.use_object_obs:
             return observables
-        modality = "object"
-
-        @sensor(modality=modality)
-        def goal_pos(obs_cache: dict[str, Any]) -> NDArray[np.float64]:
-            out = np.zeros((self.MAX_GOALS, 3))
-            pos = self.goals().positions
-            out[: len(pos)] = pos
-            return out.ravel()
-
-        @sensor(modality=modality)
-        def phase_index(obs_cache: dict[str, Any]) -> NDArray[np.float64]:
-            return np.array([float(self.phase_index)])
-
-        @sensor(modality=modality)
-        def object_pos(obs_cache: dict[str, Any]) -> NDArray[np.float64]:
-            return np.array(self.sim.data.body_xpos[self._observed_body_ids]).ravel()
-
-        # One observable for all objects: robosuite updates every observable at every
-        # physics substep, so one per object would cost more than the sensors themselves.
-        for s in (goal_pos, phase_index, object_pos):
-            observables[s.__name__] = Observable(
-                name=s.__name__, sensor=s, sampling_rate=self.control_freq
-            )
+        for observable in task_observables(self):
+            observables[observable.name] = observable
         return observables
 
     def _observed_objects(self) -> dict[str, MujocoObject]:

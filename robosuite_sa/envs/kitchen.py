@@ -33,6 +33,7 @@ from robosuite_sa.assist.goals import GoalSet
 from robosuite_sa.checks import check_number
 from robosuite_sa.envs import objects as kobj
 from robosuite_sa.envs.base import SharedAutonomyEnv
+from robosuite_sa.envs.task_state import task_flag
 from robosuite_sa.errors import unknown_name
 
 __all__ = ["KitchenEnv"]
@@ -137,13 +138,7 @@ class KitchenEnv(SharedAutonomyEnv):
         if self._task_state_adr:
             self._set_task_state("target", [self.TARGETS.index(name)])
 
-    @property
-    def _held(self) -> bool:
-        return self._task_flag("held")
-
-    @_held.setter
-    def _held(self, value: bool) -> None:
-        self._set_task_state("held", [float(value)])
+    _held = task_flag("held", "The gripper holds the task's item (after the release hysteresis).")
 
     @property
     def _misses(self) -> int:
@@ -153,13 +148,7 @@ class KitchenEnv(SharedAutonomyEnv):
     def _misses(self, value: int) -> None:
         self._set_task_state("misses", [float(min(value, _RELEASE_STEPS))])
 
-    @property
-    def _visited(self) -> bool:
-        return self._task_flag("visited")
-
-    @_visited.setter
-    def _visited(self, value: bool) -> None:
-        self._set_task_state("visited", [float(value)])
+    _visited = task_flag("visited", "The held item has been above its carry place.")
 
     def _target_base(self) -> NDArray[np.float64]:
         """Where the task's item stood at reset (world, m), from the simulation state."""

@@ -118,8 +118,10 @@ def test_reseed_makes_the_next_episode_depend_on_the_seed_alone(
 
 @pytest.mark.parametrize("seed", [-1, 1.5, "3", None, True])
 def test_reseed_refuses_what_is_no_seed(seed: object) -> None:
+    from robosuite_sa.envs import ReachCube
     from robosuite_sa.envs.base import SharedAutonomyEnv
     from robosuite_sa.errors import InvalidInput
 
+    # An unbuilt instance of a concrete task (the abstract base cannot be instantiated).
     with pytest.raises(InvalidInput, match="`seed` must be an int >= 0"):
-        SharedAutonomyEnv.reseed(object.__new__(SharedAutonomyEnv), seed)  # type: ignore[arg-type]
+        SharedAutonomyEnv.reseed(object.__new__(ReachCube), seed)  # type: ignore[arg-type]

@@ -1,0 +1,140 @@
+"""The belief shown in the scene: one visual-only marker disc per candidate goal.
+
+:class:`GoalMarkersMixin` builds ``MAX_GOALS`` mocap bodies with one disc each into the env's
+model and moves, colours and sizes them from a belief (:meth:`~GoalMarkersMixin.set_goal_markers`);
+how a belief looks is the pure :func:`~robosuite_sa.envs.markers.marker_style`.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any, ClassVar
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from robosuite.utils.mjcf_utils import new_body, new_geom
+
+from robosuite_sa.assist.goals import GoalSet
+from robosuite_sa.envs.markers import MARKER_HALF_HEIGHT, MARKER_LIFT, marker_style
+from robosuite_sa.errors import InvalidInput
+
+__all__ = ["HIDDEN_MARKER_POS", "GoalMarkersMixin"]
+
+HIDDEN_MARKER_POS = np.array([0.0, 0.0, -5.0])
+"""Where a marker not in use waits: below the floor, out of every camera's view."""
+
+
+class GoalMarkersMixin:
+    """The env's goal markers: built into the model, found in it, shown from a belief.
+
+    The env calls :meth:`_add_goal_markers` when it builds its model and
+    :meth:`_find_goal_markers` when it sets up its references; it provides ``sim``,
+    ``goals()``, ``MAX_GOALS``, ``TABLE_TOP_Z``, ``MARKER_FOOTPRINT`` and ``DEFAULT_FOOTPRINT``.
+    """
+
+    sim: Any
+    MAX_GOALS: ClassVar[int]
+    TABLE_TOP_Z: ClassVar[float]
+    MARKER_FOOTPRINT: ClassVar[dict[str, float]]
+    DEFAULT_FOOTPRINT: ClassVar[float]
+
+    if TYPE_CHECKING:
+
+        def goals(self) -> GoalSet: ...  # the env's
+
+    def _init_goal_markers(self) -> None:
+        self._marker_geom_ids: list[int] = []
+        self._marker_mocap_ids: list[int] = []
+        self._markers_shown = False
+        self._marker_belief: NDArray[np.float64] | None = None
+        self._markers_goals: GoalSet | None = None  # the goals the markers show now
+
+    def set_goal_markers(self, belief: ArrayLike | None) -> None:
+        """Show the belief in the scene, one disc per candidate goal; ``None`` hides them.
+
+        Each disc lies on the table under its goal, wider than the item or place it marks
+        (:attr:`MARKER_FOOTPRINT`), so it shows as a ring around it without hiding it. The
+        discs are visual only (geom group 1, no collision) and follow the goals as they
+        move (updated every control step). Colour and ring width come from
+        :func:`~robosuite_sa.envs.markers.marker_style`. When the phase changes, and with it
+        the goal set, the shown markers switch to a uniform belief over the new goals until
+        the next call; a reset hides them.
+
+        Args:
+            belief: ``(len(goals()),)`` belief over the current goals, or ``None``.
+
+        Raises:
+            InvalidInput: if the belief's length is not the number of current goals, or it is
+                not a valid (non-negative, finite, positive-sum) vector.
+        """
+        if belief is None:
+            self._markers_shown = False
+            self._marker_belief = None
+        else:
+            b = np.asarray(belief, dtype=np.float64)
+            n = len(self.goals())
+            if b.shape != (n,):
+                raise InvalidInput(f"`belief` must have shape ({n},) for {n} goals, got {b.shape}")
+            marker_style(b)  # validates before anything changes
+            self._markers_shown = True
+            self._marker_belief = b.copy()
+        self._update_markers(now=True)
+
+    def _add_goal_markers(self, worldbody: Any) -> None:
+        """Append ``MAX_GOALS`` hidden mocap bodies with one marker disc each."""
+        for i in range(self.MAX_GOALS):
+            body = new_body(name=f"goal_marker{i}", pos=tuple(HIDDEN_MARKER_POS), mocap=True)
+            body.append(
+                new_geom(
+                    name=f"goal_marker{i}_vis",
+                    type="cylinder",
+                    size=(0.02, MARKER_HALF_HEIGHT),
+                    rgba=(1, 1, 1, 0),
+                    group=1,
+                    contype=0,
+                    conaffinity=0,
+                )
+            )
+            worldbody.append(body)
+
+    def _find_goal_markers(self, model: Any) -> None:
+        """The marker geoms' and mocap bodies' ids in the loaded ``model``."""
+        self._marker_geom_ids = [
+            model.geom_name2id(f"goal_marker{i}_vis") for i in range(self.MAX_GOALS)
+        ]
+        self._marker_mocap_ids = [
+            int(model.body_mocapid[model.body_name2id(f"goal_marker{i}")])
+            for i in range(self.MAX_GOALS)
+        ]
+
+    def _update_markers(self, now: bool = False) -> None:
+        """Move and colour the marker geoms from the current goals and belief.
+
+        Args:
+            now: also write the geoms' world positions, so that a render before the next
+                physics step shows them (cheaper than a full ``mj_forward``).
+        """
+        m, d = self.sim.model, self.sim.data
+        self._markers_goals = None
+        if self._markers_shown and self._marker_belief is not None:
+            goals = self._markers_goals = self.goals()
+            if len(self._marker_belief) != len(goals):
+                self._marker_belief = np.full(len(goals), 1.0 / len(goals))
+            rgba, ring = marker_style(self._marker_belief)
+            radius = ring + np.array(
+                [self.MARKER_FOOTPRINT.get(n, self.DEFAULT_FOOTPRINT) for n in goals.names]
+            )
+            positions = np.array(goals.positions, dtype=np.float64)
+            positions[:, 2] = self.TABLE_TOP_Z + MARKER_LIFT  # on the table, under the goal
+        else:
+            rgba, radius, positions = np.zeros((0, 4)), np.zeros(0), np.zeros((0, 3))
+        ids = zip(self._marker_geom_ids, self._marker_mocap_ids, strict=True)
+        for i, (gid, mid) in enumerate(ids):
+            if i < len(radius):
+                m.geom_rgba[gid] = rgba[i]
+                m.geom_size[gid, 0] = radius[i]
+                d.mocap_pos[mid] = positions[i]
+            else:
+                m.geom_rgba[gid, 3] = 0.0
+                d.mocap_pos[mid] = HIDDEN_MARKER_POS
+            if now:  # the marker geom sits at its mocap body's origin
+                d.geom_xpos[gid] = d.mocap_pos[mid]

@@ -112,13 +112,12 @@ def render_fps(frames: int = 60, size: int = 256, settings: str = "cheap") -> di
     wrapper.reset()
     sim = wrapper.env.sim
     if settings == "default":
-        wrapper._use_cheap_render_settings = lambda: None
-        ctx = sim._render_context_offscreen
+        from robosuite_sa.render import EnvCamera, context
+
+        wrapper._camera = EnvCamera(wrapper.env, cheap=False)
         sim.model.vis.quality.offsamples = 4
-        ctx.gl_ctx.make_current()
-        ctx.con.free()
-        ctx._set_mujoco_context_and_buffers()
-        ctx.scn.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 1
+        context.rebuild_context(sim)
+        context.offscreen_context(sim).scn.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 1
     state_a = sim.get_state().flatten()
     push = np.zeros(7)
     push[:3] = (0.0, -1.0, 0.6)

@@ -35,15 +35,15 @@ from robosuite_sa.envs._registry import SAEnvMeta
 from robosuite_sa.envs.cameras import OPERATOR_VIEW, add_camera
 from robosuite_sa.envs.goal_markers import GoalMarkersMixin
 from robosuite_sa.envs.observables import task_observables
-from robosuite_sa.envs.render_context import (
+from robosuite_sa.envs.robots import CONTACT_EXCLUDES, check_single_arm, default_gripper
+from robosuite_sa.envs.task_state import TaskStateMixin
+from robosuite_sa.errors import InvalidInput
+from robosuite_sa.render.context import (
     cheap_model_settings,
     cheap_scene_settings,
     release_offscreen_context,
     render_in_own_context,
 )
-from robosuite_sa.envs.robots import CONTACT_EXCLUDES, check_single_arm, default_gripper
-from robosuite_sa.envs.task_state import TaskStateMixin
-from robosuite_sa.errors import InvalidInput
 
 __all__ = ["SharedAutonomyEnv"]
 
@@ -267,7 +267,7 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
         self._add_task_state_joints(self.model.worldbody)
 
     def _initialize_sim(self, xml_string: str | None = None) -> None:
-        # Free the old sim's render context now, in its own GL context (render_context.py),
+        # Free the old sim's render context now, in its own GL context (render/context.py),
         # and build the new model without multisampling before robosuite makes a context.
         release_offscreen_context(getattr(self, "sim", None))
         super()._initialize_sim(xml_string)

@@ -1,34 +1,12 @@
-"""robosuite's offscreen render context, handled so that frames stay right.
+"""Moved to :mod:`robosuite_sa.render.context`; this name stays for the callers that import it."""
 
-robosuite 1.5.2 gives each :class:`~robosuite.utils.binding_utils.MjSim` an offscreen
-``MjRenderContext`` (an OpenGL context plus MuJoCo's ``MjrContext``) and renders into it without
-making it current. Two of its habits break frames:
-
-- A hard reset (robosuite's default) builds a new sim and a new context; the old context, kept
-  alive by a reference cycle, is freed whenever the garbage collector runs (an ``import``
-  is enough). Its ``__del__`` frees the old ``MjrContext`` in whatever GL context is current,
-  which is the new one (the same object names, so it deletes the new framebuffers), and then
-  releases the thread's current context. Later renders read noise or a stale buffer.
-  :func:`release_offscreen_context` frees the old one at once, with its own context current,
-  so that nothing is left for the garbage collector to do.
-- Nothing makes the context current before a render, so with two envs in a process one
-  renders into the other's context: :func:`render_in_own_context` makes a sim's ``render``
-  (which robosuite's camera observations call too) make its context current first, and
-  :func:`render` does so for any sim.
-
-The cheap settings (no multisampling, no reflections; about 3x cheaper on llvmpipe) are set
-before robosuite creates its context: ``offsamples`` in the model (:func:`cheap_model_settings`),
-the reflection flag on the scene of each new context (:func:`cheap_scene_settings`).
-"""
-
-from __future__ import annotations
-
-import logging
-from typing import Any
-
-import mujoco
-import numpy as np
-from numpy.typing import NDArray
+from robosuite_sa.render.context import (
+    cheap_model_settings,
+    cheap_scene_settings,
+    release_offscreen_context,
+    render,
+    render_in_own_context,
+)
 
 __all__ = [
     "cheap_model_settings",
@@ -37,66 +15,3 @@ __all__ = [
     "render",
     "render_in_own_context",
 ]
-
-logger = logging.getLogger(__name__)
-
-
-def cheap_model_settings(model: Any) -> None:
-    """No multisampling in offscreen frames; call before the render context exists.
-
-    Args:
-        model: a ``mujoco.MjModel`` (or robosuite's wrapper of one).
-    """
-    raw = getattr(model, "_model", model)
-    raw.vis.quality.offsamples = 0
-
-
-def cheap_scene_settings(sim: Any) -> None:
-    """Reflections off in the scene of ``sim``'s offscreen context, if it has one."""
-    ctx = getattr(sim, "_render_context_offscreen", None)
-    if ctx is not None:
-        ctx.scn.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
-
-
-def release_offscreen_context(sim: Any) -> None:
-    """Free ``sim``'s offscreen render context now, with its own GL context current.
-
-    Afterwards the context's ``__del__`` (whenever the garbage collector runs it) finds nothing
-    to free, so it cannot delete another context's objects or un-current it.
-    """
-    ctx = getattr(sim, "_render_context_offscreen", None) if sim is not None else None
-    if ctx is None:
-        return
-    gl_ctx = getattr(ctx, "gl_ctx", None)
-    if gl_ctx is not None:
-        gl_ctx.make_current()
-        ctx.con.free()  # resets the MjrContext to defaults: a second free does nothing
-        gl_ctx.free()  # destroys the GL context and forgets it: a second free does nothing
-    sim._render_context_offscreen = None
-    logger.debug("released the offscreen render context of sim %#x", id(sim))
-
-
-def render_in_own_context(sim: Any) -> None:
-    """Make ``sim.render`` make the sim's offscreen context current before it renders."""
-    plain = sim.render
-
-    def render_current(*args: Any, **kwargs: Any) -> Any:
-        ctx = sim._render_context_offscreen
-        if ctx is not None:
-            ctx.gl_ctx.make_current()
-        return plain(*args, **kwargs)
-
-    sim.render = render_current
-
-
-def render(sim: Any, camera: str, width: int, height: int) -> NDArray[np.uint8]:
-    """An upright ``(height, width, 3)`` RGB frame of ``sim`` from ``camera``.
-
-    Makes the sim's offscreen context current first: robosuite renders into whatever context
-    is current, which after another env was made, or a context was freed, is not this one.
-    The returned array is a fresh copy.
-    """
-    ctx = sim._render_context_offscreen
-    ctx.gl_ctx.make_current()
-    frame = sim.render(width=int(width), height=int(height), camera_name=camera)
-    return np.ascontiguousarray(frame[::-1])

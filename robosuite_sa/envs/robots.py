@@ -11,6 +11,7 @@ from robosuite_sa.errors import InvalidConfig
 __all__ = [
     "CONTACT_EXCLUDES",
     "RECOMMENDED_GRIPPERS",
+    "arm_action_indexes",
     "check_single_arm",
     "default_gripper",
     "robot_options",
@@ -115,3 +116,13 @@ def default_gripper(robot: str, kwargs: dict[str, Any]) -> None:
         robot,
         recommended,
     )
+
+
+def arm_action_indexes(robot: Any, arm: str) -> tuple[int, int]:
+    """``(start, end)`` of ``arm``'s part of ``robot``'s flat env action.
+
+    robosuite's composite controller keeps this in a private table
+    (``_action_split_indexes``); this is the one place that reads it.
+    """
+    start, end = robot.composite_controller._action_split_indexes[arm]
+    return int(start), int(end)

@@ -12,9 +12,9 @@ from robosuite.utils import transform_utils as T
 from robosuite.wrappers import Wrapper
 
 from robosuite_sa.assist import AssistConfig, AssistStep, SharedAutonomy
-from robosuite_sa.envs import render_context
-from robosuite_sa.errors import InvalidConfig, InvalidInput, unknown_name
-from robosuite_sa.render import BeliefOverlay, HudState
+from robosuite_sa.envs.robots import arm_action_indexes
+from robosuite_sa.errors import InvalidConfig, InvalidInput
+from robosuite_sa.render import BeliefOverlay, EnvCamera, HudState
 
 __all__ = ["BeliefListener", "SharedAutonomyWrapper", "base_env"]
 
@@ -130,8 +130,7 @@ class SharedAutonomyWrapper(Wrapper):
         self._check_robot()
         self._held_ori: NDArray[np.float64] | None = None
         self._last: AssistStep | None = None
-        self._overlay: BeliefOverlay | None = None
-        self._cheap_context: Any = None
+        self._camera = EnvCamera(self._base)
 
     # ----------------------------------------------------------------------------- set-up
     def _check_robot(self) -> None:
@@ -151,7 +150,7 @@ class SharedAutonomyWrapper(Wrapper):
             raise InvalidConfig(
                 f"the arm's controller must be OSC_POSE with delta input; got {name}"
             )
-        start, end = composite._action_split_indexes[self._arm]
+        start, end = arm_action_indexes(robot, self._arm)
         if end - start != 6:
             raise InvalidConfig(f"expected a 6-D OSC_POSE arm action, got {end - start}-D")
         self._pos = slice(start, start + 3)
@@ -288,47 +287,21 @@ class SharedAutonomyWrapper(Wrapper):
     ) -> NDArray[np.uint8]:
         """The offscreen camera image, upright, with the belief HUD in the modes that show it.
 
+        Drawn by :class:`~robosuite_sa.render.EnvCamera` (no multisampling, no reflections).
+
         Raises:
             InvalidConfig: if the env was made without ``has_offscreen_renderer=True``, or for
                 a size out of [16, 4096].
             UnknownName: for a camera the model does not have, listing those it has.
         """
-        base = self._base
-        if not getattr(base, "has_offscreen_renderer", False):
-            raise InvalidConfig(
-                "render_frame() needs the env made with has_offscreen_renderer=True"
-            )
-        for name, value in (("width", width), ("height", height)):
-            if not 16 <= int(value) <= 4096:
-                raise InvalidConfig(f"`{name}` must be in the range [16, 4096], got {value}")
-        cameras = tuple(base.sim.model.camera_names)
-        if camera not in cameras:
-            raise unknown_name("camera", camera, cameras)
-        self._use_cheap_render_settings()
-        frame = render_context.render(base.sim, camera, int(width), int(height))
-        if overlay and self.config.shows_belief:
-            if self._overlay is None:
-                self._overlay = BeliefOverlay()
-            self._overlay.draw_into(frame, self.hud_state())
-        return frame
+        hud = self.hud_state if overlay and self.config.shows_belief else None
+        return self._camera.frame(camera, width, height, hud=hud)
 
-    def _use_cheap_render_settings(self) -> None:
-        """No multisampling and no reflections: ~3x cheaper on llvmpipe (DESIGN.md).
+    @property
+    def _overlay(self) -> BeliefOverlay | None:
+        """The overlay the HUD is drawn with (made at the first frame that shows it)."""
+        return self._camera.overlay
 
-        The robosuite-sa tasks already build their model and render context this way
-        (:mod:`robosuite_sa.envs.render_context`); for another env, the first frame from a new
-        context rebuilds its ``MjrContext`` through robosuite's own path, with the GL context
-        current (a rebuild without it corrupts every later frame).
-        """
-        sim = self._base.sim
-        ctx = sim._render_context_offscreen
-        if ctx is None or ctx is self._cheap_context:
-            return
-        if sim.model.vis.quality.offsamples != 0:
-            render_context.cheap_model_settings(sim.model)
-            ctx.gl_ctx.make_current()
-            ctx.con.free()
-            ctx._set_mujoco_context_and_buffers()
-            logger.debug("offscreen render context rebuilt with offsamples=0")
-        render_context.cheap_scene_settings(sim)
-        self._cheap_context = ctx
+    @_overlay.setter
+    def _overlay(self, overlay: BeliefOverlay | None) -> None:
+        self._camera.overlay = overlay

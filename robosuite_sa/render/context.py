@@ -1,0 +1,141 @@
+"""robosuite's offscreen render context, handled so that frames stay right.
+
+robosuite 1.5.2 gives each :class:`~robosuite.utils.binding_utils.MjSim` an offscreen
+``MjRenderContext`` (an OpenGL context plus MuJoCo's ``MjrContext``) and renders into it without
+making it current. Two of its habits break frames:
+
+- A hard reset (robosuite's default) builds a new sim and a new context; the old context, kept
+  alive by a reference cycle, is freed whenever the garbage collector runs (an ``import``
+  is enough). Its ``__del__`` frees the old ``MjrContext`` in whatever GL context is current,
+  which is the new one (the same object names, so it deletes the new framebuffers), and then
+  releases the thread's current context. Later renders read noise or a stale buffer.
+  :func:`release_offscreen_context` frees the old one at once, with its own context current,
+  so that nothing is left for the garbage collector to do.
+- Nothing makes the context current before a render, so with two envs in a process one
+  renders into the other's context: :func:`render_in_own_context` makes a sim's ``render``
+  (which robosuite's camera observations call too) make its context current first, and
+  :func:`render` does so for any sim.
+
+The cheap settings (no multisampling, no reflections; about 3x cheaper on llvmpipe) are set
+before robosuite creates its context: ``offsamples`` in the model (:func:`cheap_model_settings`),
+the reflection flag on the scene of each new context (:func:`cheap_scene_settings`). For an
+env that made its context otherwise (not a robosuite-sa task), :func:`use_cheap_settings` sets
+both and rebuilds the context's ``MjrContext`` (:func:`rebuild_context`).
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import Any
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = [
+    "cheap_model_settings",
+    "cheap_scene_settings",
+    "offscreen_context",
+    "rebuild_context",
+    "release_offscreen_context",
+    "render",
+    "render_in_own_context",
+    "use_cheap_settings",
+]
+
+logger = logging.getLogger(__name__)
+
+
+def cheap_model_settings(model: Any) -> None:
+    """No multisampling in offscreen frames; call before the render context exists.
+
+    Args:
+        model: a ``mujoco.MjModel`` (or robosuite's wrapper of one).
+    """
+    raw = getattr(model, "_model", model)
+    raw.vis.quality.offsamples = 0
+
+
+def cheap_scene_settings(sim: Any) -> None:
+    """Reflections off in the scene of ``sim``'s offscreen context, if it has one."""
+    ctx = getattr(sim, "_render_context_offscreen", None)
+    if ctx is not None:
+        ctx.scn.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
+
+
+def offscreen_context(sim: Any) -> Any:
+    """``sim``'s offscreen ``MjRenderContext``, or None before robosuite made one."""
+    return getattr(sim, "_render_context_offscreen", None)
+
+
+def rebuild_context(sim: Any) -> None:
+    """Rebuild the ``MjrContext`` of ``sim``'s offscreen context from the model's settings now.
+
+    With the GL context current: a rebuild without it corrupts every later frame.
+    """
+    ctx = sim._render_context_offscreen
+    ctx.gl_ctx.make_current()
+    ctx.con.free()
+    ctx._set_mujoco_context_and_buffers()
+
+
+def use_cheap_settings(sim: Any) -> Any:
+    """No multisampling and no reflections in ``sim``'s offscreen context; returns the context.
+
+    The robosuite-sa tasks already build their model and context this way; for another env
+    the context's ``MjrContext`` is rebuilt (:func:`rebuild_context`). Returns None (and does
+    nothing) while the sim has no offscreen context.
+    """
+    ctx = offscreen_context(sim)
+    if ctx is None:
+        return None
+    if sim.model.vis.quality.offsamples != 0:
+        cheap_model_settings(sim.model)
+        rebuild_context(sim)
+        logger.debug("offscreen render context rebuilt with offsamples=0")
+    cheap_scene_settings(sim)
+    return ctx
+
+
+def release_offscreen_context(sim: Any) -> None:
+    """Free ``sim``'s offscreen render context now, with its own GL context current.
+
+    Afterwards the context's ``__del__`` (whenever the garbage collector runs it) finds nothing
+    to free, so it cannot delete another context's objects or un-current it.
+    """
+    ctx = getattr(sim, "_render_context_offscreen", None) if sim is not None else None
+    if ctx is None:
+        return
+    gl_ctx = getattr(ctx, "gl_ctx", None)
+    if gl_ctx is not None:
+        gl_ctx.make_current()
+        ctx.con.free()  # resets the MjrContext to defaults: a second free does nothing
+        gl_ctx.free()  # destroys the GL context and forgets it: a second free does nothing
+    sim._render_context_offscreen = None
+    logger.debug("released the offscreen render context of sim %#x", id(sim))
+
+
+def render_in_own_context(sim: Any) -> None:
+    """Make ``sim.render`` make the sim's offscreen context current before it renders."""
+    plain = sim.render
+
+    def render_current(*args: Any, **kwargs: Any) -> Any:
+        ctx = sim._render_context_offscreen
+        if ctx is not None:
+            ctx.gl_ctx.make_current()
+        return plain(*args, **kwargs)
+
+    sim.render = render_current
+
+
+def render(sim: Any, camera: str, width: int, height: int) -> NDArray[np.uint8]:
+    """An upright ``(height, width, 3)`` RGB frame of ``sim`` from ``camera``.
+
+    Makes the sim's offscreen context current first: robosuite renders into whatever context
+    is current, which after another env was made, or a context was freed, is not this one.
+    The returned array is a fresh copy.
+    """
+    ctx = sim._render_context_offscreen
+    ctx.gl_ctx.make_current()
+    frame = sim.render(width=int(width), height=int(height), camera_name=camera)
+    return np.ascontiguousarray(frame[::-1])

@@ -137,6 +137,19 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
     def _phase_from_state(self) -> str:
         """The phase that follows from the previous phase and the simulation state."""
 
+    @abstractmethod
+    def _current_goals(self) -> GoalSet:
+        """The goals computed from the simulation state now (tasks implement this)."""
+
+    @property
+    @abstractmethod
+    def intended_goal(self) -> str:
+        """The name of the goal the task wants now; always one of ``goals().names``."""
+
+    @abstractmethod
+    def _check_success(self) -> bool:
+        """Whether the task is done (robosuite's hook; every step's ``info["success"]``)."""
+
     def _restore_episode(self, meta: dict[str, Any]) -> None:
         """Restore the intent and base poses from :meth:`get_ep_meta` output, if present."""
 
@@ -193,19 +206,6 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
     def forget_goals(self) -> None:
         """Drop the cached :meth:`goals` (after moving objects without stepping)."""
         self._goals_cache = None
-
-    @abstractmethod
-    def _current_goals(self) -> GoalSet:
-        """The goals computed from the simulation state now (tasks implement this)."""
-
-    @property
-    @abstractmethod
-    def intended_goal(self) -> str:
-        """The name of the goal the task wants now; always one of ``goals().names``."""
-
-    @abstractmethod
-    def _check_success(self) -> bool:
-        """Whether the task is done (robosuite's hook; every step's ``info["success"]``)."""
 
     # ----------------------------------------------------------------- task state
     @property

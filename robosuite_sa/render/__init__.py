@@ -9,15 +9,11 @@
 """
 
 from robosuite_sa.render.camera import EnvCamera
+from robosuite_sa.render.hud_state import HudState
+from robosuite_sa.render.layout import GoalRowLayout, HudLayout, Rect
 from robosuite_sa.render.modes import shows_interface
-from robosuite_sa.render.overlay import (
-    BeliefOverlay,
-    GoalRowLayout,
-    HudLayout,
-    HudState,
-    OverlayStyle,
-    Rect,
-)
+from robosuite_sa.render.overlay import BeliefOverlay
+from robosuite_sa.render.style import OverlayStyle
 from robosuite_sa.render.video import VideoRecorder, save_png
 
 __all__ = [

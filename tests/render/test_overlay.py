@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from robosuite_sa.render import BeliefOverlay, HudState, OverlayStyle
 from robosuite_sa.render.glyphs import ELLIPSIS
-from robosuite_sa.render.overlay import CORNERS, LAYOUTS
+from robosuite_sa.render.style import CORNERS, LAYOUTS
 
 from .conftest import FIVE_GOALS, changed, gradient_frame, make_hud, rect_mask
 

@@ -202,14 +202,7 @@ class SharedAutonomyWrapper(Wrapper):
         Raises:
             InvalidInput: for an action of the wrong length or with NaN or inf.
         """
-        try:
-            a = np.array(action, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
-            raise InvalidInput(f"`action` must be numeric of shape ({self._action_dim},)") from exc
-        if a.shape != (self._action_dim,):
-            raise InvalidInput(f"`action` must have shape ({self._action_dim},), got {a.shape}")
-        if not np.isfinite(a).all():
-            raise InvalidInput(f"`action` must be finite (no NaN or inf), got {a.tolist()}")
+        a = self._checked_action(action)
         base = self._base
         # The core infers and steers over the approach targets (where a robot can safely go
         # for each goal), not the goals themselves (the item, the place: what the markers show).
@@ -232,7 +225,32 @@ class SharedAutonomyWrapper(Wrapper):
         for listener in self.belief_listeners:
             listener(out.belief)
         info = dict(info)
-        info["assist"] = {
+        info["assist"] = self._assist_info(out, human, executed, r_base, goals_changed)
+        return obs, reward, done, info
+
+    def _checked_action(self, action: ArrayLike) -> NDArray[np.float64]:
+        """``action`` as our own float64 copy of the env's action shape, finite."""
+        try:
+            a = np.array(action, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise InvalidInput(f"`action` must be numeric of shape ({self._action_dim},)") from exc
+        if a.shape != (self._action_dim,):
+            raise InvalidInput(f"`action` must have shape ({self._action_dim},), got {a.shape}")
+        if not np.isfinite(a).all():
+            raise InvalidInput(f"`action` must be finite (no NaN or inf), got {a.tolist()}")
+        return a
+
+    def _assist_info(
+        self,
+        out: AssistStep,
+        human: NDArray[np.float64],
+        executed: NDArray[np.float64],
+        r_base: NDArray[np.float64],
+        goals_changed: bool,
+    ) -> dict[str, Any]:
+        """``info["assist"]`` of a step (see the class docstring)."""
+        base = self._base
+        return {
             "belief": out.belief_by_name(),
             "goal_names": out.goal_names,
             "alpha": out.alpha,
@@ -247,7 +265,6 @@ class SharedAutonomyWrapper(Wrapper):
             "intended_goal": base.intended_goal,
             "goals_changed": goals_changed,
         }
-        return obs, reward, done, info
 
     def _apply_orientation_hold(
         self, executed: NDArray[np.float64], r_base: NDArray[np.float64]

@@ -53,7 +53,7 @@ def main() -> None:
                 **options,
             )
             phases = run_oracle(env)
-            success = bool(env._check_success())
+            success = env.succeeded
             gripper = type(env.robots[0].gripper["right"]).__name__
             env.close()
             cpu = time.process_time() - started

@@ -219,7 +219,7 @@ def _export_demo(env: Any, src: Any, dst: Any) -> int:
         else:
             following = _reset_to(env, {"states": states[t]})
         rewards.append(float(env.reward()))
-        dones.append(int(t == steps or bool(env._check_success())))
+        dones.append(int(t == steps or env.succeeded))
         next_obs.append(following)
         if t < steps:
             obs.append(following)

@@ -353,7 +353,7 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
                 self._marker_belief = np.full(len(self.goals()), 1.0 / len(self.goals()))
         reward, done, info = super()._post_action(action)
         info["task_phase"] = self._phase
-        info["success"] = bool(self._check_success())
+        info["success"] = self.succeeded
         return reward, done, info
 
     def _setup_observables(self) -> OrderedDict[str, Observable]:
@@ -367,6 +367,12 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
     def _observed_objects(self) -> dict[str, MujocoObject]:
         """The objects whose positions make up the ``object_pos`` observable, in order."""
         return {}
+
+    @property
+    def succeeded(self) -> bool:
+        """Whether the task is done in the current state: what each step's ``info["success"]``
+        reports, readable also after a state restore without a step (export, playback)."""
+        return bool(self._check_success())
 
     @property
     def object_names(self) -> tuple[str, ...]:

@@ -32,7 +32,7 @@ def _snapshot(env: Any, reward: float) -> tuple[str, tuple[str, ...], Any, float
         goals.names,
         goals.positions.copy(),
         float(reward),
-        bool(env._check_success()),
+        env.succeeded,
         env.intended_goal,
     )
 
@@ -46,8 +46,9 @@ def _record(tmp_path: Any, task: str, options: dict[str, Any]) -> tuple[Any, str
     oracle = Oracle(env)
     seen = [_snapshot(env, env.reward())]
     for _ in range(env.horizon):
-        _, reward, _, _ = recorder.step(oracle.act())
+        _, reward, _, info = recorder.step(oracle.act())
         seen.append(_snapshot(env, reward))
+        assert info["success"] == seen[-1][4]  # the public property is what each step reports
         if seen[-1][4]:
             break
     states, xml = recorder.recorded_states(), recorder.model_xml

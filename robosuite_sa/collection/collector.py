@@ -20,6 +20,10 @@ runs through the one loop, :func:`robosuite_sa.episode.run`. The settings and ma
 :mod:`~robosuite_sa.collection.settings`, the env in :mod:`~robosuite_sa.collection.env`, the
 directory's policy and lock in :mod:`~robosuite_sa.collection.directory`, the action sources
 in :mod:`robosuite_sa.sources`, the window in :mod:`robosuite_sa.render.window`.
+
+Why this module is a little over 400 lines: it is one class, the session, whose set-up,
+episodes, saving and run share the session's state (its env, recorder, counters and lock);
+every job that does not need that state has moved to the modules above.
 """
 
 from __future__ import annotations

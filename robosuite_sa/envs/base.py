@@ -10,6 +10,10 @@ reward, and one visual-only marker disc per candidate goal, on the table around 
 Its parts live beside it: the task's state kept in slide joints (:mod:`.task_state`), the belief
 markers (:mod:`.goal_markers`), the observables (:mod:`.observables`) and the registration with
 robosuite (:mod:`._registry`, whose metaclass also makes the hooks here abstract).
+
+Why this module is a little over 400 lines: what is left are robosuite's ``ManipulationEnv``
+hooks (model loading, references, reset, pre/post action, observables, reward) and the tasks'
+abstract hooks, which must be methods of the one class that robosuite registers.
 """
 
 from __future__ import annotations

@@ -19,10 +19,15 @@ import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from robosuite_sa.assist.config import MODES, PRESETS
 from robosuite_sa.errors import InvalidConfig, RobosuiteSAError, unknown_name
 from robosuite_sa.scripts._common import configure_logging, resolve_name
+
+if TYPE_CHECKING:
+    from robosuite_sa.study.executor import Executor
+    from robosuite_sa.study.journal import StudyJournal
 
 __all__ = ["main", "parse_args"]
 
@@ -90,47 +95,15 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
     the checked studies (one per sweep cell) and ``args.outputs`` the files to be written.
     """
     from robosuite_sa.study.executor import EXECUTORS
-    from robosuite_sa.study.journal import read_run
 
     parser = _parser()
     args = parser.parse_args(argv)
     args.executor = resolve_name(parser, "executor", args.executor, EXECUTORS)
     if args.resume is not None:
-        given = [
-            f"--{k}" if k != "study" else "the study"
-            for k in _RUN_OPTIONS
-            if getattr(args, k) is not None
-        ]
-        if given or args.out is not None:
-            parser.error(
-                f"--resume takes the study's options from {args.resume}/run.json; do not give "
-                f"{', '.join(given + (['--out'] if args.out is not None else []))}"
-            )
-        if not args.resume.is_dir():
-            parser.error(f"--resume {args.resume}: no such directory")
-        try:
-            run = read_run(args.resume)
-        except InvalidConfig as exc:
-            parser.error(f"--resume {args.resume}: {exc}")
-        for k in _RUN_OPTIONS:
-            setattr(args, k, run.get(k))
-        args.out = args.resume
+        _take_run_options(parser, args)
     elif args.study is None:
         parser.error("give the study (study1, study2 or sweep), or --resume OUT")
-    if args.participants is not None and args.participants < 1:
-        parser.error(f"--participants must be at least 1, got {args.participants}")
-    if args.workers is not None and args.workers < 1:
-        parser.error(f"--workers must be at least 1, got {args.workers}")
-    if args.address is not None and args.executor != "ray":
-        parser.error("--address is for --executor ray")
-    if args.seed is None:
-        args.seed = 0
-    if not 0 <= args.seed < 2**63:
-        parser.error(f"--seed must be in the range [0, 2**63), got {args.seed}")
-    if args.horizon is None:
-        args.horizon = 1000
-    if args.horizon < 1:
-        parser.error(f"--horizon must be at least 1, got {args.horizon}")
+    _check_numbers(parser, args)
     args.preset = resolve_name(parser, "preset", args.preset or "paper", PRESETS)
     if args.modes:
         args.modes = [resolve_name(parser, "mode", m, MODES) for m in args.modes]
@@ -149,6 +122,49 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
         parser.error(str(exc))
     args.outputs = _SWEEP_OUTPUTS if args.study == "sweep" else _STUDY_OUTPUTS
     return args
+
+
+def _check_numbers(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
+    """The counts, the seed and the horizon in range (seed and horizon defaulted)."""
+    if args.participants is not None and args.participants < 1:
+        parser.error(f"--participants must be at least 1, got {args.participants}")
+    if args.workers is not None and args.workers < 1:
+        parser.error(f"--workers must be at least 1, got {args.workers}")
+    if args.address is not None and args.executor != "ray":
+        parser.error("--address is for --executor ray")
+    if args.seed is None:
+        args.seed = 0
+    if not 0 <= args.seed < 2**63:
+        parser.error(f"--seed must be in the range [0, 2**63), got {args.seed}")
+    if args.horizon is None:
+        args.horizon = 1000
+    if args.horizon < 1:
+        parser.error(f"--horizon must be at least 1, got {args.horizon}")
+
+
+def _take_run_options(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
+    """``--resume OUT``: the study's options from ``OUT/run.json``, none given beside it."""
+    from robosuite_sa.study.journal import read_run
+
+    given = [
+        f"--{k}" if k != "study" else "the study"
+        for k in _RUN_OPTIONS
+        if getattr(args, k) is not None
+    ]
+    if given or args.out is not None:
+        parser.error(
+            f"--resume takes the study's options from {args.resume}/run.json; do not give "
+            f"{', '.join(given + (['--out'] if args.out is not None else []))}"
+        )
+    if not args.resume.is_dir():
+        parser.error(f"--resume {args.resume}: no such directory")
+    try:
+        run = read_run(args.resume)
+    except InvalidConfig as exc:
+        parser.error(f"--resume {args.resume}: {exc}")
+    for k in _RUN_OPTIONS:
+        setattr(args, k, run.get(k))
+    args.out = args.resume
 
 
 def _grid_strings(parser: argparse.ArgumentParser, spec: Sequence[str] | None) -> list[str]:
@@ -267,57 +283,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     configure_logging(logging.WARNING)
     args = parse_args(argv)
-    from robosuite_sa.study.executor import make_executor
-    from robosuite_sa.study.journal import StudyJournal, check_output_dir
-    from robosuite_sa.study.report import write_outputs
-    from robosuite_sa.study.runner import StudyInterrupted, run_study
+    from robosuite_sa.study.runner import StudyInterrupted
 
     started = time.perf_counter()
     prog = "robosuite-sa-study"
-    executor = None
-    try:  # every output checked, and the directory locked, before the first episode
-        check_output_dir(args.out, args.outputs)
-        executor = make_executor(
-            args.executor, workers=args.workers, address=args.address, force=args.force_workers
-        )
-        journal = StudyJournal(args.out, args.run, resume=args.resume is not None)
+    try:
+        executor, journal = _open_run(args)
     except RobosuiteSAError as exc:
-        if executor is not None:
-            executor.close()
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 2
     previous = signal.signal(signal.SIGTERM, _as_interrupt)
     try:
         if journal.done:
             print(f"resuming {args.out}: {len(journal.done)} episode(s) already done")
-        if args.study == "sweep":
-            from robosuite_sa.study.sweep import run_sweep
-
-            paths = run_sweep(
-                _grid(args.grid),
-                out=args.out,
-                participants=args.participants or 4,
-                tasks=[c.task for c in args.specs[0].conditions],
-                modes=list(args.specs[0].modes),
-                seed=args.seed,
-                horizon=args.horizon,
-                preset=args.preset,
-                progress=not args.no_progress,
-                executor=executor,
-                journal=journal,
-            )
-        else:
-            spec = args.specs[0]
-            print(
-                f"robosuite-sa study {spec.name}: {spec.participants} participants, "
-                f"{len(spec.conditions)} task variant(s), modes {', '.join(spec.modes)}, "
-                f"executor {executor.name}, {executor.workers or 'all'} worker(s)"
-            )
-            result = run_study(
-                spec, progress=not args.no_progress, executor=executor, journal=journal
-            )
-            paths = write_outputs(result, args.out)
-            print((args.out / "report.md").read_text())
+        paths = _run(args, executor, journal)
     except StudyInterrupted as exc:
         print(f"{prog}: {exc}; {_resume_hint(args.out)}", file=sys.stderr)
         return 130 if isinstance(exc.__cause__, KeyboardInterrupt) else 1
@@ -335,6 +314,59 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{name:>14}: {path}")
     print(f"wall time: {time.perf_counter() - started:.1f} s")
     return 0
+
+
+def _open_run(args: argparse.Namespace) -> tuple[Executor, StudyJournal]:
+    """Every output checked, the executor started and the directory locked, before the first
+    episode; on an error nothing is left open."""
+    from robosuite_sa.study.executor import make_executor
+    from robosuite_sa.study.journal import StudyJournal, check_output_dir
+
+    executor = None
+    try:
+        check_output_dir(args.out, args.outputs)
+        executor = make_executor(
+            args.executor, workers=args.workers, address=args.address, force=args.force_workers
+        )
+        journal = StudyJournal(args.out, args.run, resume=args.resume is not None)
+    except RobosuiteSAError:
+        if executor is not None:
+            executor.close()
+        raise
+    return executor, journal
+
+
+def _run(args: argparse.Namespace, executor: Executor, journal: StudyJournal) -> dict[str, Path]:
+    """Run the sweep or the study, write its outputs (and print a study's report)."""
+    if args.study == "sweep":
+        from robosuite_sa.study.sweep import run_sweep
+
+        return run_sweep(
+            _grid(args.grid),
+            out=args.out,
+            participants=args.participants or 4,
+            tasks=[c.task for c in args.specs[0].conditions],
+            modes=list(args.specs[0].modes),
+            seed=args.seed,
+            horizon=args.horizon,
+            preset=args.preset,
+            progress=not args.no_progress,
+            executor=executor,
+            journal=journal,
+        )
+    from robosuite_sa.study.report import write_outputs
+    from robosuite_sa.study.runner import run_study
+
+    spec = args.specs[0]
+    print(
+        f"robosuite-sa study {spec.name}: {spec.participants} participants, "
+        f"{len(spec.conditions)} task variant(s), modes {', '.join(spec.modes)}, "
+        f"executor {executor.name}, {executor.workers or 'all'} worker(s)"
+    )
+    result = run_study(spec, progress=not args.no_progress, executor=executor, journal=journal)
+    paths = write_outputs(result, args.out)
+    print((args.out / "report.md").read_text())
+    return paths
 
 
 if __name__ == "__main__":

@@ -214,11 +214,7 @@ def claims(
             continue
         rate = {m: by_mode[m]["successes"] / by_mode[m]["n"] for m in [*assisted, "teleop"]}
         entry["success_at_least_teleop"] = all(rate[m] >= rate["teleop"] for m in assisted)
-        fewer = {}
-        for m in assisted:
-            b = by_mode[m]["both_with_teleop"]
-            mine, ref = b["total_inputs"]["mean"], b["total_inputs_teleop"]["mean"]
-            fewer[m] = (1.0 - mine / ref) if b["n"] and ref > 0 else math.nan
+        fewer = {m: _inputs_saved(by_mode[m]["both_with_teleop"]) for m in assisted}
         entry["inputs_saved_vs_teleop"] = fewer
         finite = [v for v in fewer.values() if math.isfinite(v)]
         entry["fewer_inputs_than_teleop"] = all(v > 0 for v in finite) if finite else None
@@ -226,29 +222,39 @@ def claims(
             entry["aligned_30pct_fewer"] = fewer["aligned"] >= 0.30
         others = [m for m in assisted if m != "aligned"]
         if "aligned" in assisted and others:
-            sig = []
-            for m in others:
-                t = next(
-                    (
-                        t
-                        for t in tests_completed
-                        if str(t.get(group, t.get("task"))) == g
-                        and {t["a"], t["b"]}
-                        == {
-                            "aligned",
-                            m,
-                        }
-                    ),
-                    None,
-                )
-                if t is None or not math.isfinite(t["p"]):
-                    sig.append(False)
-                    continue
-                diff = t["mean_diff"] if t["a"] == "aligned" else -t["mean_diff"]
-                sig.append(diff < 0 and t["p"] < 0.01)
-            entry["aligned_fewest_p01"] = all(sig)
+            entry["aligned_fewest_p01"] = all(
+                _aligned_fewer_p01(_find_test(tests_completed, group, g, m)) for m in others
+            )
         out.append(entry)
     return out
+
+
+def _inputs_saved(both: dict[str, Any]) -> float:
+    """The share of teleop's inputs a mode saves on the episodes both completed (nan: none)."""
+    mine, ref = both["total_inputs"]["mean"], both["total_inputs_teleop"]["mean"]
+    return (1.0 - mine / ref) if both["n"] and ref > 0 else math.nan
+
+
+def _find_test(
+    tests: Sequence[dict[str, Any]], group: str, g: str, other: str
+) -> dict[str, Any] | None:
+    """The test of ``aligned`` against ``other`` in group ``g``, in either order, if any."""
+    return next(
+        (
+            t
+            for t in tests
+            if str(t.get(group, t.get("task"))) == g and {t["a"], t["b"]} == {"aligned", other}
+        ),
+        None,
+    )
+
+
+def _aligned_fewer_p01(test: dict[str, Any] | None) -> bool:
+    """Whether ``test`` says ``aligned`` needs fewer inputs, with p < 0.01."""
+    if test is None or not math.isfinite(test["p"]):
+        return False
+    diff = test["mean_diff"] if test["a"] == "aligned" else -test["mean_diff"]
+    return diff < 0 and test["p"] < 0.01
 
 
 def _yes(x: Any) -> str:
@@ -278,55 +284,9 @@ def render_report(
     tests_completed: list[dict[str, Any]] | None = None,
 ) -> str:
     """The markdown report: setup, success and effort against teleop, tests, the paper."""
-    spec, rows = result.spec, result.rows
-    lines = [
-        f"# {spec.name}: simulated participants",
-        "",
-        f"{spec.participants} simulated participants x {len(spec.conditions)} task variant(s) "
-        f"x {len(spec.modes)} modes ({', '.join(spec.modes)}), paired, in randomised order; "
-        f"seed {spec.seed}, horizon {spec.horizon} steps, preset `{spec.preset}`; "
-        f"{len(rows)} episodes in {result.wall_time_s / 60:.1f} min with {result.workers} "
-        "worker(s). Operator model and its assumptions: docs/study.md.",
-        "",
-        "## Success, and effort on completed episodes",
-        "",
-        "Inputs: total user inputs (the stick sampled every 0.02 s), mean +- SEM. *Completed*: "
-        "over the episodes this mode completed. *Both with teleop*: over the episodes that this "
-        "mode and `teleop` both completed (same participant and condition), this mode's mean "
-        "beside teleop's.",
-        "",
-        f"| {group} | mode | success | inputs (all) | inputs (completed) | time (s, completed) "
-        "| n both | inputs: mode / teleop | time: mode / teleop |",
-        "|---|---|---|---|---|---|---|---|---|",
-    ]
-    for e in summary["summary"]:
-        c, b = e["completed"], e["both_with_teleop"]
-        lines.append(
-            f"| {e[group]} | {e['mode']} | {e['successes']}/{e['n']} | "
-            f"{e['total_inputs']['mean']:.0f} +- {e['total_inputs']['sem']:.0f} | "
-            f"{_f(c['total_inputs']['mean'], 0)} +- {_f(c['total_inputs']['sem'], 0)} | "
-            f"{_f(c['task_time_s']['mean'], 1)} | {b['n']} | "
-            f"{_f(b['total_inputs']['mean'], 0)} / {_f(b['total_inputs_teleop']['mean'], 0)} | "
-            f"{_f(b['task_time_s']['mean'], 1)} / {_f(b['task_time_s_teleop']['mean'], 1)} |"
-        )
+    lines = [*_setup_lines(result), *_summary_table(summary["summary"], group)]
     if summary.get("claims"):
-        lines += [
-            "",
-            "## Does the assistance help? (issue 11's targets)",
-            "",
-            f"| {group} | success >= teleop (every assisted mode) | fewer inputs than teleop "
-            "(completed by both) | inputs saved vs teleop | aligned >= 30 % fewer | aligned "
-            "fewest, p < 0.01 vs each |",
-            "|---|---|---|---|---|---|",
-        ]
-        for c in summary["claims"]:
-            saved = c.get("inputs_saved_vs_teleop", {})
-            saved_s = ", ".join(f"{m} {_f(100 * v, 0)} %" for m, v in saved.items()) or "n/a"
-            lines.append(
-                f"| {c[group]} | {_yes(c.get('success_at_least_teleop'))} | "
-                f"{_yes(c.get('fewer_inputs_than_teleop'))} | {saved_s} | "
-                f"{_yes(c.get('aligned_30pct_fewer'))} | {_yes(c.get('aligned_fewest_p01'))} |"
-            )
+        lines += _claims_table(summary["claims"], group)
     lines += [
         "",
         "## Paired tests on total inputs, all episodes (t < 0: fewer with the first mode)",
@@ -343,37 +303,7 @@ def render_report(
             *_tests_table(tests_completed, group),
         ]
     lines += ["", "## Beside the paper", ""]
-    paper = PAPER.get(spec.name, [])
-    if not paper:
-        lines.append("The paper has no matching study.")
-    for ref in paper:
-        fewer = ref["fewer"]
-        task = "ReachCube" if ref["group"] == "all layouts" else ref["group"]
-        for t in tests:
-            if (
-                t.get("task") != task
-                or fewer not in (t["a"], t["b"])
-                or "teleop"
-                in (
-                    t["a"],
-                    t["b"],
-                )
-            ):
-                continue
-            if group == "condition" and t.get("condition") != t.get("task"):
-                continue  # the pooled test only, as the paper's
-            other = t["b"] if t["a"] == fewer else t["a"]
-            sign = -1.0 if t["a"] == fewer else 1.0  # as the paper: t of (other - fewer)
-            m_fewer = t["mean_a"] if t["a"] == fewer else t["mean_b"]
-            m_other = t["mean_b"] if t["a"] == fewer else t["mean_a"]
-            lines.append(
-                f"- **{ref['group']}**, {fewer} vs {other}: paper t({ref['df']}) = {ref['t']}, "
-                f"p {ref['p']}, fewer inputs with {fewer}. Here t({t['df']}) = "
-                f"{_f(sign * t['t'])} ({other} minus {fewer}), p = {_f(t['p'])} "
-                f"(Wilcoxon p = {_f(t['p_wilcoxon'])}), mean inputs "
-                f"{_f(m_fewer, 0)} with {fewer} vs {_f(m_other, 0)} with {other}: "
-                f"**{agreement(fewer, t)}**."
-            )
+    lines += _paper_lines(result.spec.name, tests, group)
     lines += [
         "",
         "The paper does not say which baseline its Study 2 t-tests compare against; both are",
@@ -383,3 +313,106 @@ def render_report(
         "",
     ]
     return "\n".join(lines)
+
+
+def _setup_lines(result: StudyResult) -> list[str]:
+    """The report's title and the paragraph saying what ran."""
+    spec = result.spec
+    return [
+        f"# {spec.name}: simulated participants",
+        "",
+        f"{spec.participants} simulated participants x {len(spec.conditions)} task variant(s) "
+        f"x {len(spec.modes)} modes ({', '.join(spec.modes)}), paired, in randomised order; "
+        f"seed {spec.seed}, horizon {spec.horizon} steps, preset `{spec.preset}`; "
+        f"{len(result.rows)} episodes in {result.wall_time_s / 60:.1f} min with "
+        f"{result.workers} worker(s). Operator model and its assumptions: docs/study.md.",
+    ]
+
+
+def _summary_table(summary: Sequence[dict[str, Any]], group: str) -> list[str]:
+    """Success, and inputs and time on completed episodes, per group and mode."""
+    lines = [
+        "",
+        "## Success, and effort on completed episodes",
+        "",
+        "Inputs: total user inputs (the stick sampled every 0.02 s), mean +- SEM. *Completed*: "
+        "over the episodes this mode completed. *Both with teleop*: over the episodes that this "
+        "mode and `teleop` both completed (same participant and condition), this mode's mean "
+        "beside teleop's.",
+        "",
+        f"| {group} | mode | success | inputs (all) | inputs (completed) | time (s, completed) "
+        "| n both | inputs: mode / teleop | time: mode / teleop |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for e in summary:
+        c, b = e["completed"], e["both_with_teleop"]
+        lines.append(
+            f"| {e[group]} | {e['mode']} | {e['successes']}/{e['n']} | "
+            f"{e['total_inputs']['mean']:.0f} +- {e['total_inputs']['sem']:.0f} | "
+            f"{_f(c['total_inputs']['mean'], 0)} +- {_f(c['total_inputs']['sem'], 0)} | "
+            f"{_f(c['task_time_s']['mean'], 1)} | {b['n']} | "
+            f"{_f(b['total_inputs']['mean'], 0)} / {_f(b['total_inputs_teleop']['mean'], 0)} | "
+            f"{_f(b['task_time_s']['mean'], 1)} / {_f(b['task_time_s_teleop']['mean'], 1)} |"
+        )
+    return lines
+
+
+def _claims_table(answers: Sequence[dict[str, Any]], group: str) -> list[str]:
+    """The answers of :func:`claims`, one row per group."""
+    lines = [
+        "",
+        "## Does the assistance help? (issue 11's targets)",
+        "",
+        f"| {group} | success >= teleop (every assisted mode) | fewer inputs than teleop "
+        "(completed by both) | inputs saved vs teleop | aligned >= 30 % fewer | aligned "
+        "fewest, p < 0.01 vs each |",
+        "|---|---|---|---|---|---|",
+    ]
+    for c in answers:
+        saved = c.get("inputs_saved_vs_teleop", {})
+        saved_s = ", ".join(f"{m} {_f(100 * v, 0)} %" for m, v in saved.items()) or "n/a"
+        lines.append(
+            f"| {c[group]} | {_yes(c.get('success_at_least_teleop'))} | "
+            f"{_yes(c.get('fewer_inputs_than_teleop'))} | {saved_s} | "
+            f"{_yes(c.get('aligned_30pct_fewer'))} | {_yes(c.get('aligned_fewest_p01'))} |"
+        )
+    return lines
+
+
+def _paper_lines(study: str, tests: Sequence[dict[str, Any]], group: str) -> list[str]:
+    """Each of the paper's tests for ``study`` beside ours, and whether they agree."""
+    paper = PAPER.get(study, [])
+    if not paper:
+        return ["The paper has no matching study."]
+    lines = []
+    for ref in paper:
+        fewer = ref["fewer"]
+        task = "ReachCube" if ref["group"] == "all layouts" else ref["group"]
+        for t in tests:
+            if (
+                t.get("task") != task
+                or fewer not in (t["a"], t["b"])
+                or "teleop" in (t["a"], t["b"])
+            ):
+                continue
+            if group == "condition" and t.get("condition") != t.get("task"):
+                continue  # the pooled test only, as the paper's
+            lines.append(_paper_line(ref, t))
+    return lines
+
+
+def _paper_line(ref: dict[str, Any], t: dict[str, Any]) -> str:
+    """One of the paper's tests (``ref``) and ours (``t``) on the same pair of modes."""
+    fewer = ref["fewer"]
+    other = t["b"] if t["a"] == fewer else t["a"]
+    sign = -1.0 if t["a"] == fewer else 1.0  # as the paper: t of (other - fewer)
+    m_fewer = t["mean_a"] if t["a"] == fewer else t["mean_b"]
+    m_other = t["mean_b"] if t["a"] == fewer else t["mean_a"]
+    return (
+        f"- **{ref['group']}**, {fewer} vs {other}: paper t({ref['df']}) = {ref['t']}, "
+        f"p {ref['p']}, fewer inputs with {fewer}. Here t({t['df']}) = "
+        f"{_f(sign * t['t'])} ({other} minus {fewer}), p = {_f(t['p'])} "
+        f"(Wilcoxon p = {_f(t['p_wilcoxon'])}), mean inputs "
+        f"{_f(m_fewer, 0)} with {fewer} vs {_f(m_other, 0)} with {other}: "
+        f"**{agreement(fewer, t)}**."
+    )

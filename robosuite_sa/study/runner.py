@@ -263,25 +263,19 @@ def run_studies(
     """
     from tqdm import tqdm
 
-    from robosuite_sa.study.journal import episode_key, trace_from_entry
-
     names = [s.name for s in specs]
     if len(set(names)) != len(names):
         raise InvalidConfig(f"study names must differ, got {names}")
     own_executor = executor is None
     if executor is None:
         executor = LocalExecutor(workers)
-    jobs: list[tuple[int, str, EpisodeSpec]] = []
-    for k, spec in enumerate(specs):
-        for ep in sorted(build_episodes(spec), key=lambda e: (e.order, e.participant)):
-            jobs.append((k, episode_key(spec.name, ep), ep))
+    jobs = _jobs(specs)
     todo = jobs
     if journal is not None:
         for _, key, ep in jobs:
             journal.check(key, ep)
         todo = [j for j in jobs if j[1] not in journal.done]
     started = time.perf_counter()
-    fresh: dict[str, tuple[dict[str, Any], EpisodeTrace]] = {}
     bar = tqdm(
         total=len(jobs),
         initial=len(jobs) - len(todo),
@@ -290,15 +284,7 @@ def run_studies(
         disable=not progress,
     )
     try:
-        for i, (row, trace) in executor.run([ep for _, _, ep in todo]):
-            _, key, ep = todo[i]
-            if journal is not None:
-                journal.append(key, ep, row, trace)
-            else:
-                fresh[key] = (row, trace)
-            if on_episode is not None:
-                on_episode(row)
-            bar.update()
+        fresh = _run_jobs(executor, todo, journal, on_episode, bar.update)
     except (KeyboardInterrupt, WorkerDied) as exc:
         if journal is None:
             raise
@@ -314,34 +300,82 @@ def run_studies(
         if own_executor:
             executor.close()
     wall = time.perf_counter() - started
-    results = []
+    return [
+        _study_result(k, spec, jobs, journal, fresh, wall, executor) for k, spec in enumerate(specs)
+    ]
+
+
+#: One episode to run: the index of its study, its journal key, its spec.
+_Job = tuple[int, str, EpisodeSpec]
+
+
+def _jobs(specs: Sequence[StudySpec]) -> list[_Job]:
+    """Every study's episodes, each study's in its order of runs."""
+    from robosuite_sa.study.journal import episode_key
+
+    jobs: list[_Job] = []
     for k, spec in enumerate(specs):
-        mine: list[tuple[dict[str, Any], EpisodeTrace]] = []
-        for kk, key, _ in jobs:
-            if kk != k:
-                continue
-            if journal is not None:
-                entry = journal.done[key]
-                mine.append((entry["row"], trace_from_entry(entry)))
-            else:
-                mine.append(fresh[key])
-        mine.sort(key=lambda rt, spec=spec: _sort_key(rt[0], spec))
-        params = [
-            spec.distribution.sample(
-                np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(p, 0)))
-            )
-            for p in range(spec.participants)
-        ]
-        logger.info("%s: %d episodes in %.1f s", spec.name, len(mine), wall)
-        results.append(
-            StudyResult(
-                spec=spec,
-                rows=[r for r, _ in mine],
-                traces=[t for _, t in mine],
-                participants=params,
-                wall_time_s=wall,
-                workers=executor.workers or getattr(executor, "last_workers", 0),
-                executor=executor.name,
-            )
+        for ep in sorted(build_episodes(spec), key=lambda e: (e.order, e.participant)):
+            jobs.append((k, episode_key(spec.name, ep), ep))
+    return jobs
+
+
+def _run_jobs(
+    executor: Executor,
+    todo: Sequence[_Job],
+    journal: StudyJournal | None,
+    on_episode: Callable[[dict[str, Any]], None] | None,
+    tick: Callable[[], Any],
+) -> dict[str, tuple[dict[str, Any], EpisodeTrace]]:
+    """Run ``todo`` and keep each result: in the journal if any, else in the dict returned."""
+    fresh: dict[str, tuple[dict[str, Any], EpisodeTrace]] = {}
+    for i, (row, trace) in executor.run([ep for _, _, ep in todo]):
+        _, key, ep = todo[i]
+        if journal is not None:
+            journal.append(key, ep, row, trace)
+        else:
+            fresh[key] = (row, trace)
+        if on_episode is not None:
+            on_episode(row)
+        tick()
+    return fresh
+
+
+def _study_result(
+    k: int,
+    spec: StudySpec,
+    jobs: Sequence[_Job],
+    journal: StudyJournal | None,
+    fresh: dict[str, tuple[dict[str, Any], EpisodeTrace]],
+    wall: float,
+    executor: Executor,
+) -> StudyResult:
+    """Study ``k``'s rows and traces (from the journal if any, else ``fresh``), sorted."""
+    from robosuite_sa.study.journal import trace_from_entry
+
+    mine: list[tuple[dict[str, Any], EpisodeTrace]] = []
+    for kk, key, _ in jobs:
+        if kk != k:
+            continue
+        if journal is not None:
+            entry = journal.done[key]
+            mine.append((entry["row"], trace_from_entry(entry)))
+        else:
+            mine.append(fresh[key])
+    mine.sort(key=lambda rt: _sort_key(rt[0], spec))
+    params = [
+        spec.distribution.sample(
+            np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(p, 0)))
         )
-    return results
+        for p in range(spec.participants)
+    ]
+    logger.info("%s: %d episodes in %.1f s", spec.name, len(mine), wall)
+    return StudyResult(
+        spec=spec,
+        rows=[r for r, _ in mine],
+        traces=[t for _, t in mine],
+        participants=params,
+        wall_time_s=wall,
+        workers=executor.workers or getattr(executor, "last_workers", 0),
+        executor=executor.name,
+    )

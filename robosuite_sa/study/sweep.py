@@ -21,7 +21,7 @@ import numpy as np
 from robosuite_sa.operators.model import ParticipantDistribution
 from robosuite_sa.study.executor import Executor
 from robosuite_sa.study.journal import StudyJournal
-from robosuite_sa.study.runner import Condition, StudySpec, run_studies
+from robosuite_sa.study.runner import Condition, StudyResult, StudySpec, run_studies
 from robosuite_sa.study.stats import paired_ttest
 
 __all__ = ["DEFAULT_GRID", "plot_sweep", "run_sweep"]
@@ -55,54 +55,25 @@ def run_sweep(
     """
     out.mkdir(parents=True, exist_ok=True)
     names = list(grid)
-    specs: list[StudySpec] = []
-    for values in itertools.product(*(grid[n] for n in names)):
-        fixed = dict(zip(names, (float(v) for v in values), strict=True))
-        specs.append(
-            StudySpec(
-                name="sweep " + ", ".join(f"{k}={v:g}" for k, v in fixed.items()),
-                conditions=tuple(Condition(t, t) for t in tasks),
-                modes=tuple(modes),
-                participants=participants,
-                seed=seed,
-                horizon=horizon,
-                preset=preset,
-                distribution=ParticipantDistribution.with_fixed(**fixed),
-            )
+    specs = [
+        StudySpec(
+            name="sweep " + ", ".join(f"{k}={v:g}" for k, v in fixed.items()),
+            conditions=tuple(Condition(t, t) for t in tasks),
+            modes=tuple(modes),
+            participants=participants,
+            seed=seed,
+            horizon=horizon,
+            preset=preset,
+            distribution=ParticipantDistribution.with_fixed(**fixed),
         )
+        for fixed in _cells(grid)
+    ]
     results = run_studies(
         specs, workers=workers, progress=progress, executor=executor, journal=journal
     )
-    cells: list[dict[str, Any]] = []
-    for spec, result in zip(specs, results, strict=True):
-        fixed = dict(spec.distribution.fixed)
-        first, last = modes[0], modes[-1]
-        by = {(r["participant"], r["condition"], r["mode"]): r for r in result.rows}
-        keys = sorted({(r["participant"], r["condition"]) for r in result.rows})
-        a = [by[(*k, last)]["total_inputs"] for k in keys]
-        b = [by[(*k, first)]["total_inputs"] for k in keys]
-        test = paired_ttest(a, b)
-        per_mode: dict[str, float] = {}
-        for m in modes:  # every mode's success and mean inputs, not only the two compared
-            per_mode[f"success_{m}"] = float(np.mean([by[(*k, m)]["success"] for k in keys]))
-            per_mode[f"inputs_{m}"] = float(np.mean([by[(*k, m)]["total_inputs"] for k in keys]))
-        cells.append(
-            {
-                **fixed,
-                "a": last,
-                "b": first,
-                **test,
-                "success_a": float(np.mean([by[(*k, last)]["success"] for k in keys])),
-                "success_b": float(np.mean([by[(*k, first)]["success"] for k in keys])),
-                **per_mode,
-            }
-        )
+    cells = [_cell(result, modes) for result in results]
     paths = {"csv": out / "sweep.csv", "json": out / "sweep.json"}
-    with paths["csv"].open("w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=list(cells[0]), lineterminator="\n")
-        writer.writeheader()
-        for c in cells:
-            writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in c.items()})
+    _write_csv(cells, paths["csv"])
     paths["json"].write_text(
         json.dumps({"grid": grid, "cells": cells, "wall_time_s": results[0].wall_time_s}, indent=1)
         + "\n"
@@ -110,6 +81,61 @@ def run_sweep(
     if len(names) == 2:
         paths["png"] = plot_sweep(cells, names, out / "sweep.png")
     paths["md"] = out / "sweep.md"
+    paths["md"].write_text(_markdown(cells, names, participants, tasks, modes))
+    return paths
+
+
+def _cells(grid: dict[str, Sequence[float]]) -> list[dict[str, float]]:
+    """Every combination of the grid's values, as ``{field: value}``."""
+    names = list(grid)
+    return [
+        dict(zip(names, (float(v) for v in values), strict=True))
+        for values in itertools.product(*(grid[n] for n in names))
+    ]
+
+
+def _cell(result: StudyResult, modes: Sequence[str]) -> dict[str, Any]:
+    """One cell's figures: its pinned values, the paired test of the last mode against the
+    first on total inputs, both modes' success rates, and every mode's success and inputs."""
+    fixed = dict(result.spec.distribution.fixed)
+    first, last = modes[0], modes[-1]
+    by = {(r["participant"], r["condition"], r["mode"]): r for r in result.rows}
+    keys = sorted({(r["participant"], r["condition"]) for r in result.rows})
+    a = [by[(*k, last)]["total_inputs"] for k in keys]
+    b = [by[(*k, first)]["total_inputs"] for k in keys]
+    test = paired_ttest(a, b)
+    per_mode: dict[str, float] = {}
+    for m in modes:  # every mode's success and mean inputs, not only the two compared
+        per_mode[f"success_{m}"] = float(np.mean([by[(*k, m)]["success"] for k in keys]))
+        per_mode[f"inputs_{m}"] = float(np.mean([by[(*k, m)]["total_inputs"] for k in keys]))
+    return {
+        **fixed,
+        "a": last,
+        "b": first,
+        **test,
+        "success_a": float(np.mean([by[(*k, last)]["success"] for k in keys])),
+        "success_b": float(np.mean([by[(*k, first)]["success"] for k in keys])),
+        **per_mode,
+    }
+
+
+def _write_csv(cells: list[dict[str, Any]], path: Path) -> None:
+    """``sweep.csv``: one row per cell, floats to 6 significant digits."""
+    with path.open("w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(cells[0]), lineterminator="\n")
+        writer.writeheader()
+        for c in cells:
+            writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in c.items()})
+
+
+def _markdown(
+    cells: list[dict[str, Any]],
+    names: list[str],
+    participants: int,
+    tasks: Sequence[str],
+    modes: Sequence[str],
+) -> str:
+    """``sweep.md``: the compared pair per cell, then every mode per cell."""
     lines = [
         f"# Sensitivity sweep over {' x '.join(names)}",
         "",
@@ -148,8 +174,7 @@ def run_sweep(
             + " | ".join(f"{c[f'success_{m}']:.0%}, {c[f'inputs_{m}']:.0f}" for m in modes)
             + " |"
         )
-    paths["md"].write_text("\n".join(lines) + "\n")
-    return paths
+    return "\n".join(lines) + "\n"
 
 
 def plot_sweep(cells: list[dict[str, Any]], names: list[str], path: Path) -> Path:

@@ -150,11 +150,34 @@ def gather(directory: str | Path, keep: Keep = "success", *, lock: bool = True) 
 
 
 def _gather(directory: Path, keep: Keep) -> GatherResult:
-    import h5py
     import robosuite
 
     episodes_dir = directory / EPISODES_DIR
     removed = _remove_partials(directory, episodes_dir)
+    readable, damaged = _read_episodes(episodes_dir)
+    _check_one_env(readable, episodes_dir)
+    chosen = [(p, a) for p, a, ok in readable if ok or keep == "all"]
+    skipped = len(readable) - len(chosen)
+    out = directory / DEMO_FILE
+    if out.exists():
+        _check_nothing_lost(out, chosen, episodes_dir, keep)
+    if not chosen:
+        logger.warning("no episode in %s qualifies (keep=%s); nothing written", episodes_dir, keep)
+        return GatherResult(None, 0, len(readable), skipped, tuple(damaged), tuple(removed))
+    session = chosen[0][1]
+    version = session.get("repository_version", robosuite.__version__)
+    atomic_write_hdf5(out, lambda f: _fill_demo(f, chosen, session, version))
+    logger.info("wrote %s: %d demos from %d episode files", out, len(chosen), len(readable))
+    return GatherResult(out, len(chosen), len(readable), skipped, tuple(damaged), tuple(removed))
+
+
+def _read_episodes(
+    episodes_dir: Path,
+) -> tuple[list[tuple[Path, dict[str, str], bool]], list[Path]]:
+    """The episode files as ``(path, session attributes, success)``, and the damaged ones
+    (logged and left out)."""
+    import h5py
+
     readable: list[tuple[Path, dict[str, str], bool]] = []
     damaged: list[Path] = []
     for _, path in list_episode_files(episodes_dir):
@@ -167,6 +190,13 @@ def _gather(directory: Path, keep: Keep) -> GatherResult:
             damaged.append(path)
             continue
         readable.append((path, attrs, success))
+    return readable, damaged
+
+
+def _check_one_env(
+    readable: Sequence[tuple[Path, dict[str, str], bool]], episodes_dir: Path
+) -> None:
+    """Refuse episode files from different envs or env settings (one demo.hdf5, one env)."""
     envs = {(a["env"], a["env_info"]) for _, a, _ in readable}
     if len(envs) > 1:
         by_env: dict[str, list[str]] = {}
@@ -176,50 +206,50 @@ def _gather(directory: Path, keep: Keep) -> GatherResult:
             f"the episode files in {episodes_dir} come from different envs or env settings "
             f"({json.dumps(by_env)}); one demo.hdf5 holds one env: move the others away"
         )
-    chosen = [(p, a) for p, a, ok in readable if ok or keep == "all"]
-    skipped = len(readable) - len(chosen)
-    out = directory / DEMO_FILE
-    if out.exists():
-        kept_names = {p.name for p, _ in chosen}
-        lost = [
-            f"{demo} ({source or 'no `episode` attribute'})"
-            for demo, source in _existing_sources(out)
-            if source not in kept_names
-        ]
-        if lost:
-            raise DemoFileError(
-                f"{out} exists and rebuilding it from {episodes_dir} with keep={keep!r} would "
-                f"drop {', '.join(lost)}; move it away or gather with --keep all"
-            )
-    if not chosen:
-        logger.warning("no episode in %s qualifies (keep=%s); nothing written", episodes_dir, keep)
-        return GatherResult(None, 0, len(readable), skipped, tuple(damaged), tuple(removed))
-    session = chosen[0][1]
-    version = session.get("repository_version", robosuite.__version__)
 
-    def fill(f: Any) -> None:
-        data = f.create_group("data")
-        total = 0
-        for number, (path, _) in enumerate(chosen, start=1):
-            with h5py.File(path, "r") as src:
-                name = f"demo_{number}"
-                src.copy(src[EPISODE_GROUP], data, name=name)
-                data[name].attrs["episode"] = path.name
-                total += int(data[name].attrs["num_samples"])
-        now = datetime.datetime.now()
-        data.attrs["date"] = f"{now.month}-{now.day}-{now.year}"
-        data.attrs["time"] = f"{now.hour}:{now.minute}:{now.second}"
-        data.attrs["repository_version"] = version
-        data.attrs["env"] = session["env"]
-        data.attrs["env_info"] = session["env_info"]
-        data.attrs["env_args"] = robomimic_env_args(
-            session["env"], session["env_info"], version, session.get("env_kwargs")
+
+def _check_nothing_lost(
+    out: Path, chosen: Sequence[tuple[Path, dict[str, str]]], episodes_dir: Path, keep: Keep
+) -> None:
+    """Refuse to rebuild ``out`` if a demo in it would not come back from ``chosen``."""
+    kept_names = {p.name for p, _ in chosen}
+    lost = [
+        f"{demo} ({source or 'no `episode` attribute'})"
+        for demo, source in _existing_sources(out)
+        if source not in kept_names
+    ]
+    if lost:
+        raise DemoFileError(
+            f"{out} exists and rebuilding it from {episodes_dir} with keep={keep!r} would "
+            f"drop {', '.join(lost)}; move it away or gather with --keep all"
         )
-        data.attrs["total"] = total
 
-    atomic_write_hdf5(out, fill)
-    logger.info("wrote %s: %d demos from %d episode files", out, len(chosen), len(readable))
-    return GatherResult(out, len(chosen), len(readable), skipped, tuple(damaged), tuple(removed))
+
+def _fill_demo(
+    f: Any, chosen: Sequence[tuple[Path, dict[str, str]]], session: dict[str, str], version: str
+) -> None:
+    """Write robosuite's demo layout into the open file ``f``: ``data/demo_N`` copied from
+    the chosen episode files, and the session's attributes on ``data``."""
+    import h5py
+
+    data = f.create_group("data")
+    total = 0
+    for number, (path, _) in enumerate(chosen, start=1):
+        with h5py.File(path, "r") as src:
+            name = f"demo_{number}"
+            src.copy(src[EPISODE_GROUP], data, name=name)
+            data[name].attrs["episode"] = path.name
+            total += int(data[name].attrs["num_samples"])
+    now = datetime.datetime.now()
+    data.attrs["date"] = f"{now.month}-{now.day}-{now.year}"
+    data.attrs["time"] = f"{now.hour}:{now.minute}:{now.second}"
+    data.attrs["repository_version"] = version
+    data.attrs["env"] = session["env"]
+    data.attrs["env_info"] = session["env_info"]
+    data.attrs["env_args"] = robomimic_env_args(
+        session["env"], session["env_info"], version, session.get("env_kwargs")
+    )
+    data.attrs["total"] = total
 
 
 def describe(result: GatherResult) -> Sequence[str]:

@@ -211,47 +211,58 @@ def check_demo_values(group: Any, where: str) -> None:
     Raises:
         DemoFileError: naming the demo and the first dataset or attribute that is wrong.
     """
-    import json
+    for name, (ndim, kind) in _STEP_KINDS.items():
+        _check_dataset(group, name, ndim, kind, where)
+    _check_demo_attrs(group, where)
 
+
+def _check_dataset(group: Any, name: str, ndim: int, kind: str, where: str) -> None:
+    """``group[name]`` has ``ndim`` dimensions and holds ``kind`` (``s`` strings, ``b`` flags,
+    else finite numbers; see :func:`check_demo_values` for ``belief`` and ``alpha``)."""
     import numpy as np
 
-    for name, (ndim, kind) in _STEP_KINDS.items():
-        dataset = group[name]
-        if dataset.ndim != ndim:
+    dataset = group[name]
+    if dataset.ndim != ndim:
+        raise DemoFileError(
+            f"{where}: `{name}` has {dataset.ndim} dimension(s) (shape {dataset.shape}); "
+            f"it must have {ndim}"
+        )
+    dtype = dataset.dtype
+    if kind == "s":
+        if dtype.kind not in "SUO":
+            raise DemoFileError(f"{where}: `{name}` must hold strings, it holds {dtype}")
+        return
+    if kind == "b":
+        if dtype.kind not in "biu":
+            raise DemoFileError(f"{where}: `{name}` must hold flags, it holds {dtype}")
+        return
+    if dtype.kind not in "fiu":
+        raise DemoFileError(f"{where}: `{name}` must hold numbers, it holds {dtype}")
+    values = np.asarray(dataset[()], dtype=np.float64)
+    bad = ~np.isfinite(values)
+    if name == "belief":
+        names = np.asarray(group["goal_names"][()])
+        if names.shape != values.shape:
             raise DemoFileError(
-                f"{where}: `{name}` has {dataset.ndim} dimension(s) (shape {dataset.shape}); "
-                f"it must have {ndim}"
+                f"{where}: `belief` has shape {values.shape} but `goal_names` {names.shape}"
             )
-        dtype = dataset.dtype
-        if kind == "s":
-            if dtype.kind not in "SUO":
-                raise DemoFileError(f"{where}: `{name}` must hold strings, it holds {dtype}")
-            continue
-        if kind == "b":
-            if dtype.kind not in "biu":
-                raise DemoFileError(f"{where}: `{name}` must hold flags, it holds {dtype}")
-            continue
-        if dtype.kind not in "fiu":
-            raise DemoFileError(f"{where}: `{name}` must hold numbers, it holds {dtype}")
-        values = np.asarray(dataset[()], dtype=np.float64)
-        bad = ~np.isfinite(values)
-        if name == "belief":
-            names = np.asarray(group["goal_names"][()])
-            if names.shape != values.shape:
-                raise DemoFileError(
-                    f"{where}: `belief` has shape {values.shape} but `goal_names` {names.shape}"
-                )
-            padding = np.vectorize(lambda x: len(x) == 0, otypes=[bool])(names)
-            bad = np.where(padding, ~np.isnan(values), bad)
-            values = np.where(padding, 0.0, values)
-        if bad.any():
-            row = int(np.argwhere(bad)[0][0])
-            raise DemoFileError(
-                f"{where}: `{name}` holds {int(bad.sum())} NaN or infinite value(s) (first at "
-                f"step {row}); the demo is damaged"
-            )
-        if name in ("alpha", "belief") and ((values < 0) | (values > 1)).any():
-            raise DemoFileError(f"{where}: `{name}` holds values outside [0, 1]")
+        padding = np.vectorize(lambda x: len(x) == 0, otypes=[bool])(names)
+        bad = np.where(padding, ~np.isnan(values), bad)
+        values = np.where(padding, 0.0, values)
+    if bad.any():
+        row = int(np.argwhere(bad)[0][0])
+        raise DemoFileError(
+            f"{where}: `{name}` holds {int(bad.sum())} NaN or infinite value(s) (first at "
+            f"step {row}); the demo is damaged"
+        )
+    if name in ("alpha", "belief") and ((values < 0) | (values > 1)).any():
+        raise DemoFileError(f"{where}: `{name}` holds values outside [0, 1]")
+
+
+def _check_demo_attrs(group: Any, where: str) -> None:
+    """``ep_meta`` (if present) and ``assist_config`` are JSON objects; ``model_file`` is XML."""
+    import json
+
     for attr in ("ep_meta", "assist_config"):
         if attr not in group.attrs:
             continue

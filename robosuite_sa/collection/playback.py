@@ -139,6 +139,8 @@ def playback_demo(
 ) -> PlaybackResult:
     """Restore or replay one demo group (``f["data/demo_N"]``) in ``env``.
 
+    Success is what every step's ``info["success"]`` says (a robosuite-sa task puts it there).
+
     Args:
         env: an env made from the file's ``env_info`` (:func:`make_playback_env`).
         group: the open demo group.
@@ -149,6 +151,37 @@ def playback_demo(
     Raises:
         DemoFileError: if the group lacks part of the layout, or its states or actions do
             not fit the env (another robot or task).
+    """
+    steps, states, actions = _load_demo(env, group, name)
+    sink = frame_sink if frame_sink is not None else _no_frames
+    if use_actions:
+        worst, worst_step, succeeded = _replay_actions(env, states, actions, sink)
+    else:
+        worst, worst_step, succeeded = _restore_states(env, states, actions, sink)
+    if worst > 1e-6:
+        logger.warning("%s: playback diverged by %.3g at step %d", name, worst, worst_step)
+    return PlaybackResult(
+        demo=name,
+        steps=steps,
+        use_actions=use_actions,
+        max_divergence=worst,
+        worst_step=worst_step,
+        recorded_success=bool(group.attrs["success"]),
+        replayed_success=succeeded,
+    )
+
+
+def _no_frames(t: int, env: Any) -> None:
+    """The frame sink of a playback without a video."""
+
+
+def _load_demo(
+    env: Any, group: Any, name: str
+) -> tuple[int, NDArray[np.float64], NDArray[np.float64]]:
+    """Check ``group``, reset ``env`` to its model and return its steps, states and actions.
+
+    Raises:
+        DemoFileError: as :func:`playback_demo`.
     """
     steps = check_demo_group(group, name)
     check_demo_values(group, name)  # NaN, strings or 1-D where numbers belong: a clear error
@@ -167,44 +200,56 @@ def playback_demo(
             f"{name}: states of size {states.shape[1]} and actions of size {actions.shape[1]} "
             f"do not fit the env from `env_info` (state {state_size}, action {env.action_dim})"
         )
+    return steps, states, actions
+
+
+def _step_succeeds(env: Any, action: NDArray[np.float64]) -> bool:
+    """Step ``env`` with ``action``; whether the task reports success after it."""
+    _, _, _, info = env.step(action)
+    return bool(info["success"])
+
+
+def _divergence(env: Any, state: NDArray[np.float64]) -> float:
+    """The largest absolute difference between the sim's flattened state and ``state``."""
+    return float(np.max(np.abs(env.sim.get_state().flatten() - state)))
+
+
+def _replay_actions(
+    env: Any, states: NDArray[np.float64], actions: NDArray[np.float64], sink: FrameSink
+) -> tuple[float, int, bool]:
+    """From ``states[0]``, the actions open loop: the largest divergence from the recorded
+    states, its step, and whether the task succeeded at any step."""
     worst, worst_step = 0.0, 0
     succeeded = False
-    if use_actions:
-        _set_state(env, states[0])
-        if frame_sink is not None:
-            frame_sink(0, env)
-        for t, action in enumerate(actions[:-1]):
-            env.step(action)
-            succeeded = succeeded or bool(env._check_success())
-            error = float(np.max(np.abs(env.sim.get_state().flatten() - states[t + 1])))
+    _set_state(env, states[0])
+    sink(0, env)
+    for t, action in enumerate(actions[:-1]):
+        succeeded = _step_succeeds(env, action) or succeeded
+        error = _divergence(env, states[t + 1])
+        if error > worst:
+            worst, worst_step = error, t + 1
+        sink(t + 1, env)
+    # the state after the last action is not recorded (robosuite)
+    succeeded = _step_succeeds(env, actions[-1]) or succeeded
+    return worst, worst_step, succeeded
+
+
+def _restore_states(
+    env: Any, states: NDArray[np.float64], actions: NDArray[np.float64], sink: FrameSink
+) -> tuple[float, int, bool]:
+    """Every recorded state restored in turn, each followed by its action: the largest
+    one-step divergence, its step, and whether the task succeeded after any step."""
+    steps = len(states)
+    worst, worst_step = 0.0, 0
+    succeeded = False
+    for t in range(steps):
+        _set_state(env, states[t])
+        sink(t, env)
+        if t + 1 < steps:
+            succeeded = _step_succeeds(env, actions[t]) or succeeded
+            error = _divergence(env, states[t + 1])
             if error > worst:
                 worst, worst_step = error, t + 1
-            if frame_sink is not None:
-                frame_sink(t + 1, env)
-        env.step(actions[-1])  # the state after the last action is not recorded (robosuite)
-        succeeded = succeeded or bool(env._check_success())
-    else:
-        for t in range(steps):
-            _set_state(env, states[t])
-            if frame_sink is not None:
-                frame_sink(t, env)
-            if t + 1 < steps:
-                env.step(actions[t])
-                succeeded = succeeded or bool(env._check_success())
-                error = float(np.max(np.abs(env.sim.get_state().flatten() - states[t + 1])))
-                if error > worst:
-                    worst, worst_step = error, t + 1
-        _set_state(env, states[-1])
-        env.step(actions[-1])
-        succeeded = succeeded or bool(env._check_success())
-    if worst > 1e-6:
-        logger.warning("%s: playback diverged by %.3g at step %d", name, worst, worst_step)
-    return PlaybackResult(
-        demo=name,
-        steps=steps,
-        use_actions=use_actions,
-        max_divergence=worst,
-        worst_step=worst_step,
-        recorded_success=bool(group.attrs["success"]),
-        replayed_success=succeeded,
-    )
+    _set_state(env, states[-1])
+    succeeded = _step_succeeds(env, actions[-1]) or succeeded
+    return worst, worst_step, succeeded

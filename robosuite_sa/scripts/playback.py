@@ -70,45 +70,26 @@ def run_playback(args: argparse.Namespace) -> list[Any]:
     """
     import h5py
 
-    from robosuite_sa.collection import DemoFileError, check_hdf5
-    from robosuite_sa.collection.playback import hud_at, make_playback_env, playback_demo
+    from robosuite_sa.collection import DemoFileError
+    from robosuite_sa.collection.playback import make_playback_env, playback_demo
 
-    summary = check_hdf5(args.file)
-    demos = list(summary.demos)
-    if args.demo is not None:
-        name = f"demo_{args.demo}"
-        if name not in demos:
-            raise DemoFileError(f"{args.file} has no {name}; it holds {', '.join(demos)}")
-        demos = [name]
+    demos = _chosen_demos(args)
     results = []
     with h5py.File(args.file, "r") as f:
         env = make_playback_env(f["data"].attrs, offscreen=args.video is not None)
-        video = None
+        video = overlay = None
         try:
-            sink = None
             if args.video is not None:
-                from robosuite_sa.envs import render_context
                 from robosuite_sa.render import BeliefOverlay, VideoRecorder
 
                 video = VideoRecorder(args.video, fps=env.control_freq)
                 overlay = None if args.no_overlay else BeliefOverlay()
-
-                def sink(t: int, sim_env: Any, group: Any = None) -> None:
-                    frame = render_context.render(sim_env.sim, args.camera, args.size, args.size)
-                    if overlay is not None:
-                        overlay.draw_into(frame, hud_at(current["group"], t))
-                    video.add_frame(frame)
-
-            current: dict[str, Any] = {}
             for name in demos:
-                current["group"] = f["data"][name]
+                group = f["data"][name]
+                sink = None if video is None else _frame_sink(args, group, video, overlay)
                 try:
                     result = playback_demo(
-                        env,
-                        f["data"][name],
-                        use_actions=args.use_actions,
-                        frame_sink=sink,
-                        name=name,
+                        env, group, use_actions=args.use_actions, frame_sink=sink, name=name
                     )
                 except DemoFileError as exc:
                     raise DemoFileError(f"{args.file}: {exc}") from exc
@@ -118,6 +99,38 @@ def run_playback(args: argparse.Namespace) -> list[Any]:
                 video.close()
             env.close()
     return results
+
+
+def _chosen_demos(args: argparse.Namespace) -> list[str]:
+    """The demos of ``args.file`` to play back: all, or the one ``--demo`` names.
+
+    Raises:
+        DemoFileError: for a corrupt file, or a ``--demo`` it does not hold.
+    """
+    from robosuite_sa.collection import DemoFileError, check_hdf5
+
+    demos = list(check_hdf5(args.file).demos)
+    if args.demo is None:
+        return demos
+    name = f"demo_{args.demo}"
+    if name not in demos:
+        raise DemoFileError(f"{args.file} has no {name}; it holds {', '.join(demos)}")
+    return [name]
+
+
+def _frame_sink(args: argparse.Namespace, group: Any, video: Any, overlay: Any) -> Any:
+    """A frame sink that renders the camera, draws the HUD of ``group`` at that step (unless
+    ``overlay`` is None) and adds the frame to ``video``."""
+    from robosuite_sa.collection.playback import hud_at
+    from robosuite_sa.envs import render_context
+
+    def sink(t: int, sim_env: Any) -> None:
+        frame = render_context.render(sim_env.sim, args.camera, args.size, args.size)
+        if overlay is not None:
+            overlay.draw_into(frame, hud_at(group, t))
+        video.add_frame(frame)
+
+    return sink
 
 
 def main(argv: Sequence[str] | None = None) -> int:

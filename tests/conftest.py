@@ -23,3 +23,63 @@ import signal
 
 if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
     signal.signal(signal.SIGINT, signal.default_int_handler)
+
+# The shared fixtures and the marker guard.
+from collections.abc import Iterator
+
+import pytest
+import sim_guard
+
+_GUARD_SITE = str(Path(__file__).parent / "_sim_guard_site")
+
+
+@pytest.fixture
+def quit_pygame() -> Iterator[None]:
+    """Shut SDL down after the test, so no virtual pad, window or event leaks into the next
+    one (a module uses it with ``pytestmark = pytest.mark.usefixtures("quit_pygame")``)."""
+    yield
+    import pygame
+
+    pygame.quit()
+
+
+#: Fixtures (in tests/*/conftest.py) that build a MuJoCo model: a test that requests one is
+#: marked ``sim`` here, before ``-m`` deselects, so their many users need not each say so.
+SIM_FIXTURES = frozenset({"lift_env", "make_lift", "reach_env", "sim_collection", "playback_env"})
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    for item in items:
+        if SIM_FIXTURES & set(getattr(item, "fixturenames", ())):
+            item.add_marker(pytest.mark.sim)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None) -> Iterator[None]:
+    """Around a test and its fixtures' setup and teardown: without the ``sim`` marker building
+    a MuJoCo model fails, without ``render`` opening a render context does, here and in the
+    Python processes the test starts (tests/sim_guard.py)."""
+    sim = item.get_closest_marker("sim") is not None
+    render = item.get_closest_marker("render") is not None
+    if sim and render:
+        yield
+        return
+    import mujoco
+
+    undo = sim_guard.install(mujoco, sim=sim, render=render, test=item.nodeid)
+    saved = {k: os.environ.get(k) for k in (sim_guard.NO_SIM, sim_guard.NO_RENDER, "PYTHONPATH")}
+    if not sim:
+        os.environ[sim_guard.NO_SIM] = item.nodeid
+    if not render:
+        os.environ[sim_guard.NO_RENDER] = item.nodeid
+    os.environ["PYTHONPATH"] = os.pathsep.join(p for p in (_GUARD_SITE, saved["PYTHONPATH"]) if p)
+    try:
+        yield
+    finally:
+        undo()
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v

@@ -97,6 +97,7 @@ def test_belief_streams_name_their_goals(sim_collection: tuple[Path, Any]) -> No
         np.testing.assert_array_equal(actions[:, 6], human[:, 6])
 
 
+@pytest.mark.render  # robosuite.make's default flags make the offscreen renderer
 def test_env_info_makes_the_env_after_importing_robosuite_sa(
     sim_collection: tuple[Path, Any],
 ) -> None:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-
 import numpy as np
 import pygame
 import pytest
@@ -12,10 +10,8 @@ from robosuite_sa.collection import keyboard_source
 
 
 @pytest.fixture(autouse=True)
-def _display() -> Iterator[None]:
+def _display(quit_pygame: None) -> None:
     pygame.display.init()  # SDL's dummy video driver (tests/conftest.py): no window
-    yield
-    pygame.quit()
 
 
 @pytest.mark.parametrize(

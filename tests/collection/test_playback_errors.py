@@ -132,7 +132,12 @@ def _env_info_of_another_env(f: Any) -> None:
             "demo.hdf5: demo_1: `states` holds",
             ["--use-actions"],
         ),
-        (lambda f: _nan_belief(f["data/demo_1"]), "`belief` holds 1 NaN", ["--video"]),
+        pytest.param(
+            lambda f: _nan_belief(f["data/demo_1"]),
+            "`belief` holds 1 NaN",
+            ["--video"],
+            marks=pytest.mark.render,
+        ),
         (lambda f: _xml_that_does_not_load(f["data/demo_1"]), "does not load", []),
         (_env_info_of_no_env, "does not make an env robosuite knows ('NoSuchEnv')", []),
         (_env_info_of_another_env, "does not load in the env from `env_info`", []),

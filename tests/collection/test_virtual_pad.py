@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import h5py
 import numpy as np
-import pygame
 import pytest
 
 from robosuite_sa.collection import (
@@ -20,13 +18,7 @@ from robosuite_sa.collection import (
 )
 from robosuite_sa.devices import Gamepad, VirtualPad
 
-pytestmark = pytest.mark.sim
-
-
-@pytest.fixture(autouse=True)
-def _quit_pygame() -> Iterator[None]:
-    yield
-    pygame.quit()
+pytestmark = [pytest.mark.sim, pytest.mark.usefixtures("quit_pygame")]
 
 
 class ScriptedPad(GamepadSource):

@@ -5,30 +5,18 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator
 from typing import Any
 
-import pygame
 import pytest
+from helpers import make_env
 
 
 @pytest.fixture(autouse=True)
-def _quit_pygame() -> Iterator[None]:
+def _quit_pygame(quit_pygame: None) -> None:
     """Shut SDL down after every test, so no virtual pad or event leaks into the next one."""
-    yield
-    pygame.quit()
 
 
 def _make_lift() -> Any:
     """A headless Lift/Panda env with robosuite's default (OSC_POSE) controller."""
-    import robosuite as suite
-
-    return suite.make(
-        "Lift",
-        robots="Panda",
-        has_renderer=False,
-        has_offscreen_renderer=False,
-        use_camera_obs=False,
-        ignore_done=True,
-        control_freq=20,
-    )
+    return make_env("Lift", ignore_done=True, control_freq=20)
 
 
 @pytest.fixture

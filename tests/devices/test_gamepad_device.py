@@ -424,15 +424,9 @@ def test_levels_survive_another_consumer_draining_the_queue(lift_env: Any) -> No
 
 @pytest.mark.sim
 def test_dpad_switches_between_two_robots() -> None:
-    import robosuite as suite
+    from helpers import make_env
 
-    env = suite.make(
-        "TwoArmLift",
-        robots=["Panda", "Panda"],
-        has_renderer=False,
-        has_offscreen_renderer=False,
-        use_camera_obs=False,
-    )
+    env = make_env("TwoArmLift", robots=["Panda", "Panda"])
     try:
         with VirtualPad() as pad:
             gamepad = make_gamepad(env)

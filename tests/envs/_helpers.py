@@ -5,21 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-import robosuite as suite
+from helpers import make_env
 
-import robosuite_sa  # noqa: F401  (registers the tasks)
 from robosuite_sa.envs.oracle import Oracle
 
-
-def make_env(name: str, robots: str = "Panda", **kwargs: Any) -> Any:
-    """A headless env without cameras unless asked for."""
-    opts: dict[str, Any] = {
-        "has_renderer": False,
-        "has_offscreen_renderer": False,
-        "use_camera_obs": False,
-    }
-    opts.update(kwargs)
-    return suite.make(name, robots=robots, **opts)
+__all__ = ["Trace", "distinct", "make_env", "run_oracle_trace"]
 
 
 @dataclass
@@ -40,12 +30,12 @@ def run_oracle_trace(env: Any) -> Trace:
     oracle = Oracle(env)
     trace = Trace()
     for _ in range(env.horizon):
-        _, reward, done, _ = env.step(oracle.act())
+        _, reward, done, info = env.step(oracle.act())
         goals = env.goals()
         trace.phases.append(env.task_phase)
         trace.intended.append(env.intended_goal)
         trace.goal_names.append(goals.names)
-        trace.success.append(bool(env._check_success()))
+        trace.success.append(bool(info["success"]))
         trace.rewards.append(float(reward))
         if trace.success[-1] or done:
             trace.done = done

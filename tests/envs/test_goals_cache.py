@@ -4,23 +4,17 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import robosuite as suite
 
 import robosuite_sa  # noqa: F401
+
+from ._helpers import make_env
 
 pytestmark = pytest.mark.sim
 
 
 @pytest.fixture(scope="module")
 def env():
-    env = suite.make(
-        "Seasoning",
-        robots="Panda",
-        has_renderer=False,
-        has_offscreen_renderer=False,
-        use_camera_obs=False,
-        seed=3,
-    )
+    env = make_env("Seasoning", seed=3)
     env.reset()
     return env
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from robosuite_sa.envs import robot_options
 
 
@@ -10,6 +12,7 @@ def test_ur5e_gets_the_robotiq140_and_panda_its_default() -> None:
     assert robot_options("Panda") == {}
 
 
+@pytest.mark.sim
 def test_collection_env_info_carries_the_gripper() -> None:
     import json
 

@@ -58,15 +58,9 @@ def test_reset_with_a_seed_is_reproducible(env_id: str) -> None:
 
 
 def test_the_wrapper_says_which_order_to_use_around_gymnasium() -> None:
-    import robosuite as suite
+    from helpers import make_env
 
-    env = suite.make(
-        "ReachCube",
-        robots="Panda",
-        has_renderer=False,
-        has_offscreen_renderer=False,
-        use_camera_obs=False,
-    )
+    env = make_env("ReachCube")
     with pytest.raises(InvalidConfig, match=r"GymWrapper\(SharedAutonomyWrapper\(env\)\)"):
         SharedAutonomyWrapper(GymWrapper(env))
     with pytest.raises(UnknownName, match="aligned"):

@@ -48,6 +48,8 @@ def test_names_are_case_insensitive() -> None:
     assert (cfg.task, cfg.mode, cfg.robot) == ("Drink", "aligned", "UR5e")
 
 
+@pytest.mark.sim
+@pytest.mark.render
 def test_demo_result_counts_inputs_from_the_operator(tmp_path) -> None:
     # A mode that never lets go: every non-zero stick sample counts.
     result = demo.run_demo(

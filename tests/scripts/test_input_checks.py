@@ -51,16 +51,9 @@ def test_kitchen_jitter_of_the_wrong_kind_is_named() -> None:
 
 @pytest.mark.sim
 def test_reach_cube_accepts_a_numpy_layout() -> None:
-    import robosuite as suite
+    from helpers import make_env
 
-    env = suite.make(
-        "ReachCube",
-        robots="Panda",
-        layout=np.int64(1),
-        has_renderer=False,
-        has_offscreen_renderer=False,
-        use_camera_obs=False,
-    )
+    env = make_env("ReachCube", layout=np.int64(1))
     try:
         assert env.layout == 1 and type(env.layout) is int
     finally:

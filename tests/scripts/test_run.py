@@ -11,7 +11,6 @@ from typing import Any
 import h5py
 import imageio.v2 as imageio
 import numpy as np
-import pygame
 import pytest
 
 from robosuite_sa.devices import Gamepad, VirtualPad
@@ -19,11 +18,7 @@ from robosuite_sa.envs import TASKS
 from robosuite_sa.envs.oracle import Oracle
 from robosuite_sa.run import main, run_module
 
-
-@pytest.fixture(autouse=True)
-def _quit_pygame() -> Any:
-    yield
-    pygame.quit()
+pytestmark = pytest.mark.usefixtures("quit_pygame")
 
 
 @pytest.mark.sim

@@ -5,17 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pygame
 import pytest
-import robosuite as suite
+from helpers import make_env
 
 import robosuite_sa  # noqa: F401
 from robosuite_sa import AssistConfig, SharedAutonomyWrapper
 from robosuite_sa.scripts import teleop
 
-
-@pytest.fixture(autouse=True)
-def _quit_pygame():
-    yield
-    pygame.quit()
+pytestmark = pytest.mark.usefixtures("quit_pygame")
 
 
 def test_without_a_display_it_says_so_and_exits_non_zero(monkeypatch, capsys) -> None:
@@ -33,18 +29,12 @@ def test_unknown_device_lists_the_allowed(capsys) -> None:
 
 @pytest.fixture(scope="module")
 def wrapper():
-    env = suite.make(
-        "ReachCube",
-        robots="Panda",
-        has_renderer=False,
-        has_offscreen_renderer=True,
-        use_camera_obs=False,
-        ignore_done=True,
-        layout=0,
-    )
+    env = make_env("ReachCube", has_offscreen_renderer=True, ignore_done=True, layout=0)
     return SharedAutonomyWrapper(env, AssistConfig.paper("teleop"))
 
 
+@pytest.mark.sim
+@pytest.mark.render
 def test_keyboard_loop_moves_the_robot_and_resets(wrapper) -> None:
     pygame.display.init()
     surface = pygame.display.set_mode((64, 64))
@@ -68,6 +58,8 @@ def test_keyboard_loop_moves_the_robot_and_resets(wrapper) -> None:
     assert keys.action() is None and keys.quit_requested
 
 
+@pytest.mark.sim
+@pytest.mark.render
 def test_gamepad_loop_through_the_sdl_virtual_pad(wrapper) -> None:
     from robosuite_sa.devices import Gamepad, VirtualPad
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import robosuite as suite
+from helpers import make_env
 
 import robosuite_sa  # noqa: F401  (registers the tasks)
 from robosuite_sa import AssistConfig
@@ -29,16 +29,7 @@ def tilt_deg(env, name: str) -> float:
 @pytest.fixture(scope="module", params=["Panda", "UR5e"])
 def wrapped(request):
     kw = {"gripper_types": "Robotiq140Gripper"} if request.param == "UR5e" else {}
-    env = suite.make(
-        "Seasoning",
-        robots=request.param,
-        has_renderer=False,
-        has_offscreen_renderer=False,
-        use_camera_obs=False,
-        horizon=10_000,
-        seed=3,
-        **kw,
-    )
+    env = make_env("Seasoning", robots=request.param, horizon=10_000, seed=3, **kw)
     return SharedAutonomyWrapper(env, AssistConfig.paper("aligned")), request.param
 
 
@@ -104,10 +95,7 @@ def test_a_cube_is_approached_from_above_and_never_pushed() -> None:
         for e in build_episodes(study_preset("study1"))
         if (e.participant, e.condition, e.mode) == (2, "ReachCube/1", "communication")
     )
-    env = suite.make(
-        "ReachCube", robots="Panda", has_renderer=False, has_offscreen_renderer=False,
-        use_camera_obs=False, layout=1, seed=0,
-    )  # fmt: skip
+    env = make_env("ReachCube", layout=1, seed=0)
     env.reset()
     goals, targets = env.goals(), env.assist_targets()
     eef = env.eef_pos()

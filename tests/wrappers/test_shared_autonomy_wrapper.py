@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from types import SimpleNamespace
 
+import helpers
 import numpy as np
 import pytest
-import robosuite as suite
 from robosuite.utils import transform_utils as T
 from robosuite.wrappers import Wrapper
 
@@ -20,15 +20,7 @@ pytestmark = pytest.mark.sim
 
 
 def make_env(task: str = "Seasoning", robot: str = "Panda", seed: int = 0, **kw):
-    kw.setdefault("has_offscreen_renderer", False)
-    return suite.make(
-        task,
-        robots=robot,
-        has_renderer=False,
-        use_camera_obs=False,
-        seed=seed,
-        **kw,
-    )
+    return helpers.make_env(task, robots=robot, seed=seed, **kw)
 
 
 class ActionRecorder(Wrapper):
@@ -51,6 +43,7 @@ def aligned():
     return wrapper, recorder
 
 
+@pytest.mark.render
 def test_step_returns_robosuite_tuple_and_assist_info(aligned) -> None:
     wrapper, _ = aligned
     wrapper.reset()
@@ -215,6 +208,7 @@ def test_markers_follow_the_belief_only_in_modes_that_show_it(monkeypatch) -> No
             assert calls and all(c is None for c in calls)
 
 
+@pytest.mark.render
 def test_render_frame_has_the_hud_only_in_modes_that_show_it(aligned) -> None:
     wrapper, _ = aligned
     wrapper.reset()
@@ -233,6 +227,7 @@ def test_render_frame_has_the_hud_only_in_modes_that_show_it(aligned) -> None:
     )
 
 
+@pytest.mark.render
 def test_render_frame_rejects_unknown_cameras_and_missing_renderer(aligned) -> None:
     wrapper, _ = aligned
     with pytest.raises(ValueError, match=r"unknown camera .topview.; allowed: .*frontview"):
@@ -243,6 +238,7 @@ def test_render_frame_rejects_unknown_cameras_and_missing_renderer(aligned) -> N
         no_render.render_frame()
 
 
+@pytest.mark.render  # the `aligned` wrapper's env has an offscreen renderer
 @pytest.mark.parametrize(
     ("action", "words"),
     [
@@ -260,13 +256,7 @@ def test_bad_actions_are_named(aligned, action, words) -> None:
 
 
 def test_env_without_the_sa_api_is_refused() -> None:
-    lift = suite.make(
-        "Lift",
-        robots="Panda",
-        has_renderer=False,
-        has_offscreen_renderer=False,
-        use_camera_obs=False,
-    )
+    lift = helpers.make_env("Lift")
     with pytest.raises(InvalidConfig, match=r"lacks the shared-autonomy API.*Seasoning"):
         SharedAutonomyWrapper(lift)
 

@@ -53,7 +53,7 @@ def test_the_report_states_the_tests_of_this_runs_episodes(first_run) -> None:
 
     from scipy import stats
 
-    from robosuite_sa.study.report import _f
+    from robosuite_sa.study.report_md import _f
 
     with open(first_run / "episodes.csv") as fh:
         rows = list(csv.DictReader(fh))

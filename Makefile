@@ -11,7 +11,7 @@ export SDL_VIDEODRIVER ?= dummy
 export SDL_AUDIODRIVER ?= dummy
 export PYNPUT_BACKEND ?= dummy
 
-.PHONY: demo core-demo test lint bench install clean
+.PHONY: demo core-demo test test-fast lint bench install clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -32,6 +32,10 @@ lint: $(VENV)/.installed
 
 test: lint
 	$(PY) -m pytest
+
+# The fast subset: no MuJoCo model is built (the markers are enforced, see tests/sim_guard.py).
+test-fast: $(VENV)/.installed
+	$(PY) -m pytest -m "not sim"
 
 bench: $(VENV)/.installed
 	for b in benchmarks/bench_*.py; do echo "== $$b"; $(PY) $$b || exit 1; done

@@ -122,7 +122,7 @@ def _frame_sink(args: argparse.Namespace, group: Any, video: Any, overlay: Any) 
     """A frame sink that renders the camera, draws the HUD of ``group`` at that step (unless
     ``overlay`` is None) and adds the frame to ``video``."""
     from robosuite_sa.collection.playback import hud_at
-    from robosuite_sa.envs import render_context
+    from robosuite_sa.render import context as render_context
 
     def sink(t: int, sim_env: Any) -> None:
         frame = render_context.render(sim_env.sim, args.camera, args.size, args.size)

@@ -31,39 +31,31 @@ EPISODES = (
 def run(
     task: str, options: tuple, mode: str, env_seed: int, op_seed: int, steps: int
 ) -> np.ndarray:
-    """The operator's actions over ``steps`` control steps of one seeded episode."""
-    import robosuite as suite
-
-    import robosuite_sa  # noqa: F401  (registers the tasks)
+    """The operator's actions over ``steps`` control steps of one seeded episode (it goes on
+    after success: the comparison wants the same number of steps on both checkouts)."""
+    from robosuite_sa import episode
     from robosuite_sa.assist import AssistConfig
     from robosuite_sa.operators import ParticipantDistribution, SimulatedOperator
+    from robosuite_sa.sources import SimSource
+    from robosuite_sa.study.episode import make_env
     from robosuite_sa.wrappers import SharedAutonomyWrapper
 
-    env = suite.make(
-        task,
-        robots="Panda",
-        has_renderer=False,
-        has_offscreen_renderer=False,
-        use_camera_obs=False,
-        horizon=steps,
-        **dict(options),
-    )
-    env.reseed(env_seed)
+    env = make_env(task, options, steps)
     config = AssistConfig.preset("paper", mode)
     wrapper = SharedAutonomyWrapper(env, config)
-    wrapper.reset()
     params = ParticipantDistribution().sample(np.random.default_rng(op_seed))
     operator = SimulatedOperator(
         env, params, np.random.default_rng(op_seed), assisted=config.assists
     )
-    operator.reset()
-    actions = []
-    for _ in range(steps):
-        hud = wrapper.hud_state() if config.shows_belief else None
-        action = operator.act(hud)
-        actions.append(np.array(action, dtype=np.float64))
-        wrapper.step(action)
-    env.close()
+    actions: list[np.ndarray] = []
+    episode.run(
+        wrapper,
+        SimSource(operator),
+        horizon=steps,
+        seed=env_seed,
+        success_hold=None,
+        on_step=lambda step: actions.append(np.array(step.action, dtype=np.float64)),
+    )
     return np.array(actions)
 
 

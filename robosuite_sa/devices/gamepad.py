@@ -51,20 +51,14 @@ from robosuite_sa.devices.backends import (
 from robosuite_sa.devices.config import GamepadConfig
 from robosuite_sa.devices.profiles import STANDARD_AXES, STANDARD_BUTTONS, GamepadProfile
 from robosuite_sa.devices.rumble import RumbleTracker, check_belief
-from robosuite_sa.devices.sticks import GamepadState, map_sticks, radial_deadzone
+from robosuite_sa.devices.sticks import GamepadState, map_sticks
 
 _sdl.prepare_headless_environment()
 Device = _sdl.import_robosuite_devices_quietly()
 
 import pygame  # noqa: E402  (after the SDL environment defaults above)
 
-__all__ = [
-    "Gamepad",
-    "GamepadNotFound",
-    "GamepadState",
-    "map_sticks",
-    "radial_deadzone",
-]
+__all__ = ["Gamepad", "GamepadNotFound"]
 
 _LOG = logging.getLogger(__name__)
 

@@ -261,10 +261,10 @@ class Gamepad(Device):
         Raises:
             InvalidInput: if ``belief`` is not a non-empty 1-D array of finite values.
         """
-        check_belief(belief)
         if not self.config.rumble:
+            check_belief(belief)  # refused whether rumble is on or not
             return False
-        pulse = self._rumble.update(belief)
+        pulse = self._rumble.update(belief)  # checks the belief itself
         if pulse is None or self._source is None:
             return False
         try:

@@ -342,9 +342,10 @@ def test_rumble_off_by_default_and_ignored_without_motors(lift_env: Any) -> None
 @pytest.mark.parametrize(
     "belief", [[], [[0.5, 0.5]], [0.5, float("nan")]], ids=["empty", "2d", "nan"]
 )
-def test_notify_belief_rejects_bad_input(lift_env: Any, belief: Any) -> None:
+@pytest.mark.parametrize("rumble", [False, True], ids=["rumble-off", "rumble-on"])
+def test_notify_belief_rejects_bad_input(lift_env: Any, belief: Any, rumble: bool) -> None:
     with VirtualPad():
-        gamepad = make_gamepad(lift_env)
+        gamepad = make_gamepad(lift_env, rumble=rumble)
         with pytest.raises(InvalidInput):
             gamepad.notify_belief(belief)
 

@@ -1,8 +1,8 @@
 """Stick maths: from stick deflections to the 6-D motion command (deadzone, gate, sensitivity).
 
-Pure numpy: imports neither pygame, robosuite nor mujoco, so the simulated operators
-(:mod:`robosuite_sa.operators`) use the very functions and constants the pad does instead of
-copies of them.
+Pure numpy: imports neither pygame, robosuite nor mujoco (only the pure assistance core's
+measured arm speed), so the simulated operators (:mod:`robosuite_sa.operators`) use the very
+functions and constants the pad does instead of copies of them.
 
 Conventions: a stick reads in SDL's convention (right and down positive), each axis in
 [-1, 1]; the command is robosuite's ``(x, y, z)`` translation and raw ``(roll, pitch, yaw)``
@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from robosuite_sa.assist.config import PANDA_K_20HZ
 from robosuite_sa.errors import InvalidInput
 
 if TYPE_CHECKING:  # config imports this module; the type is only needed for annotations
@@ -41,9 +42,11 @@ DEFAULT_DEADZONE = 0.1
 """The pad's radial deadzone by default (``GamepadConfig.deadzone``), a fraction of full
 deflection."""
 
-PANDA_SPEED = 0.256
-"""m/s of steady end-effector speed per unit of stick: robosuite's Panda with its default
-OSC_POSE controller (output_max 0.05 m per step) at 20 Hz, measured (DESIGN.md)."""
+PANDA_SPEED = PANDA_K_20HZ * 20.0
+"""m/s of steady end-effector speed per unit of stick (0.256): robosuite's Panda with its
+default OSC_POSE controller (output_max 0.05 m per step) at 20 Hz, measured (DESIGN.md). The
+one measurement is the assistance's ``k`` (:data:`robosuite_sa.assist.config.PANDA_K_20HZ`,
+m per control step) times the 20 Hz control rate."""
 
 FloatArray = NDArray[np.float64]
 

@@ -42,6 +42,7 @@ from robosuite_sa.collection.layout import (
     check_hdf5,
     demo_sort_key,
 )
+from robosuite_sa.collection.playback import reset_to_model, set_state
 from robosuite_sa.errors import InvalidConfig
 
 __all__ = [
@@ -111,15 +112,9 @@ def robomimic_observation(env: Any) -> dict[str, np.ndarray]:
     return out
 
 
-def _reset_to(env: Any, state: dict[str, Any]) -> dict[str, np.ndarray]:
-    """robomimic's ``EnvRobosuite.reset_to`` for robosuite 1.5, then the observation."""
-    if "model" in state:
-        env.set_ep_meta(json.loads(state["ep_meta"]) if state.get("ep_meta") else {})
-        env.reset()
-        env.reset_from_xml_string(env.edit_model_xml(state["model"]))
-        env.sim.reset()
-    env.sim.set_state_from_flattened(state["states"])
-    env.sim.forward()
+def _observation_at(env: Any, state: np.ndarray) -> dict[str, np.ndarray]:
+    """The observation of a recorded (flattened) state."""
+    set_state(env, state)
     return robomimic_observation(env)
 
 
@@ -207,9 +202,8 @@ def _export_demo(env: Any, src: Any, dst: Any) -> int:
     states = src["states"][()]
     actions = src["actions"][()]
     steps = len(actions)
-    first = {"states": states[0], "model": src.attrs["model_file"]}
-    first["ep_meta"] = src.attrs.get("ep_meta")
-    obs = [_reset_to(env, first)]
+    reset_to_model(env, src.attrs["model_file"], src.attrs.get("ep_meta"))
+    obs = [_observation_at(env, states[0])]
     next_obs, rewards, dones = [], [], []
     for t in range(1, steps + 1):
         if t == steps:
@@ -217,7 +211,7 @@ def _export_demo(env: Any, src: Any, dst: Any) -> int:
             env.sim.forward()
             following = robomimic_observation(env)
         else:
-            following = _reset_to(env, {"states": states[t]})
+            following = _observation_at(env, states[t])
         rewards.append(float(env.reward()))
         dones.append(int(t == steps or env.succeeded))
         next_obs.append(following)

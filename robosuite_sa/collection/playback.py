@@ -26,7 +26,14 @@ from numpy.typing import NDArray
 
 from robosuite_sa.collection.layout import DemoFileError, check_demo_group, check_demo_values
 
-__all__ = ["PlaybackResult", "hud_at", "make_playback_env", "playback_demo"]
+__all__ = [
+    "PlaybackResult",
+    "hud_at",
+    "make_playback_env",
+    "playback_demo",
+    "reset_to_model",
+    "set_state",
+]
 
 logger = logging.getLogger(__name__)
 
@@ -84,17 +91,30 @@ def make_playback_env(data_attrs: Any, *, offscreen: bool = False) -> Any:
         ) from exc
 
 
-def _reset_to_demo(env: Any, group: Any) -> None:
+def reset_to_model(env: Any, model_file: str, ep_meta: str | None) -> None:
+    """Reset ``env`` to a recorded model and episode metadata, as robosuite's playback script
+    and robomimic's ``EnvRobosuite.reset_to`` do: the intent and placements come back from
+    ``ep_meta`` at the XML reload's deterministic reset.
+
+    Args:
+        env: an env made from the file's ``env_info`` (or robomimic's ``env_args``).
+        model_file: a demo's ``model_file`` attribute (MuJoCo XML).
+        ep_meta: a demo's ``ep_meta`` attribute (JSON); None or empty: no metadata.
+    """
+    env.set_ep_meta(json.loads(ep_meta) if ep_meta else {})
     env.reset()
-    meta = json.loads(group.attrs.get("ep_meta", "{}"))
-    env.set_ep_meta(meta)
-    env.reset_from_xml_string(env.edit_model_xml(str(group.attrs["model_file"])))
+    env.reset_from_xml_string(env.edit_model_xml(str(model_file)))
     env.sim.reset()
 
 
-def _set_state(env: Any, state: NDArray[np.float64]) -> None:
+def set_state(env: Any, state: NDArray[np.float64]) -> None:
+    """Restore a flattened MuJoCo state (time, qpos, qvel) and forward the sim."""
     env.sim.set_state_from_flattened(state)
     env.sim.forward()
+
+
+def _reset_to_demo(env: Any, group: Any) -> None:
+    reset_to_model(env, group.attrs["model_file"], group.attrs.get("ep_meta"))
 
 
 def hud_at(group: Any, t: int) -> Any:
@@ -221,7 +241,7 @@ def _replay_actions(
     states, its step, and whether the task succeeded at any step."""
     worst, worst_step = 0.0, 0
     succeeded = False
-    _set_state(env, states[0])
+    set_state(env, states[0])
     sink(0, env)
     for t, action in enumerate(actions[:-1]):
         succeeded = _step_succeeds(env, action) or succeeded
@@ -243,13 +263,13 @@ def _restore_states(
     worst, worst_step = 0.0, 0
     succeeded = False
     for t in range(steps):
-        _set_state(env, states[t])
+        set_state(env, states[t])
         sink(t, env)
         if t + 1 < steps:
             succeeded = _step_succeeds(env, actions[t]) or succeeded
             error = _divergence(env, states[t + 1])
             if error > worst:
                 worst, worst_step = error, t + 1
-    _set_state(env, states[-1])
+    set_state(env, states[-1])
     succeeded = _step_succeeds(env, actions[-1]) or succeeded
     return worst, worst_step, succeeded

@@ -203,7 +203,7 @@ def test_playback_video_frames_show_the_recorded_states(
     import imageio.v3 as iio
     from frame_reference import hud_mask, mad, reference_frames, snapshot
 
-    from robosuite_sa.collection.playback import _reset_to_demo, _set_state, hud_at
+    from robosuite_sa.collection.playback import _reset_to_demo, hud_at, set_state
     from robosuite_sa.render import BeliefOverlay
     from robosuite_sa.scripts.playback import main
 
@@ -217,7 +217,7 @@ def test_playback_video_frames_show_the_recorded_states(
         _reset_to_demo(playback_env, group)
         snaps, eef = [], []
         for state in group["states"][()]:
-            _set_state(playback_env, state)
+            set_state(playback_env, state)
             snaps.append(snapshot(playback_env.sim))
             eef.append(playback_env.eef_pos())
         keep = [

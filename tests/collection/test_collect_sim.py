@@ -197,7 +197,8 @@ def test_playback_video_frames_show_the_recorded_states(
     sim_collection: tuple[Path, Any], playback_env: Any, tmp_path: Path
 ) -> None:
     """Each frame agrees with a fresh render of the recorded state it shows (outside the
-    HUD), and the arm's motion shows: a frozen or noisy video fails."""
+    HUD), and the arm's motion shows: a frozen or noisy video fails. Inside the HUD it shows
+    the belief recorded at that step."""
     import copy
 
     import imageio.v3 as iio
@@ -220,10 +221,9 @@ def test_playback_video_frames_show_the_recorded_states(
             set_state(playback_env, state)
             snaps.append(snapshot(playback_env.sim))
             eef.append(playback_env.eef_pos())
-        keep = [
-            hud_mask(video.shape[1:], overlay.layout(video.shape[1:], hud_at(group, t)).panel)
-            for t in range(len(snaps))
-        ]
+        huds = [hud_at(group, t) for t in range(len(snaps))]
+        keep = [hud_mask(video.shape[1:], overlay.layout(video.shape[1:], h).panel) for h in huds]
+        recorded_belief = group["belief"][()]
     model = copy.copy(playback_env.sim.model._model)
     refs = reference_frames(model, snaps, "frontview", size, tmp_path)
     assert len(video) == len(refs)
@@ -233,3 +233,21 @@ def test_playback_video_frames_show_the_recorded_states(
     assert errors.max() < 3.0, errors.round(2)
     moved = int(np.argmax(travel))
     assert mad(video[moved], refs[0], keep[moved]) > errors[moved] + 2.0
+    # The HUD is the operator's at that step: the uniform prior first, then the belief
+    # recorded after the step before; by the end it shows the intended goal.
+    np.testing.assert_allclose(huds[0].belief, 1.0 / 3.0)
+    np.testing.assert_allclose(huds[-1].belief, recorded_belief[-2])
+    assert huds[-1].goal_names[int(np.argmax(huds[-1].belief))] == "green"
+    # Inside the panel, each frame shows that HUD (drawn on the reference render), and not
+    # the prior's once the belief has moved away from it.
+    inside = [~k for k in keep]
+    shown = np.array(
+        [
+            mad(v, overlay.draw(r, h), m)
+            for v, r, h, m in zip(video, refs, huds, inside, strict=True)
+        ]
+    )
+    far = int(np.argmax([np.abs(h.belief - huds[0].belief).max() for h in huds]))
+    wrong = mad(video[far], overlay.draw(refs[far], huds[0]), inside[far])
+    assert shown.max() < 4.0, shown.round(2)  # measured 2.1: the mp4's loss on text
+    assert wrong > shown[far] + 3.0  # measured 8.3 against 2.1

@@ -230,7 +230,7 @@ class Collector:
     def _make_source(self, listeners: list[Any]) -> ActionSource:
         device = self.settings.device
         if device == "sim":
-            assisted = self.settings.mode != "teleop"
+            assisted = self.assist_config.assists
             return SimSource(
                 make_sim_operator(self.env, seed=self.settings.seed, assisted=assisted)
             )

@@ -19,7 +19,6 @@ from pathlib import Path
 import numpy as np
 
 from robosuite_sa import AssistConfig, SharedAutonomyWrapper, episode
-from robosuite_sa.operators import SimulatedOperator
 from robosuite_sa.render import VideoRecorder, save_png
 from robosuite_sa.scripts._common import (
     TASKS,
@@ -30,7 +29,7 @@ from robosuite_sa.scripts._common import (
     make_session_env,
     session_from_args,
 )
-from robosuite_sa.sources import SimSource
+from robosuite_sa.sources import SimSource, make_sim_operator
 from robosuite_sa.study.metrics import count_inputs
 
 __all__ = ["TASKS", "DemoConfig", "DemoResult", "main", "parse_args", "run_demo"]
@@ -81,7 +80,7 @@ def run_demo(cfg: DemoConfig) -> DemoResult:
     assist = AssistConfig.preset(cfg.preset, cfg.mode)
     wrapper = SharedAutonomyWrapper(env, assist)
     wrapper.reset()
-    operator = SimulatedOperator(env, rng=np.random.default_rng(cfg.seed), assisted=assist.assists)
+    source = SimSource(make_sim_operator(env, seed=cfg.seed, assisted=assist.assists))
     cfg.out.mkdir(parents=True, exist_ok=True)
     stem = f"{cfg.task.lower()}_{cfg.mode}"
     video_path = cfg.out / f"{stem}.mp4"
@@ -96,9 +95,7 @@ def run_demo(cfg: DemoConfig) -> DemoResult:
             video.add_frame(frames[0])
 
         # reset above, for the first frame: the loop only starts the operator
-        result = episode.run(
-            wrapper, SimSource(operator), horizon=env.horizon, reset=False, on_step=record
-        )
+        result = episode.run(wrapper, source, horizon=env.horizon, reset=False, on_step=record)
     png_path = save_png(cfg.out / f"{stem}.png", frames[0])
     env.close()
     return DemoResult(

@@ -68,7 +68,8 @@ def test_the_demo_video_shows_the_arm_where_the_recorded_states_put_it(
 ) -> None:
     """Each mp4 frame agrees with a fresh render of the state it was taken at, the states
     differ (the arm moves many centimetres), and a garbage collection before every frame
-    (it may run at any allocation) changes nothing."""
+    (it may run at any allocation) changes nothing. Inside the HUD, each frame shows the
+    belief of its step."""
     import copy
     import gc
 
@@ -78,6 +79,7 @@ def test_the_demo_video_shows_the_arm_where_the_recorded_states_put_it(
 
     original = SharedAutonomyWrapper.render_frame
     snaps, eef, panels, models, cameras = [], [], [], [], set()
+    huds, intended, overlays = [], [], []
 
     def recording_render_frame(self, camera, width=256, height=256, **kw):
         gc.collect()
@@ -86,6 +88,9 @@ def test_the_demo_video_shows_the_arm_where_the_recorded_states_put_it(
         snaps.append(snapshot(self.env.sim))
         eef.append(self.env.eef_pos())
         panels.append(self._overlay.layout(frame.shape, self.hud_state()).panel)
+        huds.append(self.hud_state())
+        intended.append(self.intended_goal)
+        overlays.append(self._overlay)
         if not models:
             models.append(copy.copy(self.env.sim.model._model))
         return frame
@@ -104,3 +109,18 @@ def test_the_demo_video_shows_the_arm_where_the_recorded_states_put_it(
     moved = int(np.argmax(travel))
     # The frame where the arm is farthest away shows it there, not where it started.
     assert mad(video[moved], refs[0], keep[moved]) > errors[moved] + 2.0
+    # Inside the panel each frame shows the wrapper's belief at that step (drawn on the
+    # reference render), not the prior's once it has moved; it ends on the intended goal.
+    overlay, inside = overlays[0], [~k for k in keep]
+    shown = np.array(
+        [
+            mad(v, overlay.draw(r, h), m)
+            for v, r, h, m in zip(video, refs, huds, inside, strict=True)
+        ]
+    )
+    far = int(np.argmax([np.abs(h.belief - huds[0].belief).max() for h in huds]))
+    wrong = mad(video[far], overlay.draw(refs[far], huds[0]), inside[far])
+    assert shown.max() < 4.0, shown.round(2)  # measured 2.3: the mp4's loss on text
+    assert wrong > shown[far] + 3.0  # measured 7.7 against 2.2
+    np.testing.assert_allclose(huds[0].belief, 1.0 / len(huds[0].goal_names))
+    assert huds[-1].goal_names[int(np.argmax(huds[-1].belief))] == intended[-1]

@@ -34,6 +34,8 @@ from robosuite.controllers.composite import ALL_COMPOSITE_CONTROLLERS
 
 from robosuite_sa.assist.config import MODES, PRESETS
 from robosuite_sa.collection import (
+    DEVICES,
+    KEEP_POLICIES,
     CollectionReport,
     CollectionSettings,
     Collector,
@@ -56,9 +58,6 @@ from robosuite_sa.scripts._common import (
 __all__ = ["main", "parse_collect_args", "parse_export_args", "parse_gather_args"]
 
 logger = logging.getLogger(__name__)
-
-_DEVICES = ("gamepad", "keyboard", "sim")
-_KEEP = ("success", "all")
 
 
 def _collect_parser() -> argparse.ArgumentParser:
@@ -106,8 +105,8 @@ _NAMES: dict[str, tuple[str, ...]] = {
     "task": TASKS,
     "mode": MODES,
     "preset": PRESETS,
-    "device": _DEVICES,
-    "keep": _KEEP,
+    "device": DEVICES,
+    "keep": KEEP_POLICIES,
     "camera": CAMERAS,
 }
 
@@ -208,7 +207,7 @@ def parse_gather_args(argv: Sequence[str]) -> argparse.Namespace:
     parser.add_argument("--keep", help="success or all (default: the session's policy)")
     args = parser.parse_args(argv)
     if args.keep is not None:
-        args.keep = resolve_name(parser, "keep", args.keep, _KEEP)
+        args.keep = resolve_name(parser, "keep", args.keep, KEEP_POLICIES)
     return args
 
 

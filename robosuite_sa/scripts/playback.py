@@ -35,13 +35,23 @@ logger = logging.getLogger(__name__)
 TOLERANCE = 1e-6
 
 
+def _demo_number(text: str) -> int:
+    """``N`` of ``--demo N`` or ``--demo demo_N`` (the group's name, as the file lists it)."""
+    number = text.removeprefix("demo_")
+    if not number.lstrip("-").isdigit():
+        raise argparse.ArgumentTypeError(f"{text!r} is not N or demo_N (N a number)")
+    return int(number)
+
+
 def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
     """Parse the command line."""
     parser = argparse.ArgumentParser(
         prog="robosuite-sa-playback", description=__doc__.split("\n")[0]
     )
     parser.add_argument("file", type=Path, help="a demo.hdf5 (or the directory holding one)")
-    parser.add_argument("--demo", type=int, default=None, help="only demo_N (default: all)")
+    parser.add_argument(
+        "--demo", type=_demo_number, default=None, help="only demo_N: N or demo_N (default: all)"
+    )
     parser.add_argument(
         "--use-actions", action="store_true", help="replay the actions instead of the states"
     )

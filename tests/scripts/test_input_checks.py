@@ -77,3 +77,16 @@ def test_inverted_axes_of_mixed_kinds_are_named(tmp_path: Path, inverted) -> Non
     path.write_text(json.dumps({**VALID_PROFILE, "inverted_axes": inverted}))
     with pytest.raises(InvalidConfig, match="`inverted_axes` must be a list of strings"):
         load_profile(path)
+
+
+@pytest.mark.parametrize(("given", "number"), [("2", 2), ("demo_2", 2), ("demo_10", 10)])
+def test_playback_demo_takes_a_number_or_the_group_name(tmp_path, given, number) -> None:
+    assert playback.parse_args([str(tmp_path / "demo.hdf5"), "--demo", given]).demo == number
+
+
+@pytest.mark.parametrize("given", ["demo_", "two", "demo_x"])
+def test_playback_demo_refuses_other_names(tmp_path, given, capsys) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        playback.parse_args([str(tmp_path / "demo.hdf5"), "--demo", given])
+    assert exit_info.value.code == 2
+    assert "N or demo_N" in capsys.readouterr().err

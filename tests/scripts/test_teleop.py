@@ -42,11 +42,18 @@ def test_keyboard_loop_moves_the_robot_and_resets(wrapper) -> None:
     keys = teleop.KeyboardInput(wrapper.env.action_dim)
     keys.process_event(pygame.event.Event(pygame.KEYDOWN, key=pygame.K_UP))
     start = wrapper.env.eef_pos()
+    first = wrapper.render_frame("frontview", 64, 64)
     stats = teleop.run_loop(
         wrapper, keys, surface, camera="frontview", size=64, max_steps=10, realtime=False
     )
     assert stats.steps == 10
     assert wrapper.env.eef_pos()[0] - start[0] > 0.02  # Up moves +x
+    # The window shows the camera at the last step: the same frame a render of that state
+    # gives again, and not the first one (the arm moved).
+    shown = pygame.surfarray.array3d(surface).swapaxes(0, 1)
+    np.testing.assert_array_equal(shown, wrapper.render_frame("frontview", 64, 64))
+    changed = np.abs(shown.astype(int) - first).max(axis=-1) > 30
+    assert changed.sum() > 20  # pixels; measured 107 of 4096 for 10 steps of Up
     # Through SDL's queue, as in the app: the loop reads it after start().
     pygame.event.post(pygame.event.Event(pygame.KEYUP, key=pygame.K_UP))
     pygame.event.post(pygame.event.Event(pygame.KEYDOWN, key=pygame.K_r))

@@ -29,7 +29,6 @@ from robosuite_sa.errors import InvalidConfig
 from robosuite_sa.operators import SimulatedOperator
 
 __all__ = [
-    "END_REASONS",
     "ActionSource",
     "EndReason",
     "GamepadSource",
@@ -41,7 +40,6 @@ __all__ = [
 
 EndReason = Literal["save", "discard", "quit"]
 """How an operator ended an episode: keep it, throw it away, or end the session too."""
-END_REASONS: tuple[str, ...] = ("save", "discard", "quit")
 
 
 @runtime_checkable

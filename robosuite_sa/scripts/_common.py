@@ -25,6 +25,7 @@ __all__ = [
     "add_session_arguments",
     "check_output_dir",
     "check_output_file",
+    "check_size",
     "configure_logging",
     "make_session_env",
     "resolve_name",
@@ -93,10 +94,16 @@ def add_session_arguments(parser: argparse.ArgumentParser, *, size: int) -> None
     parser.add_argument("--size", type=int, default=size, help="frame width and height, pixels")
 
 
+def check_size(parser: argparse.ArgumentParser, size: int) -> int:
+    """``size`` (a frame's width and height, pixels); exits unless it is in [64, 2048]."""
+    if not 64 <= size <= 2048:
+        parser.error(f"--size must be in the range [64, 2048], got {size}")
+    return size
+
+
 def session_from_args(parser: argparse.ArgumentParser, args: argparse.Namespace) -> dict[str, Any]:
     """The options of :func:`add_session_arguments`, checked; names matched case-insensitively."""
-    if not 64 <= args.size <= 2048:
-        parser.error(f"--size must be in the range [64, 2048], got {args.size}")
+    check_size(parser, args.size)
     return {
         "task": resolve_name(parser, "task", args.task, TASKS),
         "mode": resolve_name(parser, "mode", args.mode, MODES),

@@ -51,6 +51,7 @@ from robosuite_sa.scripts._common import (
     CAMERAS,
     ROBOTS,
     TASKS,
+    check_size,
     configure_logging,
     resolve_name,
 )
@@ -146,9 +147,7 @@ def _flag_changes(parser: argparse.ArgumentParser, args: argparse.Namespace) -> 
         if getattr(args, key) is not None:
             changes[key] = getattr(args, key)
     if args.size is not None:
-        if not 64 <= args.size <= 2048:
-            parser.error(f"--size must be in the range [64, 2048], got {args.size}")
-        changes["size"] = args.size
+        changes["size"] = check_size(parser, args.size)
     if args.no_window:
         changes["window"] = False
     return changes

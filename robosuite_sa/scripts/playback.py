@@ -22,6 +22,7 @@ from typing import Any
 from robosuite_sa.scripts._common import (
     CAMERAS,
     check_output_file,
+    check_size,
     configure_logging,
     resolve_name,
 )
@@ -61,8 +62,7 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
     parser.add_argument("--no-overlay", action="store_true", help="video without the HUD")
     args = parser.parse_args(argv)
     args.camera = resolve_name(parser, "camera", args.camera, CAMERAS)
-    if not 64 <= args.size <= 2048:
-        parser.error(f"--size must be in the range [64, 2048], got {args.size}")
+    check_size(parser, args.size)
     if args.demo is not None and args.demo < 1:
         parser.error(f"--demo must be at least 1, got {args.demo}")
     if args.file.is_dir():

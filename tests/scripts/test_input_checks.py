@@ -90,3 +90,21 @@ def test_playback_demo_refuses_other_names(tmp_path, given, capsys) -> None:
         playback.parse_args([str(tmp_path / "demo.hdf5"), "--demo", given])
     assert exit_info.value.code == 2
     assert "N or demo_N" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("size", ["63", "2049"])
+@pytest.mark.parametrize("app", ["demo", "playback", "collect"])
+def test_every_app_refuses_a_frame_size_outside_64_to_2048(tmp_path, app, size, capsys) -> None:
+    from robosuite_sa.scripts import collect
+
+    parse = {
+        "demo": lambda: demo.parse_args(["--size", size, "--out", str(tmp_path)]),
+        "playback": lambda: playback.parse_args([str(tmp_path), "--size", size]),
+        "collect": lambda: collect.parse_collect_args(
+            ["--directory", str(tmp_path / "c"), "--device", "sim", "--size", size]
+        ),
+    }[app]
+    with pytest.raises(SystemExit) as exit_info:
+        parse()
+    assert exit_info.value.code == 2
+    assert f"--size must be in the range [64, 2048], got {size}" in capsys.readouterr().err

@@ -34,6 +34,8 @@ from robosuite.controllers.composite import ALL_COMPOSITE_CONTROLLERS
 
 from robosuite_sa.assist.config import MODES, PRESETS
 from robosuite_sa.collection import (
+    DEVICES,
+    KEEP_POLICIES,
     CollectionReport,
     CollectionSettings,
     Collector,
@@ -49,6 +51,7 @@ from robosuite_sa.scripts._common import (
     CAMERAS,
     ROBOTS,
     TASKS,
+    check_size,
     configure_logging,
     resolve_name,
 )
@@ -56,9 +59,6 @@ from robosuite_sa.scripts._common import (
 __all__ = ["main", "parse_collect_args", "parse_export_args", "parse_gather_args"]
 
 logger = logging.getLogger(__name__)
-
-_DEVICES = ("gamepad", "keyboard", "sim")
-_KEEP = ("success", "all")
 
 
 def _collect_parser() -> argparse.ArgumentParser:
@@ -106,8 +106,8 @@ _NAMES: dict[str, tuple[str, ...]] = {
     "task": TASKS,
     "mode": MODES,
     "preset": PRESETS,
-    "device": _DEVICES,
-    "keep": _KEEP,
+    "device": DEVICES,
+    "keep": KEEP_POLICIES,
     "camera": CAMERAS,
 }
 
@@ -147,9 +147,7 @@ def _flag_changes(parser: argparse.ArgumentParser, args: argparse.Namespace) -> 
         if getattr(args, key) is not None:
             changes[key] = getattr(args, key)
     if args.size is not None:
-        if not 64 <= args.size <= 2048:
-            parser.error(f"--size must be in the range [64, 2048], got {args.size}")
-        changes["size"] = args.size
+        changes["size"] = check_size(parser, args.size)
     if args.no_window:
         changes["window"] = False
     return changes
@@ -208,7 +206,7 @@ def parse_gather_args(argv: Sequence[str]) -> argparse.Namespace:
     parser.add_argument("--keep", help="success or all (default: the session's policy)")
     args = parser.parse_args(argv)
     if args.keep is not None:
-        args.keep = resolve_name(parser, "keep", args.keep, _KEEP)
+        args.keep = resolve_name(parser, "keep", args.keep, KEEP_POLICIES)
     return args
 
 

@@ -77,3 +77,34 @@ def test_inverted_axes_of_mixed_kinds_are_named(tmp_path: Path, inverted) -> Non
     path.write_text(json.dumps({**VALID_PROFILE, "inverted_axes": inverted}))
     with pytest.raises(InvalidConfig, match="`inverted_axes` must be a list of strings"):
         load_profile(path)
+
+
+@pytest.mark.parametrize(("given", "number"), [("2", 2), ("demo_2", 2), ("demo_10", 10)])
+def test_playback_demo_takes_a_number_or_the_group_name(tmp_path, given, number) -> None:
+    assert playback.parse_args([str(tmp_path / "demo.hdf5"), "--demo", given]).demo == number
+
+
+@pytest.mark.parametrize("given", ["demo_", "two", "demo_x"])
+def test_playback_demo_refuses_other_names(tmp_path, given, capsys) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        playback.parse_args([str(tmp_path / "demo.hdf5"), "--demo", given])
+    assert exit_info.value.code == 2
+    assert "N or demo_N" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("size", ["63", "2049"])
+@pytest.mark.parametrize("app", ["demo", "playback", "collect"])
+def test_every_app_refuses_a_frame_size_outside_64_to_2048(tmp_path, app, size, capsys) -> None:
+    from robosuite_sa.scripts import collect
+
+    parse = {
+        "demo": lambda: demo.parse_args(["--size", size, "--out", str(tmp_path)]),
+        "playback": lambda: playback.parse_args([str(tmp_path), "--size", size]),
+        "collect": lambda: collect.parse_collect_args(
+            ["--directory", str(tmp_path / "c"), "--device", "sim", "--size", size]
+        ),
+    }[app]
+    with pytest.raises(SystemExit) as exit_info:
+        parse()
+    assert exit_info.value.code == 2
+    assert f"--size must be in the range [64, 2048], got {size}" in capsys.readouterr().err

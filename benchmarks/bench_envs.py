@@ -7,7 +7,9 @@ measured in rounds; in each round Lift is measured right before every task. Prin
 the best round (like ``timeit``: the least disturbed by other processes) and its ratio to
 Lift's best round; as a check on drift, the median over rounds of the ratio of adjacent
 Lift/task measurements; the ratio with ``set_goal_markers`` called every step; the median
-reset time; and the cost of one ``goals()`` call. Target: ratio >= 0.8.
+reset time; and the cost of one ``goals()`` call. Target: ratio >= 0.8. Last, the kitchen's
+grasp check (run every control step) against the ``np.isin`` version it replaced, on the same
+contacts.
 
 Usage:
     MUJOCO_GL=egl python benchmarks/bench_envs.py [--steps 150] [--rounds 5] [--resets 5]
@@ -83,6 +85,41 @@ def goals_microseconds(env: Any, n: int = 2000) -> float:
     return (time.process_time() - start) / n * 1e6
 
 
+def grasp_check_microseconds(env: Any, actions: np.ndarray, n: int = 2000) -> tuple[float, float]:
+    """CPU microseconds of ``env._grasped`` and of the ``np.isin`` check it replaced, alternating,
+    on the contacts after ``actions`` (the ``np.isin`` version's ids looked up untimed)."""
+    env.reset()
+    for a in actions:
+        env.step(a)
+    name, d, m = env.target, env.sim.data, env.sim.model
+    gripper = env.robots[0].gripper[env.robots[0].arms[0]]
+    item = np.array([m.geom_name2id(g) for g in env.items[name].obj.contact_geoms])
+    pads = [
+        np.array([m.geom_name2id(g) for g in gripper.important_geoms[k]])
+        for k in ("left_fingerpad", "right_fingerpad")
+    ]
+
+    def isin() -> bool:
+        if d.ncon == 0:
+            return False
+        g1, g2 = d.contact.geom1[: d.ncon], d.contact.geom2[: d.ncon]
+        for pad in pads:
+            hit = (np.isin(g1, pad) & np.isin(g2, item)) | (np.isin(g2, pad) & np.isin(g1, item))
+            if not hit.any():
+                return False
+        return True
+
+    assert env._grasped(name) == isin()
+    times: dict[str, list[float]] = {"masks": [], "isin": []}
+    for _ in range(5):
+        for label, check in (("masks", lambda: env._grasped(name)), ("isin", isin)):
+            start = time.process_time()
+            for _ in range(n // 5):
+                check()
+            times[label].append((time.process_time() - start) / (n // 5) * 1e6)
+    return min(times["masks"]), min(times["isin"])
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=150, help="env steps per measurement")
@@ -124,6 +161,12 @@ def main() -> None:
             f"{name:<10} {best[name]:8.1f} {best[name] / best['Lift']:8.2f} {pair:>7} "
             f"{markers:>8} {resets[name]:8.2f} {goals:>10}"
         )
+    masks, isin = grasp_check_microseconds(envs["Seasoning"], actions[:30])
+    ncon = envs["Seasoning"].sim.data.ncon
+    print(
+        f"grasp check (Seasoning, {ncon} contacts): masks {masks:.1f} us, np.isin {isin:.1f} us,"
+        f" ratio {isin / masks:.1f}"
+    )
     for env in envs.values():
         env.close()
 

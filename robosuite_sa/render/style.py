@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 
 from robosuite_sa.checks import check_color, check_number
@@ -87,10 +86,11 @@ class OverlayStyle:
         )
         set_(self, "panel_opacity", check_number("panel_opacity", self.panel_opacity, 0.0, 1.0))
         set_(self, "opacity", check_number("opacity", self.opacity, 0.0, 1.0))
-        text_height = float(self.text_height)
-        if not (math.isfinite(text_height) and 0.0 < text_height <= 0.25):
-            raise InvalidConfig(f"`text_height` must be in (0, 0.25], got {self.text_height!r}")
-        set_(self, "text_height", text_height)
+        set_(
+            self,
+            "text_height",
+            check_number("text_height", self.text_height, 0.0, 0.25, lo_open=True),
+        )
         if isinstance(self.min_text_px, bool) or not isinstance(self.min_text_px, int):
             raise InvalidConfig(f"`min_text_px` must be an int, got {self.min_text_px!r}")
         if not 4 <= self.min_text_px <= 200:

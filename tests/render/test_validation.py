@@ -127,6 +127,8 @@ def test_hud_state_from_a_belief_mapping_keeps_its_order() -> None:
         ("opacity", 2.0, InvalidConfig),
         ("text_height", 0.0, InvalidConfig),
         ("text_height", 0.5, InvalidConfig),
+        ("text_height", "big", InvalidConfig),
+        ("text_height", None, InvalidConfig),
         ("min_text_px", 2, InvalidConfig),
         ("min_text_px", 9.5, InvalidConfig),
         ("text_color", (0, 0, 300), InvalidConfig),

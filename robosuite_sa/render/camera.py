@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from robosuite_sa.checks import check_number
 from robosuite_sa.errors import InvalidConfig, unknown_name
 from robosuite_sa.render import context
 from robosuite_sa.render.overlay import BeliefOverlay, HudState
@@ -77,11 +78,7 @@ class EnvCamera:
                 "render_frame() needs the env made with has_offscreen_renderer=True"
             )
         for name, value in (("width", width), ("height", height)):
-            if not MIN_FRAME_SIDE <= int(value) <= MAX_FRAME_SIDE:
-                raise InvalidConfig(
-                    f"`{name}` must be in the range [{MIN_FRAME_SIDE}, {MAX_FRAME_SIDE}], "
-                    f"got {value}"
-                )
+            check_number(name, value, MIN_FRAME_SIDE, MAX_FRAME_SIDE)
         cameras = tuple(env.sim.model.camera_names)
         if camera not in cameras:
             raise unknown_name("camera", camera, cameras)

@@ -62,6 +62,8 @@ def test_bad_requests_say_what_is_allowed(wrapper: Any) -> None:
         camera.frame("topview")
     with pytest.raises(InvalidConfig, match=r"`width` must be in the range \[16, 4096\]"):
         camera.frame("frontview", 8, 64)
+    with pytest.raises(InvalidConfig, match=r"`height` must be a finite number in the range"):
+        camera.frame("frontview", 64, "tall")  # type: ignore[arg-type]
     blind = suite.make("ReachCube", robots="Panda", has_offscreen_renderer=False, **OPTS)
     try:
         with pytest.raises(InvalidConfig, match="has_offscreen_renderer=True"):

@@ -36,7 +36,7 @@ PRESETS: tuple[str, ...] = ("paper", "reference")
 
 #: Metres per unit of OSC_POSE position action per control step, measured on robosuite 1.5.2's
 #: default Panda OSC_POSE controller at 20 Hz (steady end-effector speed 0.256 m/s per unit
-#: action; `benchmarks/calibrate_k.py` re-measures it for any robot).
+#: action; `python benchmarks/bench_robots.py --k` re-measures it for any robot).
 PANDA_K_20HZ = 0.0128
 _NUMBER_FIELDS = (
     "beta",

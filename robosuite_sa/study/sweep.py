@@ -196,7 +196,17 @@ def plot_sweep(cells: list[dict[str, Any]], names: list[str], path: Path) -> Pat
     im = ax.imshow(z, cmap="RdBu_r", vmin=-lim, vmax=lim, origin="lower", aspect="auto")
     for i in range(len(ys)):
         for j in range(len(xs)):
-            ax.text(j, i, f"{z[i, j]:.0f}\np={pv[i, j]:.2g}", ha="center", va="center", fontsize=7)
+            # white on the dark ends of the colour map, black elsewhere: readable in every cell
+            dark = np.isfinite(z[i, j]) and abs(z[i, j]) > 0.6 * lim
+            ax.text(
+                j,
+                i,
+                f"{z[i, j]:.0f}\np={pv[i, j]:.2g}",
+                ha="center",
+                va="center",
+                fontsize=7,
+                color="white" if dark else "black",
+            )
     ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs])
     ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys])
     ax.set_xlabel(names[1])

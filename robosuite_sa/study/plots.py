@@ -67,7 +67,10 @@ def plot_inputs(
         )
     ax.set_xticks(np.arange(len(groups)), groups)
     ax.set_ylabel("total user inputs (samples every 0.02 s)")
-    ax.legend(frameon=False, fontsize=8)
+    # above the axes, in one row: inside them "best" still sat on a bar when every group is tall
+    ax.legend(
+        frameon=False, fontsize=8, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=len(modes)
+    )
     ax.spines[["top", "right"]].set_visible(False)
     fig.tight_layout()
     fig.savefig(path)

@@ -1,0 +1,81 @@
+"""The study's figures show what they say: bars as tall as the means, nothing drawn over
+them, and every number of the sweep's heat map readable on its cell's colour.
+
+No simulation: the figures are drawn from hand-made rows and cells and read back as pixels.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from matplotlib import colormaps
+from matplotlib.colors import to_rgb
+from matplotlib.image import imread
+
+from robosuite_sa.study.plots import _COLORS, plot_inputs
+from robosuite_sa.study.sweep import plot_sweep
+
+
+def _mask(img: np.ndarray, rgb: tuple[float, float, float], tol: float = 0.02) -> np.ndarray:
+    return np.all(np.abs(img[..., :3] - np.asarray(rgb)) < tol, axis=-1)
+
+
+def _bar_columns(mask: np.ndarray) -> list[tuple[int, int]]:
+    """Runs of columns that hold the colour in at least 20 rows: ``[(first, last), ...]``."""
+    cols = np.flatnonzero(mask.sum(axis=0) >= 20)
+    runs: list[tuple[int, int]] = []
+    for c in cols:
+        if runs and c == runs[-1][1] + 1:
+            runs[-1] = (runs[-1][0], int(c))
+        else:
+            runs.append((int(c), int(c)))
+    return runs
+
+
+def test_the_bars_are_as_tall_as_the_means_and_nothing_covers_them(tmp_path: Path) -> None:
+    # Study 1's shape: three groups, teleop's bars tall everywhere (the legend once sat on them).
+    means = {"teleop": (250, 268, 256), "learning": (102, 172, 218), "communication": (32, 28, 26)}
+    groups = ["G/0", "G/1", "G/2"]
+    rows = [
+        {"task": g, "mode": m, "total_inputs": v}
+        for m, vals in means.items()
+        for g, v in zip(groups, vals, strict=True)
+        for _ in range(2)  # two equal episodes: no error bar
+    ]
+    img = imread(plot_inputs(rows, tmp_path / "bars.png", groups=groups, modes=list(means)))
+    heights: dict[str, list[int]] = {}
+    for mode in means:
+        mask = _mask(img, to_rgb(_COLORS[mode]))
+        runs = [r for r in _bar_columns(mask) if r[1] - r[0] >= 10]  # bars, not legend swatches
+        assert len(runs) == 3, (mode, runs)
+        heights[mode] = []
+        for first, last in runs:
+            mid = (first + last) // 2
+            rows_in = np.flatnonzero(mask[:, mid])
+            top, bottom = int(rows_in.min()), int(rows_in.max())
+            # one uninterrupted block of the bar's colour below its top: nothing drawn over it
+            assert mask[top + 2 : bottom, first + 2 : last - 1].all(), (mode, first)
+            heights[mode].append(bottom - top + 1)
+    scale = heights["teleop"][0] / means["teleop"][0]
+    for mode, vals in means.items():
+        for h, v in zip(heights[mode], vals, strict=True):
+            assert abs(h - v * scale) <= 2, (mode, h, v * scale)
+
+
+def test_every_number_of_the_heat_map_is_readable_on_its_cell(tmp_path: Path) -> None:
+    cells = [
+        {"x": x, "y": y, "mean_diff": d, "p": 0.01, "a": "aligned", "b": "learning"}
+        for (x, y), d in {(0, 0): -400.0, (0, 1): -60.0, (1, 0): -150.0, (1, 1): 400.0}.items()
+    ]
+    img = imread(plot_sweep(cells, ["y", "x"], tmp_path / "sweep.png"))
+    cmap = colormaps["RdBu_r"]
+    for diff, text_is_white in ((-400.0, True), (400.0, True), (-60.0, False)):
+        cell = _mask(img, cmap((diff + 400.0) / 800.0)[:3], tol=0.01)
+        rows_in, cols_in = np.nonzero(cell)
+        assert rows_in.size > 1000, diff  # the cell is drawn in its colour
+        box = img[rows_in.min() : rows_in.max(), cols_in.min() : cols_in.max(), :3]
+        if text_is_white:  # dark cell: its number in white
+            assert (box.min(axis=-1) > 0.9).sum() > 30, diff
+        else:  # light cell: its number in black
+            assert (box.max(axis=-1) < 0.2).sum() > 30, diff

@@ -125,6 +125,7 @@ def write_outputs(result: StudyResult, out: Path) -> dict[str, Path]:
     tests, group = _tests_for(result)
     tests_completed, _ = _tests_for(result, completed_only=True)
     groups = list(dict.fromkeys(str(r[group]) for r in rows))
+    summary_rows = _summary(rows, group, modes)
     paths = {"csv": write_csv(rows, out / "episodes.csv")}
     paths["inputs_png"] = plot_inputs(
         rows, out / "total_inputs.png", groups=groups, modes=modes, group=group
@@ -145,10 +146,10 @@ def write_outputs(result: StudyResult, out: Path) -> dict[str, Path]:
         "workers": result.workers,
         "wall_time_s": result.wall_time_s,
         "python": platform.python_version(),
-        "summary": _summary(rows, group, modes),
+        "summary": summary_rows,
         "tests": tests,
         "tests_completed_by_both": tests_completed,
-        "claims": claims(_summary(rows, group, modes), tests_completed, group),
+        "claims": claims(summary_rows, tests_completed, group),
         "paper": PAPER.get(spec.name, []),
         "participant_params": [p.to_dict() for p in result.participants],
     }
@@ -166,9 +167,10 @@ def claims(
 
     Per group (task or layout): does every assisted mode succeed at least as often as
     ``teleop``; on the episodes completed by both, does every assisted mode need fewer inputs
-    than teleop, and ``aligned`` at least 30 % fewer; does ``aligned`` need the fewest inputs
-    of the assisted modes, with p < 0.01 against each (paired t-test on completed pairs).
-    Answers are ``True``, ``False`` or ``None`` (a mode is missing, or no pairs).
+    than teleop (means; the paired t-test's p beside, ``p_vs_teleop``), and ``aligned`` at
+    least 30 % fewer; does ``aligned`` need the fewest inputs of the assisted modes, with
+    p < 0.01 against each (paired t-test on completed pairs). Answers are ``True``, ``False``
+    or ``None`` (a mode is missing, or no pairs).
     """
     out: list[dict[str, Any]] = []
     groups = list(dict.fromkeys(str(e[group]) for e in summary))
@@ -184,6 +186,10 @@ def claims(
         entry["success_at_least_teleop"] = all(rate[m] >= rate["teleop"] for m in assisted)
         fewer = {m: _inputs_saved(by_mode[m]["both_with_teleop"]) for m in assisted}
         entry["inputs_saved_vs_teleop"] = fewer
+        entry["p_vs_teleop"] = {
+            m: float((_find_test(tests_completed, group, g, m, "teleop") or {}).get("p", math.nan))
+            for m in assisted
+        }
         finite = [v for v in fewer.values() if math.isfinite(v)]
         entry["fewer_inputs_than_teleop"] = all(v > 0 for v in finite) if finite else None
         if "aligned" in fewer and math.isfinite(fewer["aligned"]):
@@ -191,7 +197,8 @@ def claims(
         others = [m for m in assisted if m != "aligned"]
         if "aligned" in assisted and others:
             entry["aligned_fewest_p01"] = all(
-                _aligned_fewer_p01(_find_test(tests_completed, group, g, m)) for m in others
+                _aligned_fewer_p01(_find_test(tests_completed, group, g, "aligned", m))
+                for m in others
             )
         out.append(entry)
     return out
@@ -204,14 +211,14 @@ def _inputs_saved(both: dict[str, Any]) -> float:
 
 
 def _find_test(
-    tests: Sequence[dict[str, Any]], group: str, g: str, other: str
+    tests: Sequence[dict[str, Any]], group: str, g: str, mode: str, other: str
 ) -> dict[str, Any] | None:
-    """The test of ``aligned`` against ``other`` in group ``g``, in either order, if any."""
+    """The test of ``mode`` against ``other`` in group ``g``, in either order, if any."""
     return next(
         (
             t
             for t in tests
-            if str(t.get(group, t.get("task"))) == g and {t["a"], t["b"]} == {"aligned", other}
+            if str(t.get(group, t.get("task"))) == g and {t["a"], t["b"]} == {mode, other}
         ),
         None,
     )

@@ -153,13 +153,19 @@ def _claims_table(answers: Sequence[dict[str, Any]], group: str) -> list[str]:
         "## Does the assistance help? (issue 11's targets)",
         "",
         f"| {group} | success >= teleop (every assisted mode) | fewer inputs than teleop "
-        "(completed by both) | inputs saved vs teleop | aligned >= 30 % fewer | aligned "
+        "(completed by both) | inputs saved vs teleop (paired t-test p) | aligned >= 30 % "
+        "fewer | aligned "
         "fewest, p < 0.01 vs each |",
         "|---|---|---|---|---|---|",
     ]
     for c in answers:
-        saved = c.get("inputs_saved_vs_teleop", {})
-        saved_s = ", ".join(f"{m} {_f(100 * v, 0)} %" for m, v in saved.items()) or "n/a"
+        saved, p = c.get("inputs_saved_vs_teleop", {}), c.get("p_vs_teleop", {})
+        saved_s = (
+            ", ".join(
+                f"{m} {_f(100 * v, 0)} % (p = {_f(p.get(m, math.nan))})" for m, v in saved.items()
+            )
+            or "n/a"
+        )
         lines.append(
             f"| {c[group]} | {_yes(c.get('success_at_least_teleop'))} | "
             f"{_yes(c.get('fewer_inputs_than_teleop'))} | {saved_s} | "

@@ -71,7 +71,7 @@ def run_sweep(
     results = run_studies(
         specs, workers=workers, progress=progress, executor=executor, journal=journal
     )
-    cells = [_cell(result, modes) for result in results]
+    cells = [_cell(result, modes, names) for result in results]
     paths = {"csv": out / "sweep.csv", "json": out / "sweep.json"}
     _write_csv(cells, paths["csv"])
     paths["json"].write_text(
@@ -94,10 +94,12 @@ def _cells(grid: dict[str, Sequence[float]]) -> list[dict[str, float]]:
     ]
 
 
-def _cell(result: StudyResult, modes: Sequence[str]) -> dict[str, Any]:
-    """One cell's figures: its pinned values, the paired test of the last mode against the
-    first on total inputs, both modes' success rates, and every mode's success and inputs."""
-    fixed = dict(result.spec.distribution.fixed)
+def _cell(result: StudyResult, modes: Sequence[str], names: Sequence[str]) -> dict[str, Any]:
+    """One cell's figures: its pinned values (in the grid's order ``names``), the paired test
+    of the last mode against the first on total inputs, both modes' success rates, and every
+    mode's success and inputs."""
+    pinned = dict(result.spec.distribution.fixed)  # sorted by name there
+    fixed = {n: pinned[n] for n in names}
     first, last = modes[0], modes[-1]
     by = {(r["participant"], r["condition"], r["mode"]): r for r in result.rows}
     keys = sorted({(r["participant"], r["condition"]) for r in result.rows})

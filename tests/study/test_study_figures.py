@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 from matplotlib import colormaps
 from matplotlib.colors import to_rgb
 from matplotlib.image import imread
@@ -79,3 +80,36 @@ def test_every_number_of_the_heat_map_is_readable_on_its_cell(tmp_path: Path) ->
             assert (box.min(axis=-1) > 0.9).sum() > 30, diff
         else:  # light cell: its number in black
             assert (box.max(axis=-1) < 0.2).sum() > 30, diff
+
+
+def test_a_sweep_cell_pairs_the_modes_per_participant_and_task_in_the_grid_order() -> None:
+    from types import SimpleNamespace
+
+    from scipy import stats
+
+    from robosuite_sa.operators.model import ParticipantDistribution
+    from robosuite_sa.study.sweep import _cell
+
+    # learning, aligned inputs per (participant, task); rows shuffled: pairing is by key
+    inputs = {
+        (0, "A"): (500, 300),
+        (0, "B"): (450, 420),
+        (1, "A"): (610, 330),
+        (1, "B"): (400, 390),
+    }
+    rows = [
+        {"participant": p, "condition": c, "mode": m, "total_inputs": v, "success": v < 600}
+        for (p, c), vals in reversed(inputs.items())
+        for m, v in zip(("aligned", "learning"), vals[::-1], strict=True)
+    ]
+    dist = ParticipantDistribution.with_fixed(rationality=20.0, motion_trust=0.9)
+    result = SimpleNamespace(spec=SimpleNamespace(distribution=dist), rows=rows)
+    cell = _cell(result, ["learning", "aligned"], ["rationality", "motion_trust"])
+    assert list(cell)[:4] == ["rationality", "motion_trust", "a", "b"]  # the grid's order
+    keys = sorted(inputs)
+    aligned = [inputs[k][1] for k in keys]
+    learning = [inputs[k][0] for k in keys]
+    assert (cell["a"], cell["b"], cell["n"]) == ("aligned", "learning", 4)
+    assert cell["mean_diff"] == pytest.approx(np.mean(aligned) - np.mean(learning))
+    assert cell["t"] == pytest.approx(stats.ttest_rel(aligned, learning).statistic)
+    assert (cell["success_learning"], cell["success_aligned"]) == (0.75, 1.0)

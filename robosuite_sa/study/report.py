@@ -145,6 +145,7 @@ def write_outputs(result: StudyResult, out: Path) -> dict[str, Path]:
         "episodes": len(rows),
         "workers": result.workers,
         "wall_time_s": result.wall_time_s,
+        "episodes_run": len(rows) if result.episodes_run is None else result.episodes_run,
         "python": platform.python_version(),
         "summary": summary_rows,
         "tests": tests,

@@ -107,14 +107,20 @@ def render_report(
 def _setup_lines(result: StudyResult) -> list[str]:
     """The report's title and the paragraph saying what ran."""
     spec = result.spec
+    n, ran = len(result.rows), result.episodes_run
+    when = (
+        f"{n} episodes in {result.wall_time_s / 60:.1f} min"
+        if ran is None or ran >= n
+        else f"{n} episodes, resumed: {ran} of them run in {result.wall_time_s / 60:.1f} min"
+    )
     return [
         f"# {spec.name}: simulated participants",
         "",
         f"{spec.participants} simulated participants x {len(spec.conditions)} task variant(s) "
         f"x {len(spec.modes)} modes ({', '.join(spec.modes)}), paired, in randomised order; "
         f"seed {spec.seed}, horizon {spec.horizon} steps, preset `{spec.preset}`; "
-        f"{len(result.rows)} episodes in {result.wall_time_s / 60:.1f} min with "
-        f"{result.workers} worker(s). Operator model and its assumptions: docs/study.md.",
+        f"{when} with {result.workers} worker(s). Operator model and its assumptions: "
+        "docs/study.md.",
     ]
 
 

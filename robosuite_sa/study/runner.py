@@ -186,7 +186,11 @@ def build_episodes(spec: StudySpec) -> list[EpisodeSpec]:
 
 @dataclass
 class StudyResult:
-    """Rows (one per episode, sorted), traces (same order), participants and timing."""
+    """Rows (one per episode, sorted), traces (same order), participants and timing.
+
+    ``wall_time_s`` is this run's: after a resume it covers only the ``episodes_run``
+    episodes run in it (the others were read from the journal).
+    """
 
     spec: StudySpec
     rows: list[dict[str, Any]]
@@ -195,6 +199,7 @@ class StudyResult:
     wall_time_s: float
     workers: int
     executor: str = "process"
+    episodes_run: int | None = None  # None: every episode of ``rows`` ran in this run
 
 
 def _sort_key(row: dict[str, Any], spec: StudySpec) -> tuple[int, int, int]:
@@ -300,8 +305,10 @@ def run_studies(
         if own_executor:
             executor.close()
     wall = time.perf_counter() - started
+    ran = [sum(1 for kk, _, _ in todo if kk == k) for k in range(len(specs))]
     return [
-        _study_result(k, spec, jobs, journal, fresh, wall, executor) for k, spec in enumerate(specs)
+        _study_result(k, spec, jobs, journal, fresh, wall, executor, ran[k])
+        for k, spec in enumerate(specs)
     ]
 
 
@@ -349,6 +356,7 @@ def _study_result(
     fresh: dict[str, tuple[dict[str, Any], EpisodeTrace]],
     wall: float,
     executor: Executor,
+    ran: int,
 ) -> StudyResult:
     """Study ``k``'s rows and traces (from the journal if any, else ``fresh``), sorted."""
     from robosuite_sa.study.journal import trace_from_entry
@@ -378,4 +386,5 @@ def _study_result(
         wall_time_s=wall,
         workers=executor.workers or getattr(executor, "last_workers", 0),
         executor=executor.name,
+        episodes_run=ran,
     )

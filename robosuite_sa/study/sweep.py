@@ -75,7 +75,16 @@ def run_sweep(
     paths = {"csv": out / "sweep.csv", "json": out / "sweep.json"}
     _write_csv(cells, paths["csv"])
     paths["json"].write_text(
-        json.dumps({"grid": grid, "cells": cells, "wall_time_s": results[0].wall_time_s}, indent=1)
+        json.dumps(
+            {
+                "grid": grid,
+                "cells": cells,
+                "wall_time_s": results[0].wall_time_s,  # this run's: after a resume, its part
+                "episodes": sum(len(r.rows) for r in results),
+                "episodes_run": sum(r.episodes_run or 0 for r in results),
+            },
+            indent=1,
+        )
         + "\n"
     )
     if len(names) == 2:

@@ -98,6 +98,12 @@ def test_a_killed_worker_keeps_finished_episodes_and_resume_gives_the_same_csv(
     assert study.main(["--resume", str(out), "--no-progress"]) == 0
     assert (out / "episodes.csv").read_text() == reference_csv
     assert (out / JOURNAL_FILE).read_text().count("\n") == episodes  # nothing run twice
+    # the report's time is the resumed run's, and it says how many episodes that covered
+    assert (
+        f"{episodes} episodes, resumed: {episodes - saved} of them run in"
+        in (out / "report.md").read_text()
+    )
+    assert json.loads((out / "summary.json").read_text())["episodes_run"] == episodes - saved
 
 
 @pytest.mark.sim
@@ -250,6 +256,8 @@ def test_a_sweep_runs_every_cell_through_one_journal_and_resumes_to_the_same_tab
     (out / JOURNAL_FILE).write_text("\n".join(lines[:3]) + "\n")  # as if killed after three
     assert study.main(["--resume", str(out), "--no-progress"]) == 0
     assert (out / "sweep.csv").read_text() == table
+    sweep = json.loads((out / "sweep.json").read_text())
+    assert (sweep["episodes"], sweep["episodes_run"]) == (4, 1)  # the resume ran one episode
 
 
 def _pid_episode(spec) -> tuple[dict, object]:

@@ -37,3 +37,21 @@ def test_no_assisted_mode_succeeds_less_often_than_teleop(rows, task) -> None:
     assert done["teleop"] >= 1, done
     for mode in ("learning", "communication", "aligned"):
         assert done[mode] >= done["teleop"], (mode, done)
+
+
+@pytest.mark.parametrize("task", ["Seasoning", "Utensil"])
+def test_every_assisted_mode_needs_fewer_inputs_than_teleop_on_the_same_episodes(
+    rows, task
+) -> None:
+    """Paired: the same participant's episode of this task, each mode against its teleop one,
+    on the participants whose two episodes both succeeded."""
+    mine = [r for r in rows if r["task"] == task]
+    teleop = {r["participant"]: r for r in mine if r["mode"] == "teleop"}
+    for mode in ("learning", "communication", "aligned"):
+        pairs = [
+            (r["total_inputs"], teleop[r["participant"]]["total_inputs"])
+            for r in mine
+            if r["mode"] == mode and r["success"] and teleop[r["participant"]]["success"]
+        ]
+        assert pairs, (mode, "no pair completed by both")
+        assert sum(a for a, _ in pairs) < sum(t for _, t in pairs), (mode, pairs)

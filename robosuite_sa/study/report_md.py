@@ -107,14 +107,20 @@ def render_report(
 def _setup_lines(result: StudyResult) -> list[str]:
     """The report's title and the paragraph saying what ran."""
     spec = result.spec
+    n, ran = len(result.rows), result.episodes_run
+    when = (
+        f"{n} episodes in {result.wall_time_s / 60:.1f} min"
+        if ran is None or ran >= n
+        else f"{n} episodes, resumed: {ran} of them run in {result.wall_time_s / 60:.1f} min"
+    )
     return [
         f"# {spec.name}: simulated participants",
         "",
         f"{spec.participants} simulated participants x {len(spec.conditions)} task variant(s) "
         f"x {len(spec.modes)} modes ({', '.join(spec.modes)}), paired, in randomised order; "
         f"seed {spec.seed}, horizon {spec.horizon} steps, preset `{spec.preset}`; "
-        f"{len(result.rows)} episodes in {result.wall_time_s / 60:.1f} min with "
-        f"{result.workers} worker(s). Operator model and its assumptions: docs/study.md.",
+        f"{when} with {result.workers} worker(s). Operator model and its assumptions: "
+        "docs/study.md.",
     ]
 
 
@@ -153,13 +159,19 @@ def _claims_table(answers: Sequence[dict[str, Any]], group: str) -> list[str]:
         "## Does the assistance help? (issue 11's targets)",
         "",
         f"| {group} | success >= teleop (every assisted mode) | fewer inputs than teleop "
-        "(completed by both) | inputs saved vs teleop | aligned >= 30 % fewer | aligned "
+        "(completed by both) | inputs saved vs teleop (paired t-test p) | aligned >= 30 % "
+        "fewer | aligned "
         "fewest, p < 0.01 vs each |",
         "|---|---|---|---|---|---|",
     ]
     for c in answers:
-        saved = c.get("inputs_saved_vs_teleop", {})
-        saved_s = ", ".join(f"{m} {_f(100 * v, 0)} %" for m, v in saved.items()) or "n/a"
+        saved, p = c.get("inputs_saved_vs_teleop", {}), c.get("p_vs_teleop", {})
+        saved_s = (
+            ", ".join(
+                f"{m} {_f(100 * v, 0)} % (p = {_f(p.get(m, math.nan))})" for m, v in saved.items()
+            )
+            or "n/a"
+        )
         lines.append(
             f"| {c[group]} | {_yes(c.get('success_at_least_teleop'))} | "
             f"{_yes(c.get('fewer_inputs_than_teleop'))} | {saved_s} | "

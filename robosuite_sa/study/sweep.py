@@ -71,11 +71,20 @@ def run_sweep(
     results = run_studies(
         specs, workers=workers, progress=progress, executor=executor, journal=journal
     )
-    cells = [_cell(result, modes) for result in results]
+    cells = [_cell(result, modes, names) for result in results]
     paths = {"csv": out / "sweep.csv", "json": out / "sweep.json"}
     _write_csv(cells, paths["csv"])
     paths["json"].write_text(
-        json.dumps({"grid": grid, "cells": cells, "wall_time_s": results[0].wall_time_s}, indent=1)
+        json.dumps(
+            {
+                "grid": grid,
+                "cells": cells,
+                "wall_time_s": results[0].wall_time_s,  # this run's: after a resume, its part
+                "episodes": sum(len(r.rows) for r in results),
+                "episodes_run": sum(r.episodes_run or 0 for r in results),
+            },
+            indent=1,
+        )
         + "\n"
     )
     if len(names) == 2:
@@ -94,10 +103,12 @@ def _cells(grid: dict[str, Sequence[float]]) -> list[dict[str, float]]:
     ]
 
 
-def _cell(result: StudyResult, modes: Sequence[str]) -> dict[str, Any]:
-    """One cell's figures: its pinned values, the paired test of the last mode against the
-    first on total inputs, both modes' success rates, and every mode's success and inputs."""
-    fixed = dict(result.spec.distribution.fixed)
+def _cell(result: StudyResult, modes: Sequence[str], names: Sequence[str]) -> dict[str, Any]:
+    """One cell's figures: its pinned values (in the grid's order ``names``), the paired test
+    of the last mode against the first on total inputs, both modes' success rates, and every
+    mode's success and inputs."""
+    pinned = dict(result.spec.distribution.fixed)  # sorted by name there
+    fixed = {n: pinned[n] for n in names}
     first, last = modes[0], modes[-1]
     by = {(r["participant"], r["condition"], r["mode"]): r for r in result.rows}
     keys = sorted({(r["participant"], r["condition"]) for r in result.rows})
@@ -196,7 +207,17 @@ def plot_sweep(cells: list[dict[str, Any]], names: list[str], path: Path) -> Pat
     im = ax.imshow(z, cmap="RdBu_r", vmin=-lim, vmax=lim, origin="lower", aspect="auto")
     for i in range(len(ys)):
         for j in range(len(xs)):
-            ax.text(j, i, f"{z[i, j]:.0f}\np={pv[i, j]:.2g}", ha="center", va="center", fontsize=7)
+            # white on the dark ends of the colour map, black elsewhere: readable in every cell
+            dark = np.isfinite(z[i, j]) and abs(z[i, j]) > 0.6 * lim
+            ax.text(
+                j,
+                i,
+                f"{z[i, j]:.0f}\np={pv[i, j]:.2g}",
+                ha="center",
+                va="center",
+                fontsize=7,
+                color="white" if dark else "black",
+            )
     ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs])
     ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys])
     ax.set_xlabel(names[1])

@@ -69,6 +69,28 @@ def mad(a: np.ndarray, b: np.ndarray, keep: np.ndarray | None = None) -> float:
     return float(diff[keep].mean() if keep is not None else diff.mean())
 
 
+def hud_panel_errors(
+    video: Any, refs: Any, huds: Any, keep: Any, overlay: Any
+) -> tuple[np.ndarray, float, int]:
+    """How far each frame's HUD panel is from ``overlay`` drawing that step's HUD on the
+    reference render; with, for the step whose belief is farthest from the first, how far its
+    panel is from the first HUD (what a frozen or stale HUD would show).
+
+    Returns:
+        (per-frame errors inside the panel, the stale-HUD error, that step's index).
+    """
+    inside = [~k for k in keep]
+    shown = np.array(
+        [
+            mad(v, overlay.draw(r, h), m)
+            for v, r, h, m in zip(video, refs, huds, inside, strict=True)
+        ]
+    )
+    far = int(np.argmax([np.abs(h.belief - huds[0].belief).max() for h in huds]))
+    wrong = mad(video[far], overlay.draw(refs[far], huds[0]), inside[far])
+    return shown, wrong, far
+
+
 def _main(src: str, out: str) -> None:
     import mujoco
 

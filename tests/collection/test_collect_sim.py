@@ -202,7 +202,7 @@ def test_playback_video_frames_show_the_recorded_states(
     import copy
 
     import imageio.v3 as iio
-    from frame_reference import hud_mask, mad, reference_frames, snapshot
+    from frame_reference import hud_mask, hud_panel_errors, mad, reference_frames, snapshot
 
     from robosuite_sa.collection.playback import _reset_to_demo, hud_at, set_state
     from robosuite_sa.render import BeliefOverlay
@@ -240,14 +240,6 @@ def test_playback_video_frames_show_the_recorded_states(
     assert huds[-1].goal_names[int(np.argmax(huds[-1].belief))] == "green"
     # Inside the panel, each frame shows that HUD (drawn on the reference render), and not
     # the prior's once the belief has moved away from it.
-    inside = [~k for k in keep]
-    shown = np.array(
-        [
-            mad(v, overlay.draw(r, h), m)
-            for v, r, h, m in zip(video, refs, huds, inside, strict=True)
-        ]
-    )
-    far = int(np.argmax([np.abs(h.belief - huds[0].belief).max() for h in huds]))
-    wrong = mad(video[far], overlay.draw(refs[far], huds[0]), inside[far])
+    shown, wrong, far = hud_panel_errors(video, refs, huds, keep, overlay)
     assert shown.max() < 4.0, shown.round(2)  # measured 2.1: the mp4's loss on text
     assert wrong > shown[far] + 3.0  # measured 8.3 against 2.1

@@ -73,7 +73,7 @@ def test_the_demo_video_shows_the_arm_where_the_recorded_states_put_it(
     import copy
     import gc
 
-    from frame_reference import hud_mask, mad, reference_frames, snapshot
+    from frame_reference import hud_mask, hud_panel_errors, mad, reference_frames, snapshot
 
     from robosuite_sa.wrappers import SharedAutonomyWrapper
 
@@ -111,15 +111,7 @@ def test_the_demo_video_shows_the_arm_where_the_recorded_states_put_it(
     assert mad(video[moved], refs[0], keep[moved]) > errors[moved] + 2.0
     # Inside the panel each frame shows the wrapper's belief at that step (drawn on the
     # reference render), not the prior's once it has moved; it ends on the intended goal.
-    overlay, inside = overlays[0], [~k for k in keep]
-    shown = np.array(
-        [
-            mad(v, overlay.draw(r, h), m)
-            for v, r, h, m in zip(video, refs, huds, inside, strict=True)
-        ]
-    )
-    far = int(np.argmax([np.abs(h.belief - huds[0].belief).max() for h in huds]))
-    wrong = mad(video[far], overlay.draw(refs[far], huds[0]), inside[far])
+    shown, wrong, far = hud_panel_errors(video, refs, huds, keep, overlays[0])
     assert shown.max() < 4.0, shown.round(2)  # measured 2.3: the mp4's loss on text
     assert wrong > shown[far] + 3.0  # measured 7.7 against 2.2
     np.testing.assert_allclose(huds[0].belief, 1.0 / len(huds[0].goal_names))

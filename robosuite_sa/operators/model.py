@@ -25,6 +25,7 @@ from robosuite_sa.errors import InvalidConfig
 
 __all__ = [
     "DECISIONS",
+    "MIN_ROBOT_SPEED",
     "Decision",
     "OperatorParams",
     "ParticipantDistribution",
@@ -32,6 +33,7 @@ __all__ = [
     "motion_decision",
     "sample_direction",
     "stable_slow_radius",
+    "stalled",
     "thumb_to_stick",
 ]
 
@@ -40,6 +42,10 @@ DECISIONS: tuple[str, ...] = ("steer", "release", "intervene", "take_over")
 """What the operator does with the stick this step (see :func:`interface_decision`)."""
 
 FloatArray = NDArray[np.float64]
+
+#: m/s: an arm slower than this is going nowhere an operator could judge; it is read neither
+#: as the robot's intent (:func:`motion_decision`) nor as progress (:func:`stalled`).
+MIN_ROBOT_SPEED = 0.02
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -321,7 +327,7 @@ def motion_decision(
     own_index: int,
     params: OperatorParams,
     *,
-    min_speed: float = 0.02,
+    min_speed: float = MIN_ROBOT_SPEED,
 ) -> Decision:
     """Without the interface: judge the robot's intent from its motion alone.
 
@@ -347,3 +353,21 @@ def motion_decision(
     if own >= params.motion_trust and lead >= params.motion_margin:
         return "release"
     return "steer"
+
+
+def stalled(
+    velocity: ArrayLike, eef: ArrayLike, goal: ArrayLike, *, min_speed: float = MIN_ROBOT_SPEED
+) -> bool:
+    """Whether the arm makes no headway toward ``goal``: its velocity's component toward it
+    is below ``min_speed`` (m/s).
+
+    People let go while the robot does the work; an arm that has come to a stop short of
+    their goal, whatever the display says, gets a push. With the interface shown the operator
+    lets go only while the arm is not stalled (the display alone never keeps them waiting on
+    a robot that stands still).
+    """
+    to_goal = np.asarray(goal, dtype=np.float64) - np.asarray(eef, dtype=np.float64)
+    dist = float(np.linalg.norm(to_goal))
+    if dist < 1e-9:
+        return False
+    return float(np.asarray(velocity, dtype=np.float64) @ to_goal) / dist < min_speed

@@ -51,6 +51,7 @@ from robosuite_sa.operators.model import (
     interface_decision,
     motion_decision,
     sample_direction,
+    stalled,
     thumb_to_stick,
 )
 from robosuite_sa.render import HudState
@@ -354,6 +355,15 @@ class SimulatedOperator:
         idx = max(0, len(self._buffer) - 1 - ago)
         return self._buffer[idx]
 
+    def _stalled(self, seen: _Snapshot, own: NDArray[np.float64]) -> bool:
+        """Whether the arm, as seen, made no headway toward ``own`` over the motion window
+        (False until the window holds steps of the current phase)."""
+        past = self._seen(self.delay_steps + self.window_steps)
+        if past.phase != seen.phase or past is seen:
+            return False
+        velocity = (seen.eef - past.eef) / (self.window_steps * self.dt)
+        return stalled(velocity, seen.eef, own)
+
     def _decide(self, seen: _Snapshot) -> Decision:
         p = self.params
         own = seen.goals.position(seen.intended)
@@ -366,7 +376,10 @@ class SimulatedOperator:
         if seen.hud is not None:
             if seen.hud.phase and seen.hud.phase != seen.phase:
                 return "steer"  # the interface is still catching up with the phase
-            return interface_decision(seen.hud.goal_names, seen.hud.belief, seen.intended, p)
+            decision = interface_decision(seen.hud.goal_names, seen.hud.belief, seen.intended, p)
+            if decision == "release" and self._stalled(seen, own):
+                return "steer"  # the display shows one's goal, but the arm stopped short of it
+            return decision
         past = self._seen(self.delay_steps + self.window_steps)
         if past.phase != seen.phase or past is seen:
             return "steer"

@@ -1,8 +1,9 @@
 """Make the interface pictures of the README: ``python docs/images/make_interface_pngs.py``.
 
 Seasoning on Panda from the ``operatorview`` camera at 512x512, the demo's simulated operator
-(the median participant): ``communication`` while it reaches for an item, ``aligned`` while it
-reaches and while it carries the shaker to the plate.
+(the median participant): ``aligned`` at the start, while the robot waits for the operator's
+first input; ``communication`` while it reaches for an item, ``aligned`` while it reaches and
+while it carries the shaker to the plate.
 """
 
 from __future__ import annotations
@@ -46,7 +47,19 @@ def frame_at(mode: str, phase: str, steps_into_phase: int) -> np.ndarray:
     raise RuntimeError(f"{mode}: the episode never spent {steps_into_phase} steps in {phase}")
 
 
+def first_frame(mode: str) -> np.ndarray:
+    """The frame at the reset, before the operator has touched the stick."""
+    env = make_session_env(SessionConfig(task="Seasoning", mode=mode))
+    try:
+        wrapper = SharedAutonomyWrapper(env, AssistConfig.paper(mode))
+        wrapper.reset()
+        return wrapper.render_frame("operatorview", SIZE, SIZE)
+    finally:
+        env.close()
+
+
 def main() -> None:
+    print(save_png(HERE / "interface_aligned_waiting.png", first_frame("aligned")))
     shots = {
         "interface_communication_reach.png": ("communication", "reach_item", 40),
         "interface_aligned_reach.png": ("aligned", "reach_item", 40),

@@ -26,7 +26,7 @@ Target = Literal["expected", "argmax"]
 AlignedModel = Literal["release", "paper"]
 
 MODES: tuple[str, ...] = ("teleop", "learning", "communication", "aligned")
-"""The paper's conditions plus plain teleoperation (DESIGN.md, Modes)."""
+"""The paper's conditions plus plain teleoperation (docs/design.md, Modes)."""
 INTERFACE_MODES: frozenset[str] = frozenset({"communication", "aligned"})
 """The modes in which the operator sees the belief (overlay and in-scene markers)."""
 NORMALIZERS: tuple[str, ...] = ("exact", "none")
@@ -72,18 +72,24 @@ class AssistConfig:
     """
 
     mode: Mode = "aligned"
-    """`teleop` (no assistance), `learning`, `communication` or `aligned` (DESIGN.md, Modes)."""
+    """`teleop` (no assistance), `learning`, `communication` or `aligned` (docs/design.md, Modes)."""
     beta: float = 60.0
     """Boltzmann rationality, in 1/m (it multiplies a cost in metres); range (0, 1e6]."""
     k: float = PANDA_K_20HZ
     """Metres of end-effector displacement per unit action per control step; range (0, 1]."""
     normalizer: Normalizer = "exact"
-    """`exact`: the per-goal normaliser Z_i; `none`: the paper-literal proportionality."""
+    """`exact`: the Boltzmann normaliser over the ball of actions, which makes letting go
+    evidence where the effort weight is the belief (`aligned`); `none`: the paper-literal
+    proportionality, under which letting go tells nothing in any mode."""
     aligned_model: AlignedModel = "release"
-    """`aligned` only. `release`: the belief-weighted normaliser applies while the operator
-    lets go (letting go confirms the leading goal) and the w = 1 one while they push, so a
-    push never counts for the leader (no lock-in); `paper`: the belief-weighted normaliser
-    always (weak pushes toward another goal can then count for the leader)."""
+    """`aligned` only (docs/design.md). `release`: the belief-weighted effort is read where it
+    says something: letting go confirms the goal the robot shows (the normaliser of the
+    belief-weighted cost), and a push counts against a goal only for its part that points away
+    from it, weighted by the belief shown in that goal; a push along with a goal never lowers
+    it and a steady push toward another goal always wins (no lock-in). `paper`: the paper's
+    cost ``b |u|`` with its per-goal normaliser for every input, taken literally (a push
+    toward the leader then counts against it, and a weak push toward another goal can count
+    for a 0.99 leader, which then never loses)."""
     max_belief: float = 0.99
     """Upper clip on any one goal's belief, so that the belief can always recover; (0.5, 1]."""
     target: Target = "expected"
@@ -108,6 +114,11 @@ class AssistConfig:
     (0, 1]."""
     yield_cos: float = 0.0
     """A push whose cosine with the robot's command is below this opposes it; [-1, 1]."""
+    wait_for_input: bool = True
+    """No assistance before intent: in each task phase alpha stays 0 (the robot adds nothing)
+    until the operator's first input of at least ``input_threshold``; the arbitration then runs
+    as usual. False: the paper's literal rule, alpha rising from the first step while the stick
+    is still (the arm then sets off before anyone touched the stick)."""
     confidence_margin: float | None = None
     """Alpha moves only while top belief - second belief >= this; None disables; [0, 1]."""
     alpha_unconfident: float | None = None
@@ -130,6 +141,10 @@ class AssistConfig:
         check_number("input_threshold", self.input_threshold, 0.0, 1.0)
         check_number("step_yield", self.step_yield, 0.0, 1.0, lo_open=True)
         check_number("yield_cos", self.yield_cos, -1.0, 1.0)
+        if not isinstance(self.wait_for_input, bool):
+            raise InvalidConfig(
+                f"`wait_for_input` must be True or False, got {self.wait_for_input!r}"
+            )
         if self.input_threshold >= 1.0:
             raise InvalidConfig("`input_threshold` must be in the range [0, 1), got 1.0")
         if (self.confidence_margin is None) != (self.alpha_unconfident is None):
@@ -184,20 +199,24 @@ class AssistConfig:
     def paper(cls, mode: str = "aligned", **overrides: Any) -> AssistConfig:
         """The paper's equations, with defaults calibrated on robosuite's Panda at 20 Hz.
 
-        - ``normalizer="exact"`` and ``target="expected"``: the paper's Boltzmann likelihood
-          with its per-goal normaliser (DESIGN.md) and its belief-weighted robot action.
+        - ``normalizer="exact"``, ``aligned_model="release"`` and ``target="expected"``: the
+          paper's Boltzmann likelihood, read as docs/design.md derives it (letting go by the
+          normaliser of the belief-weighted cost, a push by the cost with the rebuttal), and
+          its belief-weighted robot action.
         - ``k = 0.0128`` m: measured (0.256 m/s per unit action at 20 Hz, Panda OSC_POSE).
         - ``beta = 60`` /m: with ``k = 0.0128`` one full push costs ``beta * k = 0.77`` nats at
           most, so no single step decides; a steady full push toward one of two goals 0.20 m
-          apart and 0.41 m away reaches ``b >= 0.9`` in 15 steps (0.75 s) in `learning` and in
-          20 in `aligned` (where effort toward the leading goal counts against it), well inside
-          the 40 of the core's test, while a few steps of noisy aiming move the belief little.
+          apart and 0.41 m away reaches ``b >= 0.9`` in 15 steps (0.75 s, the arm following
+          the blend) in every assisted mode, well inside the 40 of the core's test, while a
+          few steps of noisy aiming move the belief little.
         - ``max_belief = 0.99``: Javdani et al.'s clip, which the paper builds on.
         - ``gain = 0.5``: the robot covers half the remaining distance per step before the
           action limit clips it, so it brakes smoothly on the goal instead of overshooting.
         - alpha in [0.25, 1.0] from 0.25, +0.05 / -0.10 per step: letting go hands full
           control to the robot in 0.75 s; pushing takes it back within 0.4 s.
         - ``input_threshold = 0.05``: above the stick's resting noise after the pad's deadzone.
+        - ``wait_for_input = True``: no assistance in a phase before the operator's first input
+          (``False`` is the paper's literal rule, under which the arm drives off on its own).
         """
         return cls(mode=mode, **overrides)  # type: ignore[arg-type]
 

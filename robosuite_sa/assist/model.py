@@ -1,9 +1,17 @@
 """The maths of goal inference, assistance and arbitration, as pure vectorised functions.
 
-Notation (DESIGN.md): ``s`` the end-effector position (m), ``theta_i`` the goals (m, shape
-``(G, 3)``), ``a_H`` the operator's translation command in the unit ball, ``u = k * a_H`` the
-displacement it asks for in one control step (m), ``U = k`` the largest such displacement,
+Notation (docs/design.md): ``s`` the end-effector position (m), ``theta_i`` the goals (m,
+shape ``(G, 3)``), ``a_H`` the operator's translation command in the unit ball, ``u = k * a_H``
+the displacement it asks for in one control step (m), ``U = k`` the largest such displacement,
 ``w_i`` the effort weight (1, or the belief in the aligned mode).
+
+What :class:`~robosuite_sa.assist.SharedAutonomy` reads from one step (docs/design.md, "What a
+step tells the robot"): a push (``|a_H|`` at least the input threshold) by
+:func:`push_log_likelihood`, the paper's cost with ``w = 1`` plus, in the aligned mode, the
+belief-weighted :func:`rebuttal` (the part of the push that points away from a goal); letting go
+by :func:`release_log_likelihood`, which is informative only where the effort weight is the
+belief. :func:`log_likelihood` with the per-goal :func:`log_normalizer` is the paper's
+likelihood taken literally (``aligned_model="paper"``).
 """
 
 from __future__ import annotations
@@ -24,7 +32,11 @@ __all__ = [
     "goal_offsets",
     "log_likelihood",
     "log_normalizer",
+    "log_normalizer_far",
     "opposes",
+    "push_log_likelihood",
+    "rebuttal",
+    "release_log_likelihood",
     "robot_action",
     "update_alpha",
     "update_belief",
@@ -220,6 +232,102 @@ def log_likelihood(
         zw = effort_weight if normalizer_weight is None else normalizer_weight
         ll -= log_normalizer(offsets.distance, zw, beta, radius)
     return ll
+
+
+def log_normalizer_far(effort_weight: FloatArray, beta: float, radius: float) -> FloatArray:
+    """``log Z(w)`` of the paper's cost for a goal far beyond one step, for every weight.
+
+    Far from the goal (``D >> U``), ``d(s + u, theta) - d(s, theta) -> -r c`` with ``r = |u|``
+    and ``c`` the cosine between ``u`` and the direction to the goal, so
+
+    ``Z(w) = int_0^U 2 pi r^2 e^{-beta w r} int_{-1}^{1} e^{beta r c} dc dr
+    = (2 pi / beta) int_0^U r e^{beta (1 - w) r} (1 - e^{-2 beta r}) dr``,
+
+    the ``D -> inf`` limit of :func:`log_normalizer`. It depends on the effort weight alone, not
+    on where the goal is: letting go is then evidence about the weight (the belief the robot
+    shows, in the aligned mode), never about where the arm happens to be. Computed with the
+    fixed Gauss-Legendre rule of :data:`QUAD_NODES` nodes in log space (finite for any
+    ``beta``); every node's term falls as ``w`` grows, so the result is strictly decreasing in
+    ``w`` whatever the rounding of the quadrature.
+
+    Args:
+        effort_weight: ``(G,)`` ``w_i``.
+        beta: rationality, > 0.
+        radius: ``U``, the ball's radius in metres (> 0).
+
+    Returns:
+        ``(G,)`` ``log Z(w_i)``.
+    """
+    t, wq = _gauss_legendre_unit(QUAD_NODES)
+    r = radius * t
+    br = beta * r
+    base = np.log(radius * wq * r) + np.log(-np.expm1(-2.0 * br)) + br
+    terms = base[None, :] - np.asarray(effort_weight, dtype=np.float64)[:, None] * br[None, :]
+    top = terms.max(axis=1, keepdims=True)
+    log_sum = (top + np.log(np.exp(terms - top).sum(axis=1, keepdims=True)))[:, 0]
+    return math.log(2.0 * math.pi / beta) + log_sum
+
+
+def rebuttal(offsets: GoalOffsets, u: FloatArray) -> FloatArray:
+    """How far the push ``u`` points away from each goal (m): ``max(0, -u . (theta_i - s) / D_i)``.
+
+    Zero for a push with any component toward the goal, ``|u|`` for a push straight away from
+    it; zero for a goal at ``s`` itself (no direction to push away from).
+
+    Args:
+        offsets: the goals seen from ``s`` (:func:`goal_offsets`).
+        u: ``(3,)`` displacement asked for in one step (m).
+
+    Returns:
+        ``(G,)`` lengths in metres, each in ``[0, |u|]``.
+    """
+    diff, distance = offsets
+    along = np.dot(diff, u)
+    away = np.zeros_like(distance)
+    np.divide(-along, distance, out=away, where=(along < 0.0) & (distance > 1e-12))
+    return away
+
+
+def push_log_likelihood(
+    offsets: GoalOffsets, u: FloatArray, rebuttal_weight: FloatArray | float, beta: float
+) -> FloatArray:
+    """``log P(u | s, theta_i)`` of a push, up to a constant shared by every goal.
+
+    ``log P = -beta * [d(s + u, theta_i) - d(s, theta_i) + |u| + r_i * rebuttal_i(u)]``
+
+    The paper's cost with the effort weight 1 (the model of `learning` and `communication`),
+    plus, in `aligned` (``r_i = b(theta_i)``), the belief shown in a goal times the part of the
+    push that points away from it (:func:`rebuttal`): pushing against a goal the robot shows
+    counts against it the more, the more the robot believes in it, and a push with any
+    component toward a goal never costs that goal anything beyond the paper's baseline. The
+    normaliser of this cost over the ball, taken far from the goals as in
+    :func:`log_normalizer_far`, is the same for every goal, so it cancels.
+
+    Args:
+        offsets: the goals seen from ``s`` (:func:`goal_offsets`).
+        u: ``(3,)`` displacement asked for in one step (m).
+        rebuttal_weight: ``r_i``, a scalar or ``(G,)`` (0: the baseline model).
+        beta: rationality, > 0.
+
+    Returns:
+        ``(G,)`` log-likelihoods (up to one constant).
+    """
+    q = cost(offsets, u, 1.0)
+    if np.any(rebuttal_weight):
+        q = q + rebuttal_weight * rebuttal(offsets, u)
+    return -beta * q
+
+
+def release_log_likelihood(effort_weight: FloatArray, beta: float, radius: float) -> FloatArray:
+    """``log P(u = 0 | theta_i)``: letting go, ``-log Z(w_i)`` (:func:`log_normalizer_far`).
+
+    A zero input costs nothing under any goal (``Q_i(s, 0) = 0``), so all it tells is the
+    normaliser: with the effort weight 1 (`learning`, `communication`) the same for every goal
+    (letting go says nothing, the premise of the paper's baselines); with ``w_i = b(theta_i)``
+    (`aligned`) the larger, the more the robot believes in the goal (letting go confirms what
+    the robot shows), with no dependence on where the arm is.
+    """
+    return -log_normalizer_far(effort_weight, beta, radius)
 
 
 def clip_belief(belief: FloatArray, max_belief: float) -> FloatArray:

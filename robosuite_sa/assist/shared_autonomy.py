@@ -44,6 +44,8 @@ class AssistStep:
         alpha: the arbitration weight used for this blend.
         goal_names: the goals ``belief`` refers to, in order.
         human_action: ``(3,)`` the operator's translation, clipped to [-1, 1] per component.
+        waiting: the robot waits for the operator's first input of this phase
+            (``AssistConfig.wait_for_input``): alpha is 0 and the robot adds nothing.
     """
 
     belief: NDArray[np.float64]
@@ -52,6 +54,7 @@ class AssistStep:
     alpha: float
     goal_names: tuple[str, ...]
     human_action: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
+    waiting: bool = False
 
     @property
     def most_likely_goal(self) -> str:
@@ -64,25 +67,31 @@ class AssistStep:
 
 
 class SharedAutonomy:
-    """Infers the operator's goal and blends assistance into their commands (DESIGN.md).
+    """Infers the operator's goal and blends assistance into their commands (docs/design.md).
 
     Each :meth:`step` takes the end-effector position ``s`` and the operator's translation
     command ``a_H`` (robosuite's position action, nominally in [-1, 1] per axis), and:
 
     1. takes ``a_H`` into the unit ball for the inference (a full push is a unit vector) and
        forms ``u = k * a_H``;
-    2. updates the belief with the Boltzmann likelihood of ``u`` under every goal, with effort
-       weight ``w_i = 1`` (`teleop`, `learning`, `communication`) or ``w_i = b(theta_i)``
-       (`aligned`), and the exact normaliser unless ``normalizer="none"``. In `aligned` with
-       ``aligned_model="release"`` the normaliser is ``Z_i(w = b)`` while the operator lets go
-       (``|a_H| < input_threshold``: letting go confirms the leading goal) and ``Z_i(w = 1)``
-       while they push, so a push's effort term ``b_i |u|`` only counts against the leader and
-       a steady push toward another goal always wins (no lock-in);
+    2. updates the belief from what the step tells (docs/design.md, "What a step tells the
+       robot"). A push (``|a_H| >= input_threshold``) is read by the paper's cost with effort
+       weight 1, plus in `aligned` the belief shown in each goal times the part of the push
+       that points away from it (:func:`~robosuite_sa.assist.model.push_log_likelihood`): a
+       push along with a goal never lowers it, a push against the goal the robot shows is a
+       rebuttal. Letting go (``|a_H|`` below the threshold) is read by the normaliser of the
+       belief-weighted cost in `aligned` (it confirms the goal the robot shows) and changes
+       nothing in the other modes, where the belief is not shown
+       (:func:`~robosuite_sa.assist.model.release_log_likelihood`). ``normalizer="none"``
+       makes letting go uninformative in `aligned` too; ``aligned_model="paper"`` reads every
+       input by the paper's belief-weighted cost and per-goal normaliser literally;
     3. computes the robot action from the updated belief (limited by its norm to the full
        stick) and blends it with ``a_H`` by alpha;
     4. moves alpha by the schedule (and the confidence gate, if configured); a push against
        the robot (``cos(a_H, a_R) < yield_cos``) lowers it by ``step_yield`` toward 0 through
        any floor, so the robot yields and regains authority only as the operator lets go.
+       With ``wait_for_input`` (the default), alpha is 0 in each phase until the operator's
+       first input of at least ``input_threshold``: the robot never sets off on its own.
 
     The goals given to :meth:`reset` / :meth:`set_goals` are where the robot steers: with
     robosuite-sa's envs, the approach targets of ``env.assist_targets()``, not the items.
@@ -102,16 +111,23 @@ class SharedAutonomy:
         self.config = config if config is not None else AssistConfig.paper()
         self._goals: GoalSet | None = None
         self._belief = np.ones(1)
-        self._ones = np.ones(1)
         self._normalize = self.config.normalizer == "exact"
-        self._release_model = (
-            self.config.effort_weighted_by_belief and self.config.aligned_model == "release"
-        )
+        self._aligned = self.config.effort_weighted_by_belief
+        self._literal = self._aligned and self.config.aligned_model == "paper"
+        self._engaged = False  # the operator has given an input in this phase
         self._alpha = self._start_alpha()
         self._schedule_alpha = self.config.alpha_start
 
     def _start_alpha(self) -> float:
-        return self.config.alpha_start if self.config.assists else 0.0
+        if not self.config.assists or (self.config.wait_for_input and not self._engaged):
+            return 0.0
+        return self.config.alpha_start
+
+    @property
+    def waiting(self) -> bool:
+        """True while the robot waits for the operator's first input of this phase
+        (``AssistConfig.wait_for_input``; always False in `teleop`, which never assists)."""
+        return self.config.assists and self.config.wait_for_input and not self._engaged
 
     @property
     def goals(self) -> GoalSet | None:
@@ -125,7 +141,8 @@ class SharedAutonomy:
 
     @property
     def alpha(self) -> float:
-        """The arbitration weight the last step used (``alpha_start`` after a reset)."""
+        """The arbitration weight the last step used (after a reset ``alpha_start``, or 0
+        while the robot waits for the operator's first input)."""
         return self._alpha
 
     def reset(self, goals: GoalSet, prior: ArrayLike | None = None) -> None:
@@ -146,17 +163,18 @@ class SharedAutonomy:
                 raise InvalidInput("`prior` must be non-negative with a positive sum")
             belief = p / p.sum()
         self._goals = goals
-        self._ones = np.ones(g)
         self._belief = model.clip_belief(belief, self.config.max_belief)
         self._schedule_alpha = self.config.alpha_start
+        self._engaged = False
         self._alpha = self._start_alpha()
 
     def set_goals(self, goals: GoalSet, prior: ArrayLike | None = None) -> bool:
         """Follow a goal set that may have changed: restart (as :meth:`reset`) only if it did.
 
         A phase change shows as new goal names, and restarts the belief from the prior and
-        alpha from its start. Goals whose names are unchanged but whose positions moved (an
-        item nudged, a carried item's base) keep the belief and alpha.
+        alpha from its start (the robot waits for the operator's first input again). Goals
+        whose names are unchanged but whose positions moved (an item nudged, a carried item's
+        base) keep the belief and alpha.
 
         Returns:
             True if the goal names changed and everything restarted.
@@ -189,10 +207,13 @@ class SharedAutonomy:
         # belief and alpha as they were, so the next valid step carries on.
         s = _checked_position(eef_pos)
         a_h, norm = _human_command(human_translation)
+        pushed = norm >= cfg.input_threshold
         offsets = model.goal_offsets(s, self._goals.positions)
-        self._belief = self._infer(offsets, a_h, norm)
+        self._belief = self._infer(offsets, a_h, norm, pushed)
         a_r = model.robot_action(offsets, self._belief, cfg.k, cfg.gain, cfg.target)
-        if cfg.assists:
+        self._engaged = self._engaged or pushed
+        waiting = self.waiting
+        if cfg.assists and not waiting:
             opposed = model.opposes(a_h, a_r, cfg.yield_cos, cfg.input_threshold)
             alpha = self._next_alpha(min(norm, 1.0), opposed)
             a_b = model.blend(a_h, a_r, alpha)
@@ -206,31 +227,33 @@ class SharedAutonomy:
             alpha=alpha,
             goal_names=self._goals.names,
             human_action=a_h,
+            waiting=waiting,
         )
 
     def _infer(
-        self, offsets: model.GoalOffsets, a_h: NDArray[np.float64], norm: float
+        self, offsets: model.GoalOffsets, a_h: NDArray[np.float64], norm: float, pushed: bool
     ) -> NDArray[np.float64]:
         """The belief after the operator's command ``a_h`` (of norm ``norm``), step 2 above.
 
         ``a_H`` is taken into the unit ball (a full push is a unit vector), ``u = k * a_H``.
+        Letting go (``pushed`` False) is read as a zero input.
         """
         cfg = self.config
-        a_unit = a_h / norm if norm > 1.0 else a_h
-        weight = self._belief if cfg.effort_weighted_by_belief else self._ones
-        z_weight = weight
-        if self._release_model and norm >= cfg.input_threshold:
-            z_weight = self._ones  # a push is judged by learning's normaliser: no lock-in
-        log_lik = model.log_likelihood(
-            offsets,
-            a_unit * cfg.k,
-            weight,
-            cfg.beta,
-            cfg.k,
-            normalize=self._normalize,
-            normalizer_weight=z_weight,
-        )
-        return model.update_belief(self._belief, log_lik, cfg.max_belief)
+        belief = self._belief
+        if self._literal:
+            u = (a_h / norm if norm > 1.0 else a_h) * cfg.k if pushed else np.zeros(3)
+            log_lik = model.log_likelihood(
+                offsets, u, belief, cfg.beta, cfg.k, normalize=self._normalize
+            )
+        elif not pushed:
+            if not (self._aligned and self._normalize):
+                return belief.copy()  # letting go says nothing where it is not read
+            log_lik = model.release_log_likelihood(belief, cfg.beta, cfg.k)
+        else:
+            u = (a_h / norm if norm > 1.0 else a_h) * cfg.k
+            rebut = belief if self._aligned else 0.0
+            log_lik = model.push_log_likelihood(offsets, u, rebut, cfg.beta)
+        return model.update_belief(belief, log_lik, cfg.max_belief)
 
     def _next_alpha(self, human_norm: float, opposed: bool) -> float:
         """Move the schedule, unless the confidence gate holds it; the gate caps alpha.

@@ -33,6 +33,7 @@ __all__ = [
     "playback_demo",
     "reset_to_model",
     "set_state",
+    "waiting_flags",
 ]
 
 logger = logging.getLogger(__name__)
@@ -117,22 +118,32 @@ def _reset_to_demo(env: Any, group: Any) -> None:
     reset_to_model(env, group.attrs["model_file"], group.attrs.get("ep_meta"))
 
 
-def hud_at(group: Any, t: int) -> Any:
+def hud_at(group: Any, t: int, waiting: NDArray[np.bool_] | None = None) -> Any:
     """The HUD the operator saw while the sim showed ``states[t]``: the belief after step
-    ``t - 1`` (the uniform prior and ``alpha_start`` at ``t = 0``)."""
+    ``t - 1`` (the uniform prior at ``t = 0``), and whether the robot still waited for the
+    operator's first input of the phase.
+
+    Args:
+        group: a demo group (``f["data/demo_N"]``).
+        t: the state index.
+        waiting: :func:`waiting_flags` of the group, to pass when calling for every ``t``
+            (computed here if None).
+    """
     from robosuite_sa.render import HudState
 
     mode = str(group.attrs["mode"])
     phase = _text(group["phase"][t])
+    is_waiting = bool((waiting_flags(group) if waiting is None else waiting)[t])
     if t == 0:
         names = [n for n in (_text(x) for x in group["goal_names"][0]) if n]
         config = json.loads(group.attrs["assist_config"])
         return HudState(
             goal_names=names,
             belief=np.full(len(names), 1.0 / max(len(names), 1)),
-            alpha=float(config.get("alpha_start", 0.0)),
+            alpha=0.0 if is_waiting else float(config.get("alpha_start", 0.0)),
             mode=mode,
             phase=phase,
+            waiting=is_waiting,
         )
     names = [n for n in (_text(x) for x in group["goal_names"][t - 1]) if n]
     belief = np.asarray(group["belief"][t - 1], dtype=np.float64)[: len(names)]
@@ -142,7 +153,34 @@ def hud_at(group: Any, t: int) -> Any:
         alpha=float(np.clip(group["alpha"][t - 1], 0.0, 1.0)),
         mode=mode,
         phase=phase,
+        waiting=is_waiting,
     )
+
+
+def waiting_flags(group: Any) -> NDArray[np.bool_]:
+    """Per state ``t``, whether the robot waited for the operator's first input of the phase
+    while the sim showed ``states[t]`` (``AssistConfig.wait_for_input``).
+
+    Derived from the recorded streams as the core decides it: what the HUD shows before step
+    ``t`` is the core after step ``t - 1``, which waits while no human action of at least
+    ``input_threshold`` came since its goal names last changed. Always False in `teleop` and
+    for files recorded before the rule (their ``assist_config`` lacks ``wait_for_input``).
+    """
+    config = json.loads(group.attrs["assist_config"])
+    steps = int(group["states"].shape[0])
+    if not config.get("wait_for_input", False) or config.get("mode") == "teleop":
+        return np.zeros(steps, dtype=bool)
+    names = np.asarray(group["goal_names"])
+    human = np.clip(np.asarray(group["human_actions"], dtype=np.float64)[:, :3], -1.0, 1.0)
+    pushed = np.linalg.norm(human, axis=1) >= float(config.get("input_threshold", 0.0))
+    flags = np.ones(steps, dtype=bool)  # states[0]: nothing pushed yet
+    engaged = False
+    for step in range(min(steps - 1, len(pushed))):
+        if step > 0 and not np.array_equal(names[step], names[step - 1]):
+            engaged = False  # a new phase: the core restarted and waits again
+        engaged = engaged or bool(pushed[step])
+        flags[step + 1] = not engaged
+    return flags
 
 
 def _text(value: Any) -> str:

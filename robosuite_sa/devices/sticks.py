@@ -44,7 +44,7 @@ deflection."""
 
 PANDA_SPEED = PANDA_K_20HZ * 20.0
 """m/s of steady end-effector speed per unit of stick (0.256): robosuite's Panda with its
-default OSC_POSE controller (output_max 0.05 m per step) at 20 Hz, measured (DESIGN.md). The
+default OSC_POSE controller (output_max 0.05 m per step) at 20 Hz, measured (docs/design.md). The
 one measurement is the assistance's ``k`` (:data:`robosuite_sa.assist.config.PANDA_K_20HZ`,
 m per control step) times the 20 Hz control rate."""
 

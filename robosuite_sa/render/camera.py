@@ -35,7 +35,7 @@ class EnvCamera:
         env: a robosuite env (not a wrapper) made with ``has_offscreen_renderer=True``.
         overlay: draws the HUD on frames asked for with one; None: a default
             :class:`~robosuite_sa.render.BeliefOverlay`, made at the first such frame.
-        cheap: no multisampling and no reflections, about 3x cheaper on llvmpipe (DESIGN.md);
+        cheap: no multisampling and no reflections, about 3x cheaper on llvmpipe (docs/design.md);
             False keeps the env's own settings.
 
     Attributes:

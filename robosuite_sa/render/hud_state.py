@@ -32,6 +32,8 @@ class HudState:
         phase: the task phase, shown as text (empty: not shown).
         intended_goal: the operator's goal, one of ``goal_names`` or ``None``. Drawn only
             with ``OverlayStyle.show_intended_goal``.
+        waiting: the robot waits for the operator's first input of the phase (it assists
+            only after it; ``AssistConfig.wait_for_input``): the alpha gauge says so.
 
     Raises:
         InvalidInput: on a belief of the wrong length, with NaN/inf or out of ``[0, 1]``, an
@@ -45,6 +47,7 @@ class HudState:
     mode: str
     phase: str = ""
     intended_goal: str | None = None
+    waiting: bool = False
 
     def __init__(
         self,
@@ -55,6 +58,7 @@ class HudState:
         mode: str,
         phase: str = "",
         intended_goal: str | None = None,
+        waiting: bool = False,
     ) -> None:
         names = check_goal_names(goal_names, allow_none=True)
         try:
@@ -81,6 +85,8 @@ class HudState:
             raise InvalidInput(f"`phase` must be a string, got {phase!r}")
         if intended_goal is not None and intended_goal not in names:
             raise unknown_name("intended goal", intended_goal, names)
+        if not isinstance(waiting, bool | np.bool_):
+            raise InvalidInput(f"`waiting` must be True or False, got {waiting!r}")
         set_ = object.__setattr__
         set_(self, "goal_names", names)
         set_(self, "belief", b)
@@ -88,6 +94,7 @@ class HudState:
         set_(self, "mode", check_mode(mode))
         set_(self, "phase", phase)
         set_(self, "intended_goal", intended_goal)
+        set_(self, "waiting", bool(waiting))
 
     @classmethod
     def from_mapping(
@@ -98,6 +105,7 @@ class HudState:
         mode: str,
         phase: str = "",
         intended_goal: str | None = None,
+        waiting: bool = False,
     ) -> HudState:
         """Build from a belief keyed by goal name (e.g. ``info["assist"]["belief"]``).
 
@@ -110,6 +118,7 @@ class HudState:
             mode=mode,
             phase=phase,
             intended_goal=intended_goal,
+            waiting=waiting,
         )
 
     @property

@@ -1,7 +1,7 @@
 """Which assistance modes show the robot's belief to the operator.
 
 The paper compares a shared-autonomy baseline without and with an interface that shows the
-belief, and its own method, which shows it too (DESIGN.md, "Modes"):
+belief, and its own method, which shows it too (docs/design.md, "Modes"):
 
 | mode            | interface shown |
 |-----------------|-----------------|

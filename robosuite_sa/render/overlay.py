@@ -38,12 +38,15 @@ from robosuite_sa.render.layout import HudLayout, HudPlan, Metrics, Rect, plan_h
 from robosuite_sa.render.modes import shows_interface
 from robosuite_sa.render.style import OverlayStyle
 
-__all__ = ["ALPHA_LABEL", "NO_GOALS_LABEL", "BeliefOverlay"]
+__all__ = ["ALPHA_LABEL", "NO_GOALS_LABEL", "WAITING_LABEL", "BeliefOverlay"]
 
 logger = logging.getLogger(__name__)
 
 ALPHA_LABEL = "assist \u03b1"  # the alpha gauge's label (the robot's share of the blend)
 NO_GOALS_LABEL = "no goals"  # shown in place of the goal rows when the phase has none
+#: Shown in place of the alpha gauge's label while the robot waits for the operator's first
+#: input of the phase (``HudState.waiting``): it will not move until they do.
+WAITING_LABEL = "waiting"
 _TRACK_OPACITY = 0.9
 _RULE_OPACITY = 0.45
 _LAYOUT_CACHE_SIZE = 8
@@ -61,6 +64,7 @@ class _Compiled:
     add: NDArray[np.float32]  # (h, w, 3): premultiplied static colour + 0.5 (rounding)
     bar_mask: NDArray[np.float32]  # (bar_h, bar_w) coverage of a full bar, opacity included
     bar_stamps: dict[str, Stamp]  # full bar per colour name, filled lazily
+    alpha_label: Rect  # where the alpha gauge's label goes (panel coordinates)
 
 
 class BeliefOverlay:
@@ -186,23 +190,23 @@ class BeliefOverlay:
         return 2 if hud.phase and self._style.layout == "stacked" else 1
 
     def _compile(self, height: int, width: int, hud: HudState) -> _Compiled:
-        key = (height, width, hud.goal_names, self._header_lines(hud))
+        key = (height, width, hud.goal_names, self._header_lines(hud), hud.waiting)
         comp = self._compiled.get(key)
         if comp is not None:
             self._compiled.move_to_end(key)
             return comp
-        comp = self._build(height, width, hud.goal_names, key[3])
+        comp = self._build(height, width, hud.goal_names, key[3], hud.waiting)
         self._compiled[key] = comp
         if len(self._compiled) > _LAYOUT_CACHE_SIZE:
             self._compiled.popitem(last=False)
         return comp
 
     def _build(
-        self, height: int, width: int, names: tuple[str, ...], header_lines: int
+        self, height: int, width: int, names: tuple[str, ...], header_lines: int, waiting: bool
     ) -> _Compiled:
         style = self._style
         plan = plan_hud(style, self._glyphs, (height, width), names, header_lines)
-        layer, bar_mask = self._static_layer(plan)
+        layer, bar_mask = self._static_layer(plan, waiting)
         if style.opacity != 1.0:  # the foreground inherits the HUD's opacity
             bar_mask = bar_mask * np.float32(style.opacity)
         keep = np.repeat((1.0 - layer.alpha)[..., None], 3, axis=2)
@@ -217,11 +221,13 @@ class BeliefOverlay:
             add=add,
             bar_mask=bar_mask,
             bar_stamps={},
+            alpha_label=plan.alpha_label,
         )
 
-    def _static_layer(self, plan: HudPlan) -> tuple[Layer, NDArray[np.float32]]:
+    def _static_layer(self, plan: HudPlan, waiting: bool) -> tuple[Layer, NDArray[np.float32]]:
         """What does not change from frame to frame (panel, rules, bar tracks, fixed labels)
-        in one layer, and the coverage mask of a full bar."""
+        in one layer, and the coverage mask of a full bar. While the robot waits, the alpha
+        gauge's label is :data:`WAITING_LABEL`, drawn highlighted with the changing parts."""
         style, glyphs, local, m = self._style, self._glyphs, plan.local, plan.metrics
         panel = local.panel
         layer = Layer(panel.height, panel.width)
@@ -242,7 +248,7 @@ class BeliefOverlay:
         bar_mask = rounded_rect_mask(alpha_bar.height, alpha_bar.width, alpha_bar.height / 2.0)
         for bar in [r.bar for r in local.goals] + [alpha_bar]:
             layer.over(bar, bar_mask, style.track_color, _TRACK_OPACITY * style.opacity)
-        labels = [(ALPHA_LABEL, plan.alpha_label)]
+        labels = [] if waiting else [(ALPHA_LABEL, plan.alpha_label)]
         if not local.goals:
             labels.append((NO_GOALS_LABEL, plan.no_goals))
         for text, box in labels:
@@ -335,6 +341,11 @@ class BeliefOverlay:
                 buf, max(0, (m.pad - w) // 2), row.y + m.rule
             )
 
+        if hud.waiting:
+            box = comp.alpha_label
+            fitted = self._glyphs.fit(WAITING_LABEL, t, box.width, bold=True)
+            label = self._text(fitted, t, "leading", bold=True)
+            label.apply(buf, box.x, box.y + (box.height - label.shape[0]) // 2)
         self._fill_bar(buf, comp, local.alpha_bar, hud.alpha, "alpha")
         value = self._text(f"{hud.alpha:.2f}", t, "text")
         box = local.alpha_value

@@ -131,13 +131,15 @@ def _chosen_demos(args: argparse.Namespace) -> list[str]:
 def _frame_sink(args: argparse.Namespace, group: Any, video: Any, overlay: Any) -> Any:
     """A frame sink that renders the camera, draws the HUD of ``group`` at that step (unless
     ``overlay`` is None) and adds the frame to ``video``."""
-    from robosuite_sa.collection.playback import hud_at
+    from robosuite_sa.collection.playback import hud_at, waiting_flags
     from robosuite_sa.render import context as render_context
+
+    waiting = waiting_flags(group)
 
     def sink(t: int, sim_env: Any) -> None:
         frame = render_context.render(sim_env.sim, args.camera, args.size, args.size)
         if overlay is not None:
-            overlay.draw_into(frame, hud_at(group, t))
+            overlay.draw_into(frame, hud_at(group, t, waiting))
         video.add_frame(frame)
 
     return sink

@@ -68,7 +68,8 @@ class SharedAutonomyWrapper(Wrapper):
     set changes names (a new task phase). ``info["assist"]`` says what happened; in the modes
     that show the belief, the env's in-scene goal markers follow it.
 
-    ``info["assist"]`` holds ``belief`` (per goal name), ``goal_names``, ``alpha``, ``mode``,
+    ``info["assist"]`` holds ``belief`` (per goal name), ``goal_names``, ``alpha``, ``waiting``
+    (the robot waits for the operator's first input of the phase), ``mode``,
     ``phase``, ``intended_goal``, ``goals_changed`` and the actions, all in one frame: the
     frame of the env's action, the controller's base frame (``input_ref_frame="base"``):
     ``human_action`` (the operator's translation, as given), ``robot_action`` (the robot's
@@ -254,6 +255,7 @@ class SharedAutonomyWrapper(Wrapper):
             "belief": out.belief_by_name(),
             "goal_names": out.goal_names,
             "alpha": out.alpha,
+            "waiting": out.waiting,
             # Every action in the env's action frame (the controller's base frame); the
             # core's own world-frame values are in `last_step`.
             "human_action": human,
@@ -292,6 +294,7 @@ class SharedAutonomyWrapper(Wrapper):
             alpha=float(self.assist.alpha),
             mode=self.config.mode,
             phase=str(self._base.task_phase),
+            waiting=self.assist.waiting,
         )
 
     def render_frame(

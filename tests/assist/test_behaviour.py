@@ -68,28 +68,55 @@ def test_letting_go_is_uninformative_without_the_normaliser() -> None:
     np.testing.assert_allclose(sa.belief, [0.6, 0.4], atol=1e-9)
 
 
-def steps_until_b_exceeds_half(mode: str, normalizer: str) -> int:
-    sa = make(mode, [0.8, 0.2], normalizer=normalizer)
+def steps_until_b_exceeds_half(mode: str, normalizer: str, right: np.ndarray) -> int:
+    """Steps of a full push toward ``right`` until it leads, from b = 0.8 on A."""
+    sa = SharedAutonomy(AssistConfig.paper(mode, normalizer=normalizer))
+    sa.reset(GoalSet(["A", "right"], [A, right]), [0.8, 0.2])
     s = START.copy()
     for step in range(1, 500):
-        a_h = unit(B - s)
+        a_h = unit(right - s)
         out = sa.step(s, a_h)
         s = s + K * a_h
         if out.belief[1] > 0.5:
             return step
-    raise AssertionError(f"{mode}/{normalizer}: b(B) never exceeded 0.5")
+    raise AssertionError(f"{mode}/{normalizer}: b(right) never exceeded 0.5")
+
+
+#: Seen from START, 115 degrees from A: every push toward it points away from A.
+BEHIND = np.array([-0.25, -0.35, 0.0])
 
 
 @pytest.mark.parametrize("normalizer", ["exact", "none"])
-def test_contradicting_input_is_heard_sooner_in_aligned_mode(normalizer) -> None:
-    aligned = steps_until_b_exceeds_half("aligned", normalizer)
-    learning = steps_until_b_exceeds_half("learning", normalizer)
+def test_a_push_away_from_the_leader_is_heard_sooner_in_aligned_mode(normalizer) -> None:
+    # Pushing against the goal the robot shows is a rebuttal: the more the robot believes in
+    # it, the more a push away from it counts against it.
+    aligned = steps_until_b_exceeds_half("aligned", normalizer, BEHIND)
+    learning = steps_until_b_exceeds_half("learning", normalizer, BEHIND)
     assert aligned < learning, (aligned, learning)
+
+
+@pytest.mark.parametrize("normalizer", ["exact", "none"])
+def test_a_push_that_still_points_toward_the_leader_is_heard_as_in_learning(normalizer) -> None:
+    # B is 28 degrees from A: a push toward B has a component toward A, so it rebuts nothing
+    # (it is no evidence against A beyond the paper's baseline), and it is never heard later.
+    aligned = steps_until_b_exceeds_half("aligned", normalizer, B)
+    learning = steps_until_b_exceeds_half("learning", normalizer, B)
+    assert aligned == learning, (aligned, learning)
+
+
+def engage(sa: SharedAutonomy) -> None:
+    """The operator's first input: a push up, off the goals' plane, which favours neither
+    (the robot waits for a first input before it assists, AssistConfig.wait_for_input)."""
+    before = sa.belief
+    sa.step(START, np.array([0.0, 0.0, 0.5]))
+    np.testing.assert_allclose(sa.belief, before, atol=1e-12)
+    assert not sa.waiting
 
 
 def test_alpha_rises_to_max_and_falls_to_min_within_bounds() -> None:
     cfg = AssistConfig.paper("aligned")
     sa = make("aligned")
+    engage(sa)
     alphas = [sa.step(START, np.zeros(3)).alpha for _ in range(40)]
     assert alphas[-1] == pytest.approx(cfg.alpha_max)
     assert np.all(np.diff(alphas) >= 0)
@@ -100,12 +127,13 @@ def test_alpha_rises_to_max_and_falls_to_min_within_bounds() -> None:
 
 
 def test_reference_gate_holds_alpha_while_the_top_two_are_close() -> None:
-    sa = make("learning", [0.55, 0.45], preset="reference")
+    # The gate alone: without the wait for a first input (AssistConfig.wait_for_input).
+    sa = make("learning", [0.55, 0.45], preset="reference", wait_for_input=False)
     # Zero input in learning mode leaves the belief at 0.55/0.45: margin 0.10 < 0.15.
     alphas = [sa.step(START, np.zeros(3)).alpha for _ in range(20)]
     assert alphas == [0.25] * 20
     # Once the margin exceeds 0.15 the schedule moves from its start value, 0.4.
-    sa = make("learning", [0.7, 0.3], preset="reference")
+    sa = make("learning", [0.7, 0.3], preset="reference", wait_for_input=False)
     alphas = [sa.step(START, np.zeros(3)).alpha for _ in range(30)]
     assert alphas[0] == pytest.approx(0.43)
     assert alphas[-1] == pytest.approx(1.0)
@@ -151,7 +179,17 @@ def test_new_goal_names_restart_the_belief_same_names_keep_it() -> None:
     new = GoalSet(["plate", "mug", "base"], [[0.5, 0, 0], [0.5, 0.2, 0], [0.3, 0, 0]])
     assert sa.set_goals(new) is True
     np.testing.assert_allclose(sa.belief, np.full(3, 1 / 3))
-    assert sa.alpha == AssistConfig.paper().alpha_start
+    # A new phase: the robot waits for the operator's first input again.
+    assert sa.alpha == 0.0 and sa.waiting
+
+
+def test_with_the_literal_rule_a_new_phase_restarts_alpha_from_its_start() -> None:
+    sa = make("learning", wait_for_input=False)
+    for _ in range(10):
+        sa.step(START, np.zeros(3))
+    assert sa.alpha > AssistConfig.paper().alpha_start
+    assert sa.set_goals(GoalSet(["plate", "mug"], [[0.5, 0, 0], [0.5, 0.2, 0]])) is True
+    assert sa.alpha == AssistConfig.paper().alpha_start and not sa.waiting
 
 
 def test_single_goal_is_certain() -> None:

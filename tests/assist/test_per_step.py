@@ -56,7 +56,7 @@ def test_robot_action_points_where_the_target_says(target: str) -> None:
 
 
 @pytest.mark.parametrize("mode", ["learning", "aligned"])
-def test_a_step_is_the_public_functions_composed(mode: str) -> None:
+def test_a_push_is_the_public_functions_composed(mode: str) -> None:
     cfg = AssistConfig.paper(mode)
     sa = SharedAutonomy(cfg)
     sa.reset(GoalSet(["a", "b", "c"], GOALS))
@@ -64,11 +64,47 @@ def test_a_step_is_the_public_functions_composed(mode: str) -> None:
     prior = sa.belief
     out = sa.step(s, a_h)
     off = model.goal_offsets(s, GOALS)
-    weight = prior if cfg.effort_weighted_by_belief else np.ones(3)
-    z_weight = np.ones(3) if mode == "aligned" and cfg.aligned_model == "release" else weight
-    ll = model.log_likelihood(off, a_h * cfg.k, weight, cfg.beta, cfg.k, normalizer_weight=z_weight)
+    rebut = prior if mode == "aligned" else 0.0
+    ll = model.push_log_likelihood(off, a_h * cfg.k, rebut, cfg.beta)
     belief = model.update_belief(prior, ll, cfg.max_belief)
     np.testing.assert_array_equal(out.belief, belief)
     a_r = model.robot_action(off, belief, cfg.k, cfg.gain, cfg.target)
     np.testing.assert_array_equal(out.robot_action, a_r)
     np.testing.assert_array_equal(out.blended_action, model.blend(a_h, a_r, out.alpha))
+
+
+@pytest.mark.parametrize("mode", ["learning", "aligned"])
+def test_letting_go_is_the_release_likelihood_in_aligned_and_nothing_else(mode: str) -> None:
+    cfg = AssistConfig.paper(mode)
+    sa = SharedAutonomy(cfg)
+    sa.reset(GoalSet(["a", "b", "c"], GOALS), [0.5, 0.3, 0.2])
+    prior = sa.belief
+    out = sa.step(np.array([0.05, 0.0, 0.02]), np.array([0.02, 0.0, 0.03]))  # below 0.05
+    if mode == "aligned":
+        ll = model.release_log_likelihood(prior, cfg.beta, cfg.k)
+        np.testing.assert_array_equal(out.belief, model.update_belief(prior, ll, cfg.max_belief))
+        assert out.belief[0] > prior[0]
+    else:
+        np.testing.assert_array_equal(out.belief, prior)
+
+
+def test_the_far_normalizer_is_the_limit_of_the_per_goal_one() -> None:
+    w = np.array([0.0, 0.3, 1.0])
+    far = model.log_normalizer_far(w, 60.0, K)
+    at_5m = model.log_normalizer(np.full(3, 5.0), w, 60.0, K)
+    np.testing.assert_allclose(far, at_5m, rtol=0, atol=5e-3)
+    assert far[0] > far[1] > far[2]  # a larger effort weight makes letting go likelier
+
+
+@pytest.mark.parametrize(
+    ("u", "expected"),
+    [
+        ([K, 0.0, 0.0], [0.0, K]),  # toward the first goal, straight away from the second
+        ([0.0, K, 0.0], [0.0, 0.0]),  # sideways to both: no part points away
+        ([-0.6 * K, 0.8 * K, 0.0], [0.6 * K, 0.0]),
+    ],
+    ids=["toward-away", "sideways", "partly-away"],
+)
+def test_rebuttal_is_the_part_of_the_push_that_points_away(u, expected) -> None:
+    off = model.goal_offsets(np.zeros(3), np.array([[0.3, 0.0, 0.0], [-0.3, 0.0, 0.0]]))
+    np.testing.assert_allclose(model.rebuttal(off, np.array(u)), expected, atol=1e-15)

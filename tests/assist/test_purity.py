@@ -1,4 +1,4 @@
-"""The assistance core stays free of the simulator (DESIGN.md, module boundaries)."""
+"""The assistance core stays free of the simulator (docs/design.md, module boundaries)."""
 
 from __future__ import annotations
 

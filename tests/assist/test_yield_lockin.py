@@ -99,6 +99,7 @@ def test_pushing_against_the_robot_drives_alpha_to_zero(preset, mode) -> None:
     sa = SharedAutonomy(AssistConfig.preset(preset, mode))
     sa.reset(GoalSet(["wrong", "right"], [WRONG, RIGHT]), [0.9, 0.1])
     s = np.zeros(3)
+    sa.step(s, np.array([0.0, 0.0, 0.5]))  # a first input (up, favouring neither goal)
     for _ in range(40):  # let go: the robot takes over
         out = sa.step(s, np.zeros(3))
     assert out.alpha == pytest.approx(1.0)

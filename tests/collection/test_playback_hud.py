@@ -53,3 +53,8 @@ def test_hud_at_is_the_hud_the_operator_saw_at_every_step(tmp_path: Path) -> Non
         assert (again.phase, again.mode) == (shown.phase, shown.mode), t
         np.testing.assert_allclose(again.belief, shown.belief, rtol=0, atol=1e-12, err_msg=t)
         assert again.alpha == pytest.approx(shown.alpha, abs=1e-12), t
+        assert again.waiting == shown.waiting, t
+    # The robot waited at the start of the episode and of a later phase, and not throughout.
+    waits = [hud.waiting for hud in source.seen]
+    assert waits[0] and not all(waits)
+    assert any(w and not prev for prev, w in zip(waits, waits[1:], strict=False))

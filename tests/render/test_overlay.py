@@ -386,3 +386,29 @@ def test_pixels_outside_the_panel_never_change(
     panel = overlay.layout(frame.shape, hud).panel
     assert out.shape == frame.shape and out.dtype == np.uint8
     assert not np.any(changed(out, frame) & ~rect_mask(frame.shape, panel))
+
+
+def test_while_waiting_the_gauge_says_so_in_the_highlight_colour(overlay: BeliefOverlay) -> None:
+    from robosuite_sa.render.overlay import WAITING_LABEL
+
+    names = FIVE_GOALS
+    frame = gradient_frame(512)
+    kwargs = {"goal_names": names, "belief": np.full(5, 0.2), "alpha": 0.0, "mode": "aligned"}
+    waiting = overlay.draw(frame, HudState(**kwargs, waiting=True))
+    assisting = overlay.draw(frame, HudState(**kwargs))
+    lay = overlay.layout(frame.shape, HudState(**kwargs))
+    value = lay.alpha_value
+    label_box = (slice(value.y, value.bottom), slice(lay.panel.x, value.x))
+    amber = [
+        np.all(np.abs(out[label_box].astype(int) - STYLE.leading_color) <= 8, axis=2)
+        for out in (waiting, assisting)
+    ]
+    assert amber[1].sum() == 0  # "assist α" is muted text
+    cols = np.flatnonzero(amber[0].any(axis=0))
+    # The amber text is as wide as the word, drawn bold at the HUD's text size.
+    width = overlay._glyphs.width(WAITING_LABEL, lay.text_px, bold=True)
+    assert amber[0].sum() >= 50 and abs((cols[-1] - cols[0] + 1) - width) <= 3
+    # Nothing else in the panel differs: the belief rows and the value are the same.
+    differ = np.any(waiting != assisting, axis=2)
+    differ[label_box] = False
+    assert not differ.any()

@@ -1,10 +1,11 @@
 """Sensitivity sweep: where the aligned method's advantage holds, over operator parameters.
 
-On a grid of two :class:`~robosuite_sa.operators.OperatorParams` fields (default: the
-release threshold and the rationality), every simulated participant gets those two values
-pinned and the rest drawn as usual; each cell runs a paired study and records the mean
-difference in total inputs between the modes (the last mode minus the first, e.g. aligned
-minus communication: negative means the aligned method needs fewer) and its paired t-test.
+On a grid of one or two :class:`~robosuite_sa.operators.OperatorParams` fields (default: the
+release threshold and the rationality), every simulated participant gets those values pinned
+and the rest drawn as usual; each cell runs a paired study and records the mean difference in
+total inputs between the modes (the last mode minus the first, e.g. aligned minus learning:
+negative means the aligned method needs fewer) and its paired t-test, and the same of the last
+mode against every other mode (``diff_vs_<mode>``, ``t_vs_<mode>``, ``p_vs_<mode>``).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from robosuite_sa.study.journal import StudyJournal
 from robosuite_sa.study.runner import Condition, StudyResult, StudySpec, run_studies
 from robosuite_sa.study.stats import paired_ttest
 
-__all__ = ["DEFAULT_GRID", "plot_sweep", "run_sweep"]
+__all__ = ["DEFAULT_GRID", "plot_sweep", "plot_sweep_line", "run_sweep"]
 
 DEFAULT_GRID: dict[str, tuple[float, ...]] = {
     "release_threshold": (0.4, 0.6, 0.8),
@@ -89,6 +90,8 @@ def run_sweep(
     )
     if len(names) == 2:
         paths["png"] = plot_sweep(cells, names, out / "sweep.png")
+    elif len(names) == 1:
+        paths["png"] = plot_sweep_line(cells, names[0], modes, out / "sweep.png")
     paths["md"] = out / "sweep.md"
     paths["md"].write_text(_markdown(cells, names, participants, tasks, modes))
     return paths
@@ -119,6 +122,11 @@ def _cell(result: StudyResult, modes: Sequence[str], names: Sequence[str]) -> di
     for m in modes:  # every mode's success and mean inputs, not only the two compared
         per_mode[f"success_{m}"] = float(np.mean([by[(*k, m)]["success"] for k in keys]))
         per_mode[f"inputs_{m}"] = float(np.mean([by[(*k, m)]["total_inputs"] for k in keys]))
+    for m in modes[1:-1]:  # the last mode against each of the others, too
+        other = paired_ttest(a, [by[(*k, m)]["total_inputs"] for k in keys])
+        per_mode[f"diff_vs_{m}"] = other["mean_diff"]
+        per_mode[f"t_vs_{m}"] = other["t"]
+        per_mode[f"p_vs_{m}"] = other["p"]
     return {
         **fixed,
         "a": last,
@@ -185,6 +193,20 @@ def _markdown(
             + " | ".join(f"{c[f'success_{m}']:.0%}, {c[f'inputs_{m}']:.0f}" for m in modes)
             + " |"
         )
+    for m in modes[1:-1]:
+        lines += [
+            "",
+            f"{modes[-1]} minus {m} in total inputs, per cell (paired t-test).",
+            "",
+            "| " + " | ".join(names) + " | mean diff | t | p |",
+            "|" + "---|" * (len(names) + 3),
+        ]
+        for c in cells:
+            lines.append(
+                "| "
+                + " | ".join(f"{c[n]:g}" for n in names)
+                + f" | {c[f'diff_vs_{m}']:.0f} | {c[f't_vs_{m}']:.2f} | {c[f'p_vs_{m}']:.3g} |"
+            )
     return "\n".join(lines) + "\n"
 
 
@@ -223,6 +245,31 @@ def plot_sweep(cells: list[dict[str, Any]], names: list[str], path: Path) -> Pat
     ax.set_xlabel(names[1])
     ax.set_ylabel(names[0])
     fig.colorbar(im, ax=ax, label=f"{cells[0]['a']} - {cells[0]['b']} total inputs")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def plot_sweep_line(
+    cells: list[dict[str, Any]], name: str, modes: Sequence[str], path: Path
+) -> Path:
+    """Mean total inputs of every mode over a 1-D grid, one line per mode."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ordered = sorted(cells, key=lambda c: c[name])
+    xs = [c[name] for c in ordered]
+    fig, ax = plt.subplots(figsize=(4.8, 3.4), dpi=120)
+    for m in modes:
+        ax.plot(xs, [c[f"inputs_{m}"] for c in ordered], marker="o", label=m)
+    ax.set_xticks(xs, [f"{x:g}" for x in xs])
+    ax.set_xlabel(name)
+    ax.set_ylabel("mean total inputs")
+    ax.set_ylim(bottom=0)
+    ax.legend(frameon=False, fontsize=8)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)

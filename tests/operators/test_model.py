@@ -15,6 +15,7 @@ from robosuite_sa.operators.model import (
     interface_decision,
     motion_decision,
     sample_direction,
+    stalled,
     thumb_to_stick,
 )
 
@@ -81,6 +82,21 @@ def test_motion_decision_needs_clear_unambiguous_motion_toward_the_own_goal() ->
     assert motion_decision(toward_own, eef, goals, 0, params) == "steer"
     assert motion_decision(np.array([0.0, 0.1, 0.0]), eef, separate, 0, params) == "steer"
     assert motion_decision(np.array([0.001, 0, 0]), eef, separate, 0, params) == "steer"
+
+
+@pytest.mark.parametrize(
+    ("velocity", "expected"),
+    [
+        pytest.param([0.05, 0.0, 0.0], False, id="heading-for-the-goal"),
+        pytest.param([0.01, 0.0, 0.0], True, id="creeping"),
+        pytest.param([0.0, 0.2, 0.0], True, id="fast-but-sideways"),
+        pytest.param([-0.1, 0.0, 0.0], True, id="going-away"),
+    ],
+)
+def test_stalled_means_no_headway_toward_the_goal(velocity: list[float], expected: bool) -> None:
+    goal = np.array([0.3, 0.0, 0.0])
+    assert stalled(np.array(velocity), np.zeros(3), goal) is expected
+    assert stalled(np.array(velocity), goal, goal) is False  # already there: nothing to make
 
 
 def test_participants_are_drawn_reproducibly_within_their_ranges() -> None:

@@ -57,6 +57,39 @@ def test_the_operator_reacts_to_the_interface_after_its_delay(reach_env: Any) ->
     assert np.all(action[:3] == 0.0)  # let go of the stick
 
 
+@pytest.mark.parametrize("arm", ["still", "heading-for-green"])
+def test_with_the_interface_it_lets_go_only_while_the_arm_makes_headway(reach_env, arm) -> None:
+    # The HUD shows the operator's own cube at 0.99 throughout. An arm that stands still gets a
+    # push again once the operator has watched it for its motion window; an arm heading for
+    # the cube is left to it.
+    reach_env.reset()
+    params = OperatorParams(reaction_delay_s=0.25, take_over_distance=0.0, release_threshold=0.6)
+    op = SimulatedOperator(reach_env, params, np.random.default_rng(0), assisted=True)
+    op.reset()
+    names = reach_env.goals().names
+    hud = HudState(
+        goal_names=names,
+        belief=[0.99 if n == "green" else 0.005 for n in names],
+        alpha=1.0,
+        mode="communication",
+        phase=reach_env.task_phase,
+    )
+    decisions = []
+    for _ in range(op.delay_steps + 2 * op.window_steps + 4):
+        op.act(hud)
+        decisions.append(op.last_decision)
+        action = np.zeros(reach_env.action_dim)
+        if arm != "still":  # the robot's own motion, 0.1 m/s toward the cube
+            to_green = reach_env.goals().position("green") - reach_env.eef_pos()
+            action[:3] = 0.4 * to_green / np.linalg.norm(to_green)
+        reach_env.step(action)
+    settled = decisions[op.delay_steps + op.window_steps + 1 :]
+    if arm == "still":
+        assert "steer" in settled, decisions
+    else:
+        assert set(settled) == {"release"}, decisions
+
+
 def test_same_seed_same_actions(reach_env: Any) -> None:
     runs = []
     for _ in range(2):

@@ -113,3 +113,51 @@ def test_a_sweep_cell_pairs_the_modes_per_participant_and_task_in_the_grid_order
     assert cell["mean_diff"] == pytest.approx(np.mean(aligned) - np.mean(learning))
     assert cell["t"] == pytest.approx(stats.ttest_rel(aligned, learning).statistic)
     assert (cell["success_learning"], cell["success_aligned"]) == (0.75, 1.0)
+
+
+def test_a_sweep_cell_tests_the_last_mode_against_every_other() -> None:
+    from types import SimpleNamespace
+
+    from scipy import stats
+
+    from robosuite_sa.operators.model import ParticipantDistribution
+    from robosuite_sa.study.sweep import _cell
+
+    inputs = {(0, "A"): (500, 350, 300), (0, "B"): (450, 400, 420), (1, "A"): (610, 380, 330)}
+    modes = ["learning", "communication", "aligned"]
+    rows = [
+        {"participant": p, "condition": c, "mode": m, "total_inputs": v, "success": True}
+        for (p, c), vals in inputs.items()
+        for m, v in zip(modes, vals, strict=True)
+    ]
+    dist = ParticipantDistribution.with_fixed(release_threshold=0.5)
+    result = SimpleNamespace(spec=SimpleNamespace(distribution=dist), rows=rows)
+    cell = _cell(result, modes, ["release_threshold"])
+    keys = sorted(inputs)
+    aligned = [inputs[k][2] for k in keys]
+    comm = [inputs[k][1] for k in keys]
+    assert cell["diff_vs_communication"] == pytest.approx(np.mean(aligned) - np.mean(comm))
+    assert cell["t_vs_communication"] == pytest.approx(stats.ttest_rel(aligned, comm).statistic)
+    assert cell["p_vs_communication"] == pytest.approx(stats.ttest_rel(aligned, comm).pvalue)
+    assert "diff_vs_learning" not in cell  # the first mode is the cell's own a/b test
+
+
+def test_a_one_field_sweep_draws_each_mode_as_a_line_at_its_means(tmp_path: Path) -> None:
+    from robosuite_sa.study.sweep import plot_sweep_line
+
+    modes = ["learning", "communication", "aligned"]
+    means = {0.35: (600, 500, 300), 0.8: (600, 350, 340)}
+    cells = [
+        {"release_threshold": x, **{f"inputs_{m}": v for m, v in zip(modes, vals, strict=True)}}
+        for x, vals in means.items()
+    ]
+    img = imread(plot_sweep_line(cells, "release_threshold", modes, tmp_path / "s.png"))
+    cycle = [to_rgb(f"C{i}") for i in range(3)]
+    heights = {}
+    for m, rgb in zip(modes, cycle, strict=True):
+        rows, cols = np.nonzero(_mask(img, rgb, tol=0.05))
+        assert rows.size > 50, m  # the line is drawn
+        left = cols < np.percentile(cols, 20)  # its marker at the first value
+        heights[m] = rows[left].mean()
+    # At 0.35: learning 600 above communication 500 above aligned 300 (rows grow downward).
+    assert heights["learning"] < heights["communication"] < heights["aligned"]

@@ -358,8 +358,10 @@ class SimulatedOperator:
     def _stalled(self, seen: _Snapshot, own: NDArray[np.float64]) -> bool:
         """Whether the arm, as seen, made no headway toward ``own`` over the motion window
         (False until the window holds steps of the current phase)."""
+        if len(self._buffer) <= self.delay_steps + self.window_steps:
+            return False  # not yet watched for a whole window
         past = self._seen(self.delay_steps + self.window_steps)
-        if past.phase != seen.phase or past is seen:
+        if past.phase != seen.phase:
             return False
         velocity = (seen.eef - past.eef) / (self.window_steps * self.dt)
         return stalled(velocity, seen.eef, own)

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from robosuite_sa.study.plots import magnitude_profiles, plot_inputs, plot_magnitude_over_time
+from robosuite_sa.study.provenance import environment
 from robosuite_sa.study.report_md import PAPER, agreement, render_report
 from robosuite_sa.study.runner import StudyResult
 from robosuite_sa.study.stats import paired_tests
@@ -147,6 +148,7 @@ def write_outputs(result: StudyResult, out: Path) -> dict[str, Path]:
         "wall_time_s": result.wall_time_s,
         "episodes_run": len(rows) if result.episodes_run is None else result.episodes_run,
         "python": platform.python_version(),
+        "environment": environment(),
         "summary": summary_rows,
         "tests": tests,
         "tests_completed_by_both": tests_completed,

@@ -8,7 +8,8 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from robosuite_sa.study.runner import StudyResult
+    from robosuite_sa.study.provenance import environment
+from robosuite_sa.study.runner import StudyResult
 
 __all__ = ["PAPER", "agreement", "render_report"]
 
@@ -105,7 +106,7 @@ def render_report(
 
 
 def _setup_lines(result: StudyResult) -> list[str]:
-    """The report's title and the paragraph saying what ran."""
+    """The report's title, the paragraph saying what ran, and where."""
     spec = result.spec
     n, ran = len(result.rows), result.episodes_run
     when = (
@@ -121,7 +122,21 @@ def _setup_lines(result: StudyResult) -> list[str]:
         f"seed {spec.seed}, horizon {spec.horizon} steps, preset `{spec.preset}`; "
         f"{when} with {result.workers} worker(s). Operator model and its assumptions: "
         "docs/study.md.",
+        "",
+        _where_line(environment()),
     ]
+
+
+def _where_line(env: dict[str, str]) -> str:
+    """Where it ran, and what that means for reproducing it."""
+    return (
+        f"Ran on {env['processor']} ({env['machine']}, {env['system']}) with robosuite-sa "
+        f"{env['robosuite-sa']}, robosuite {env['robosuite']}, MuJoCo {env['mujoco']}, NumPy "
+        f"{env['numpy']}, Python {env['python']}. The same seed and options give the same "
+        "episodes, byte for byte, on this processor type and these versions; MuJoCo's results "
+        "are not exact across processor types, so on another machine the counts may differ by "
+        "a few steps and inputs."
+    )
 
 
 def _summary_table(summary: Sequence[dict[str, Any]], group: str) -> list[str]:

@@ -22,6 +22,7 @@ import numpy as np
 from robosuite_sa.operators.model import ParticipantDistribution
 from robosuite_sa.study.executor import Executor
 from robosuite_sa.study.journal import StudyJournal
+from robosuite_sa.study.provenance import environment
 from robosuite_sa.study.runner import Condition, StudyResult, StudySpec, run_studies
 from robosuite_sa.study.stats import paired_ttest
 
@@ -80,6 +81,7 @@ def run_sweep(
             {
                 "grid": grid,
                 "cells": cells,
+                "environment": environment(),
                 "wall_time_s": results[0].wall_time_s,  # this run's: after a resume, its part
                 "episodes": sum(len(r.rows) for r in results),
                 "episodes_run": sum(r.episodes_run or 0 for r in results),

@@ -72,7 +72,8 @@ class AssistConfig:
     """
 
     mode: Mode = "aligned"
-    """`teleop` (no assistance), `learning`, `communication` or `aligned` (docs/design.md, Modes)."""
+    """`teleop` (no assistance), `learning`, `communication` or `aligned` (docs/design.md,
+    Modes)."""
     beta: float = 60.0
     """Boltzmann rationality, in 1/m (it multiplies a cost in metres); range (0, 1e6]."""
     k: float = PANDA_K_20HZ

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 from pathlib import Path
 from typing import Any
 
@@ -57,4 +59,4 @@ def test_hud_at_is_the_hud_the_operator_saw_at_every_step(tmp_path: Path) -> Non
     # The robot waited at the start of the episode and of a later phase, and not throughout.
     waits = [hud.waiting for hud in source.seen]
     assert waits[0] and not all(waits)
-    assert any(w and not prev for prev, w in zip(waits, waits[1:], strict=False))
+    assert any(w and not prev for prev, w in itertools.pairwise(waits))

@@ -102,7 +102,10 @@ def main() -> None:
     print("| mode | arm moved 5 cm | alpha >= 0.9 | one goal >= 0.9 | after the last step |")
     print("|---|---|---|---|---|")
     for r in rows:
-        step = lambda k: "never" if r[k] is None else f"step {r[k]}"  # noqa: E731
+
+        def step(key: str, r: dict = r) -> str:
+            return "never" if r[key] is None else f"step {r[key]}"
+
         print(
             f"| {r['mode']} | {step('moved_5cm_step')} | {step('alpha_0.9_step')} | "
             f"{step('goal_0.9_step')} | {r['top_goal']} {r['top_belief']}, alpha {r['alpha']}, "

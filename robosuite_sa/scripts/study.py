@@ -84,7 +84,27 @@ def _parser() -> argparse.ArgumentParser:
         metavar="FIELD=V1,V2,...",
         help="sweep: two operator parameters and their values",
     )
+    _add_fit_arguments(parser)
     return parser
+
+
+def _add_fit_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--record`` and ``--participants-from`` (issue 20: the fitting's data and its result)."""
+    parser.add_argument(
+        "--record",
+        action="store_true",
+        default=None,
+        help="write every episode in the collection format under OUT/recorded/ "
+        "(robosuite-sa-fit reads it)",
+    )
+    parser.add_argument(
+        "--participants-from",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="run the participants of FILE (robosuite-sa-fit's participants.json) instead of "
+        "drawing them",
+    )
 
 
 def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
@@ -101,6 +121,7 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
     args.executor = resolve_name(parser, "executor", args.executor, EXECUTORS)
     if args.resume is not None:
         _take_run_options(parser, args)
+        _take_fit_options(parser, args)
     elif args.study is None:
         parser.error("give the study (study1, study2 or sweep), or --resume OUT")
     _check_numbers(parser, args)
@@ -114,6 +135,7 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
     if args.out is None:
         args.out = Path("out") / args.study
     args.run = {k: getattr(args, k) for k in _RUN_OPTIONS}
+    args.run.update(_fit_run_options(parser, args))
     if args.study == "sweep" and args.modes is not None and len(args.modes) < 2:
         parser.error("the sweep compares two modes: give --modes A B")
     try:
@@ -165,6 +187,61 @@ def _take_run_options(parser: argparse.ArgumentParser, args: argparse.Namespace)
     for k in _RUN_OPTIONS:
         setattr(args, k, run.get(k))
     args.out = args.resume
+
+
+def _take_fit_options(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
+    """``--resume OUT``: ``--record`` and ``--participants-from`` from ``OUT/run.json``."""
+    from robosuite_sa.study.journal import read_run
+
+    if args.record is not None or args.participants_from is not None:
+        parser.error(
+            f"--resume takes the study's options from {args.resume}/run.json; do not give "
+            "--record or --participants-from"
+        )
+    run = read_run(args.resume)
+    args.record = run.get("record")
+    fitted = run.get("participants_from")
+    if fitted is not None:
+        args.participants_from = Path(fitted["path"])
+        if _file_digest(args.participants_from) != fitted["sha256"]:
+            parser.error(
+                f"--resume {args.resume}: {args.participants_from} changed since the run "
+                "started (its participants would differ); restore it or start a new --out"
+            )
+
+
+def _fit_run_options(parser: argparse.ArgumentParser, args: argparse.Namespace) -> dict:
+    """The run options of ``--record`` and ``--participants-from``, when given (a run.json
+    without them is an older run's, which resumes as before)."""
+    extra: dict = {}
+    if (args.record or args.participants_from is not None) and args.study == "sweep":
+        parser.error("--record and --participants-from are for study1 and study2")
+    if args.record:
+        extra["record"] = True
+    if args.participants_from is not None:
+        from robosuite_sa.fit.participants import load_participants
+
+        try:
+            args.fitted = load_participants(args.participants_from)
+        except RobosuiteSAError as exc:
+            parser.error(f"--participants-from: {exc}")
+        if args.participants is None:
+            args.participants = len(args.fitted)
+            args.run["participants"] = args.participants
+        extra["participants_from"] = {
+            "path": str(args.participants_from.resolve()),
+            "sha256": _file_digest(args.participants_from),
+        }
+    return extra
+
+
+def _file_digest(path: Path) -> str:
+    import hashlib
+
+    try:
+        return hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError:
+        return ""
 
 
 def _grid_strings(parser: argparse.ArgumentParser, spec: Sequence[str] | None) -> list[str]:
@@ -226,6 +303,7 @@ def _specs(args: argparse.Namespace) -> list:
             seed=args.seed,
             horizon=args.horizon,
             preset=args.preset,
+            **_fit_spec_options(args),
         )
         build_episodes(spec)  # draws every participant: a bad parameter fails here
         return [spec]
@@ -253,6 +331,19 @@ def _specs(args: argparse.Namespace) -> list:
         build_episodes(spec)
         specs.append(spec)
     return specs
+
+
+def _fit_spec_options(args: argparse.Namespace) -> dict:
+    """StudySpec's ``record_dir`` and ``participants_fixed`` from ``--record`` and
+    ``--participants-from``."""
+    from robosuite_sa.study.record import RECORD_DIR
+
+    options: dict = {}
+    if args.record:
+        options["record_dir"] = str(args.out / RECORD_DIR)
+    if getattr(args, "fitted", None):
+        options["participants_fixed"] = tuple(p.pinned() for p in args.fitted)
+    return options
 
 
 def resolve_task(name: str, allowed: Sequence[str]) -> str:

@@ -50,6 +50,9 @@ class EpisodeSpec:
         params: the participant's operator parameters.
         horizon: control steps at most.
         preset: the AssistConfig preset name.
+        record_to: write the episode in the collection format to this file (the study's
+            ``--record``; :mod:`robosuite_sa.study.record`); None: nothing is written.
+        study: the study's name, recorded in that file.
     """
 
     participant: int
@@ -63,6 +66,8 @@ class EpisodeSpec:
     params: OperatorParams
     horizon: int = 1000
     preset: str = "paper"
+    record_to: str | None = None
+    study: str = ""
 
 
 @dataclass
@@ -125,17 +130,31 @@ def run_episode(spec: EpisodeSpec) -> tuple[dict[str, Any], EpisodeTrace]:
     trace = EpisodeTrace()
     target = str(getattr(env, "target", env.intended_goal))
     trace.eef.append(env.eef_pos())
+    recorder = _recorder(env, spec, config)
 
     def record(step: episode_loop.StepRecord) -> None:
         trace.record(step.action, step.info["assist"])
         trace.eef.append(env.eef_pos())
+        if recorder is not None:
+            recorder.step(step)
 
     result = episode_loop.run(
         wrapper, SimSource(operator), horizon=spec.horizon, reset=False, on_step=record
     )
+    if recorder is not None and spec.record_to is not None:
+        recorder.write(spec.record_to, result.success)
     row = _row(spec, target, result.success, trace, operator.decisions, float(env.control_freq))
     trace.wall_time_s = time.perf_counter() - started  # not in the row: the CSV is reproducible
     return row, trace
+
+
+def _recorder(env: Any, spec: EpisodeSpec, config: AssistConfig) -> Any:
+    """The episode's recorder when ``spec.record_to`` asks for one (after the reset)."""
+    if spec.record_to is None:
+        return None
+    from robosuite_sa.study.record import EpisodeRecorder
+
+    return EpisodeRecorder(env, spec, config, spec.study)
 
 
 def _row(

@@ -36,6 +36,7 @@ __all__ = [
     "StudySpec",
     "build_episodes",
     "condition_key",
+    "participant_params",
     "run_studies",
     "run_study",
     "study_preset",
@@ -69,6 +70,11 @@ class StudySpec:
         horizon: control steps per episode at most.
         preset: AssistConfig preset.
         distribution: where the participants' parameters come from.
+        participants_fixed: per participant, the parameters pinned for them (a fitted
+            participant of ``robosuite-sa-study --participants-from``); the others are drawn
+            from ``distribution`` as before (:func:`participant_params`).
+        record_dir: write every episode in the collection format under this directory
+            (``--record``; :mod:`robosuite_sa.study.record`); None: nothing is recorded.
     """
 
     name: str
@@ -79,6 +85,8 @@ class StudySpec:
     horizon: int = 1000
     preset: str = "paper"
     distribution: ParticipantDistribution = field(default_factory=ParticipantDistribution)
+    participants_fixed: tuple[tuple[tuple[str, float], ...], ...] = ()
+    record_dir: str | None = None
 
     def __post_init__(self) -> None:
         if self.participants < 1:
@@ -90,6 +98,33 @@ class StudySpec:
                 raise unknown_name("mode", mode, MODES)
         if self.horizon < 1:
             raise InvalidConfig(f"`horizon` must be at least 1, got {self.horizon}")
+        _check_participants_fixed(self)
+
+
+def _check_participants_fixed(spec: StudySpec) -> None:
+    """As many pinned participants as the study has (or none), each naming known fields."""
+    if spec.participants_fixed and spec.participants > len(spec.participants_fixed):
+        raise InvalidConfig(
+            f"`participants` is {spec.participants} but only {len(spec.participants_fixed)} "
+            "participants are given (--participants-from)"
+        )
+    for pinned in spec.participants_fixed:
+        ParticipantDistribution(fixed=tuple(pinned))  # unknown field names fail here
+
+
+def participant_params(spec: StudySpec, p: int) -> OperatorParams:
+    """Participant ``p``'s parameters.
+
+    Drawn from ``spec.distribution`` with the generator of ``SeedSequence(seed, spawn_key=(p,
+    0))``; a participant of ``spec.participants_fixed`` (a fitted one) has its fields pinned
+    and the others drawn as they would be for participant ``p`` (the draws keep their order,
+    and the slow radius its stability floor under the pinned delay and thumb lag).
+    """
+    rng = np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(p, 0)))
+    if not spec.participants_fixed:
+        return spec.distribution.sample(rng)
+    pinned = {**dict(spec.distribution.fixed), **dict(spec.participants_fixed[p])}
+    return ParticipantDistribution(fixed=tuple(sorted(pinned.items()))).sample(rng)
 
 
 def study_preset(
@@ -157,8 +192,7 @@ def build_episodes(spec: StudySpec) -> list[EpisodeSpec]:
     episodes: list[EpisodeSpec] = []
     cells = [(c, m) for c in range(len(spec.conditions)) for m in spec.modes]
     for p in range(spec.participants):
-        params_rng = np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(p, 0)))
-        params = spec.distribution.sample(params_rng)
+        params = participant_params(spec, p)
         order_rng = np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(p, 1)))
         order = order_rng.permutation(len(cells))
         position = {int(cell): i for i, cell in enumerate(order)}
@@ -181,7 +215,18 @@ def build_episodes(spec: StudySpec) -> list[EpisodeSpec]:
                     preset=spec.preset,
                 )
             )
-    return episodes
+    return [_with_record(spec, ep) for ep in episodes] if spec.record_dir else episodes
+
+
+def _with_record(spec: StudySpec, ep: EpisodeSpec) -> EpisodeSpec:
+    """``ep`` with the file it is recorded to (``spec.record_dir``; see study.record)."""
+    import dataclasses
+
+    from robosuite_sa.study.record import record_path
+
+    assert spec.record_dir is not None
+    path = record_path(spec.record_dir, spec.name, ep)
+    return dataclasses.replace(ep, record_to=str(path), study=spec.name)
 
 
 @dataclass
@@ -371,12 +416,7 @@ def _study_result(
         else:
             mine.append(fresh[key])
     mine.sort(key=lambda rt: _sort_key(rt[0], spec))
-    params = [
-        spec.distribution.sample(
-            np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(p, 0)))
-        )
-        for p in range(spec.participants)
-    ]
+    params = [participant_params(spec, p) for p in range(spec.participants)]
     logger.info("%s: %d episodes in %.1f s", spec.name, len(mine), wall)
     return StudyResult(
         spec=spec,

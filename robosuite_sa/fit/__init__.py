@@ -1,0 +1,1 @@
+"""Learning the human model from recorded inputs (issue 20)."""

@@ -3,7 +3,8 @@
 robomimic trains from a file laid out as its ``dataset_states_to_obs.py`` writes it::
 
     data                      attrs env_args (JSON: env_name, env_version, type 1, env_kwargs),
-                              total
+                              total, object_layout (JSON: where each task observable lies
+                              in `object`)
     data/demo_N               attrs model_file, ep_meta, num_samples
         actions (T, A), states (T, S), rewards (T,), dones (T,)
         obs/<key> (T, ...), next_obs/<key> (T, ...)
@@ -13,20 +14,35 @@ robomimic trains from a file laid out as its ``dataset_states_to_obs.py`` writes
 ``env_args``; each demo is reset to its model, episode metadata and first state, and for every
 step the next observation comes from the next recorded state (the last from replaying the
 last action); the reward is the env's reward after the transition and ``done`` is 1 at
-success or at the end (robomimic's ``done_mode`` 2). Observation keys are robomimic's
-(``object``: the object state; every ``robot0_*`` key but the proprio concatenation) plus the
-task's named observables (``goal_pos``, ``phase_index``, ``object_pos``). Restoring states
-gives the recorded phase and goals because the task's state is part of the MuJoCo state.
+success or at the end (robomimic's ``done_mode`` 2).
+
+Observation keys are exactly those robomimic's env wrapper (``EnvRobosuite.get_observation``)
+hands a policy at rollout: ``object`` (robosuite's ``object-state``) and every ``robot0_*``
+key but the proprio concatenation. The task's own observables (``goal_pos``, ``phase_index``,
+``object_pos``) are robosuite ``object`` observables, so they are inside ``object``, where
+the attribute ``object_layout`` says (``{"goal_pos": [0, 15], "phase_index": [15, 16],
+...}``); a policy trained on ``object`` gets them at rollout too. Restoring states gives the
+recorded phase and goals because the task's state is part of the MuJoCo state.
+
+The last row of ``next_obs`` comes from re-stepping the last action from a restored state;
+robosuite's controller state is not part of the MuJoCo state, so it can differ from what the
+live env reached by a centimetre or two (robomimic's own script has the same row).
 
 The shared-autonomy streams of each demo (``human_actions``, ``robot_actions``, ``alpha``,
 ``belief``, ``goal_names``, ``phase``, ``intended_goal``) are copied beside ``actions``;
 robomimic's ``SequenceDataset`` loads any numeric one named in ``dataset_keys``.
+
+Before any of it is written, the source is checked as playback checks it (layout, finite
+values in range, JSON metadata, MuJoCo XML) and against the env: every demo's model loads,
+its states and actions have the env's widths and lie within MuJoCo's own bound on a state.
 """
 
 from __future__ import annotations
 
 import json
 import logging
+import os
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -39,17 +55,24 @@ from robosuite_sa.collection.episode import atomic_write_hdf5
 from robosuite_sa.collection.layout import (
     STEP_DATASETS,
     DemoFileError,
+    check_demo_values,
     check_hdf5,
     demo_sort_key,
 )
 from robosuite_sa.collection.playback import reset_to_model, set_state
-from robosuite_sa.errors import InvalidConfig
+from robosuite_sa.envs.observables import object_state_layout
+from robosuite_sa.errors import InvalidConfig, disk_full, is_no_space
 
 __all__ = [
+    "MJ_MAXVAL",
     "SA_STREAMS",
+    "DemoSource",
     "ExportResult",
+    "check_demos_fit",
+    "check_output_file",
     "export_robomimic",
     "make_env_from_env_args",
+    "open_source",
     "robomimic_observation",
 ]
 
@@ -59,7 +82,10 @@ SA_STREAMS: tuple[str, ...] = tuple(
     name for name in STEP_DATASETS if name not in ("states", "actions", "rewards", "dones")
 )
 """The shared-autonomy datasets copied into every exported demo (the layout's, but robosuite's)."""
-_TASK_OBSERVABLES = ("goal_pos", "phase_index", "object_pos")
+
+MJ_MAXVAL = 1e10
+"""MuJoCo's ``mjMAXVAL``: ``mj_checkPos`` and ``mj_checkVel`` reset a simulation whose
+position or velocity exceeds it; a recorded state beyond it is damaged, not physics."""
 
 
 @dataclass(frozen=True)
@@ -73,21 +99,49 @@ class ExportResult:
     valid: tuple[str, ...]
 
 
-def make_env_from_env_args(env_args: dict[str, Any], *, reward_shaping: bool = True) -> Any:
+@dataclass(frozen=True)
+class DemoSource:
+    """A checked ``demo.hdf5``: its env's ``env_args`` and its demos in order."""
+
+    path: Path
+    env_args: dict[str, Any]
+    demos: tuple[str, ...]
+    steps: tuple[int, ...]
+
+
+def make_env_from_env_args(
+    env_args: dict[str, Any], *, reward_shaping: bool = True, offscreen: bool = False
+) -> Any:
     """The env of robomimic's ``env_args``, made as robomimic's ``EnvRobosuite`` makes it for
-    data processing (no renderer, ``ignore_done``, object observations, no cameras)."""
+    data processing (no renderer, ``ignore_done``, object observations, no cameras).
+
+    Args:
+        env_args: robomimic's ``env_args`` (``type`` 1, ``env_name``, ``env_kwargs``).
+        reward_shaping: the rewards' kind.
+        offscreen: make it with an offscreen renderer (to render frames of it).
+
+    Raises:
+        InvalidConfig: if ``env_args`` is not robosuite's (type 1).
+        DemoFileError: if robosuite cannot make the env it describes.
+    """
     if env_args.get("type") != 1:
         raise InvalidConfig(f"env_args type {env_args.get('type')!r} is not robosuite's (1)")
     kwargs = dict(env_args["env_kwargs"])
     kwargs.update(
         has_renderer=False,
-        has_offscreen_renderer=False,
+        has_offscreen_renderer=offscreen,
         ignore_done=True,
         use_object_obs=True,
         use_camera_obs=False,
         reward_shaping=reward_shaping,
     )
-    env = robosuite.make(env_args["env_name"], **kwargs)
+    try:
+        env = robosuite.make(env_args["env_name"], **kwargs)
+    except Exception as exc:  # robosuite raises bare exceptions of many kinds for a bad config
+        raise DemoFileError(
+            f"`data` attribute `env_args` does not make an env robosuite knows "
+            f"({env_args.get('env_name')!r}): {type(exc).__name__}: {exc}"
+        ) from exc
     for name in env.observation_names:  # robomimic activates these (inactive in robosuite)
         if "joint_pos" in name or "eef_vel" in name:
             env.modify_observable(observable_name=name, attribute="active", modifier=True)
@@ -95,20 +149,15 @@ def make_env_from_env_args(env_args: dict[str, Any], *, reward_shaping: bool = T
 
 
 def robomimic_observation(env: Any) -> dict[str, np.ndarray]:
-    """The observation dict robomimic's ``EnvRobosuite.get_observation`` builds, plus the task's
-    named observables, from the current (forwarded) simulation state."""
+    """The observation dict robomimic's ``EnvRobosuite.get_observation`` builds from the
+    current (forwarded) simulation state: ``object`` and the robots' keys."""
     raw = env._get_observations(force_update=True)
-    out: dict[str, np.ndarray] = {}
-    if "object-state" in raw:
-        out["object"] = np.array(raw["object-state"])
+    out: dict[str, np.ndarray] = {"object": np.array(raw["object-state"])}
     for robot in env.robots:
         prefix = robot.robot_model.naming_prefix
         for key, value in raw.items():
             if key.startswith(prefix) and key not in out and not key.endswith("proprio-state"):
                 out[key] = np.array(value)
-    for key in _TASK_OBSERVABLES:
-        if key in raw:
-            out[key] = np.atleast_1d(np.array(raw[key]))
     return out
 
 
@@ -131,6 +180,149 @@ def _split(demos: list[str], valid_fraction: float, seed: int) -> tuple[list[str
     return [d for d in demos if d not in valid], valid
 
 
+def _check_path_text(path: str | Path, what: str) -> Path:
+    """``path`` as a Path; an empty one (which would mean the working directory) is refused."""
+    if isinstance(path, str) and not path.strip():
+        raise InvalidConfig(f"{what} is empty; give a path")
+    return Path(path)
+
+
+def check_output_file(out: str | Path, source: Path, flag: str = "the output") -> Path:
+    """``out`` as the file an export writes, checked before any work starts.
+
+    Raises:
+        InvalidConfig: for an empty path, a directory, a missing or unwritable directory,
+            or ``out`` being ``source``; the message names ``flag``.
+    """
+    out = _check_path_text(out, flag)
+    if out.is_dir():
+        raise InvalidConfig(f"{flag} {out} is a directory; give a file name")
+    _check_parent(out, flag)
+    if out.exists() and not os.access(out, os.W_OK):
+        raise InvalidConfig(f"{flag} {out} is not writable")
+    if out.resolve() == source.resolve():
+        raise InvalidConfig(f"the export must not overwrite its source {source}")
+    return out
+
+
+def _check_parent(out: Path, flag: str) -> None:
+    """``out``'s directory exists and can take a new file (and its temporary file)."""
+    parent = out.parent
+    if not parent.exists():
+        raise InvalidConfig(f"{flag} {out}: its directory {parent} does not exist")
+    if not parent.is_dir():
+        raise InvalidConfig(f"{flag} {out}: {parent} is not a directory")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise InvalidConfig(f"{flag} {out}: its directory {parent} is not writable")
+
+
+def open_source(source: str | Path) -> DemoSource:
+    """Check ``source`` as playback does, before any env is built: the layout, every demo's
+    values (finite, in range, of their kinds; JSON metadata; MuJoCo XML), states within
+    :data:`MJ_MAXVAL`, and robomimic's ``env_args``, which must name the file's env.
+
+    Raises:
+        DemoFileError: naming the file, the demo and the dataset or attribute that is wrong.
+        InvalidConfig: for an empty path.
+    """
+    path = _check_path_text(source, "the demo file")
+    summary = check_hdf5(path)
+    with h5py.File(path, "r") as f:
+        data = f["data"]
+        env_args = _read_env_args(path, data)
+        for name in summary.demos:
+            where = f"{path}: data/{name}"
+            group = data[name]
+            check_demo_values(group, where)
+            _check_magnitudes(group, where)
+    return DemoSource(path, env_args, summary.demos, summary.steps)
+
+
+def _read_env_args(path: Path, data: Any) -> dict[str, Any]:
+    """robomimic's ``env_args`` that the gather stored in ``data``, checked against ``env``
+    and ``env_info`` (a file edited to name another env would load no demo)."""
+    if "env_args" not in data.attrs:
+        raise DemoFileError(f"{path}: `data` has no `env_args`; gather it again")
+    env_args = _json_object(path, data.attrs["env_args"], "env_args")
+    if not isinstance(env_args.get("env_name"), str) or not isinstance(
+        env_args.get("env_kwargs"), dict
+    ):
+        raise DemoFileError(f"{path}: `data` attribute `env_args` lacks `env_name` or `env_kwargs`")
+    env = _text(data.attrs["env"])
+    env_info = _json_object(path, data.attrs["env_info"], "env_info")
+    names = {"env": env, "env_args": env_args["env_name"], "env_info": env_info.get("env_name")}
+    if len(set(names.values())) != 1:
+        said = ", ".join(f"`{k}` {v!r}" for k, v in names.items())
+        raise DemoFileError(f"{path}: `data` names different envs ({said})")
+    return env_args
+
+
+def _json_object(path: Path, value: Any, attr: str) -> dict[str, Any]:
+    try:
+        parsed = json.loads(_text(value))
+    except (ValueError, TypeError) as exc:
+        raise DemoFileError(f"{path}: `data` attribute `{attr}` is not JSON: {exc}") from None
+    if not isinstance(parsed, dict):
+        raise DemoFileError(f"{path}: `data` attribute `{attr}` is not a JSON object")
+    return parsed
+
+
+def _text(value: Any) -> str:
+    return value.decode("utf-8", errors="replace") if isinstance(value, bytes) else str(value)
+
+
+def _check_magnitudes(group: Any, where: str) -> None:
+    """States beyond :data:`MJ_MAXVAL` are no physics MuJoCo would have kept."""
+    states = np.abs(np.asarray(group["states"][()], dtype=np.float64))
+    if states.ndim == 2 and (states > MJ_MAXVAL).any():
+        step, column = (int(i) for i in np.argwhere(states > MJ_MAXVAL)[0])
+        raise DemoFileError(
+            f"{where}: `states` holds {states[step, column]:.3g} (step {step}, column {column}), "
+            f"beyond MuJoCo's bound {MJ_MAXVAL:.0e} on a state; the demo is damaged"
+        )
+
+
+def check_demos_fit(env: Any, source: DemoSource) -> None:
+    """Every demo's model and episode metadata load in ``env``, and its states and actions
+    have the env's widths (what playback checks before it restores a state).
+
+    Raises:
+        DemoFileError: naming the file, the demo and what does not fit.
+    """
+    with h5py.File(source.path, "r") as f:
+        for name in source.demos:
+            _reset_to_demo(env, f["data"][name], f"{source.path}: data/{name}")
+
+
+def _reset_to_demo(env: Any, group: Any, where: str) -> None:
+    """Reset ``env`` to the demo's model and metadata, and check its widths against it."""
+    try:
+        reset_to_model(env, group.attrs["model_file"], group.attrs.get("ep_meta"))
+    except Exception as exc:  # MuJoCo's and robosuite's errors on a model they cannot load
+        raise DemoFileError(
+            f"{where}: its `model_file` or `ep_meta` does not load in the {type(env).__name__} "
+            f"env of `env_args`: {type(exc).__name__}: {exc}"
+        ) from None
+    state_size = len(env.sim.get_state().flatten())
+    states, actions = group["states"].shape[1], group["actions"].shape[1]
+    if states != state_size or actions != env.action_dim:
+        raise DemoFileError(
+            f"{where}: states of width {states} and actions of width {actions} do not fit the "
+            f"env of `env_args` (state {state_size}, action {env.action_dim})"
+        )
+
+
+def write_atomically(out: Path, fill: Callable[[Any], None], source: Path) -> None:
+    """``atomic_write_hdf5(out, fill)``; a full disk is a DiskFull saying ``no space left on
+    DIR`` (the temporary file is removed and ``out``, if it existed, is unchanged)."""
+    try:
+        atomic_write_hdf5(out, fill)
+    except OSError as exc:
+        if is_no_space(exc):
+            raise disk_full(out.parent, f"{out} not written (from {source})") from None
+        raise
+
+
 def export_robomimic(
     source: str | Path,
     out: str | Path,
@@ -151,20 +343,24 @@ def export_robomimic(
             (``env_kwargs["reward_shaping"]``, else sparse as robomimic's default).
 
     Raises:
-        DemoFileError: for a source that is not a demo file of this package.
-        InvalidConfig: for a ``valid_fraction`` outside [0, 1) or ``out`` equal to ``source``.
+        DemoFileError: for a source that is not a demo file of this package, or a demo that
+            is damaged or does not fit its env (nothing is written then).
+        InvalidConfig: for a ``valid_fraction`` outside [0, 1), a ``seed`` outside
+            [0, 2**63), or an ``out`` that is empty,
+            a directory, in a missing or unwritable directory, or ``source`` itself.
+        DiskFull: if the disk filled while writing (no temporary file is left).
     """
-    source, out = Path(source), Path(out)
+    source = _check_path_text(source, "the demo file")
     if not 0.0 <= valid_fraction < 1.0:
         raise InvalidConfig(f"`valid_fraction` must be in [0, 1), got {valid_fraction}")
-    if out.resolve() == source.resolve():
-        raise InvalidConfig(f"the export must not overwrite its source {source}")
-    summary = check_hdf5(source)
-    env_args = _read_env_args(source)
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**63:
+        raise InvalidConfig(f"`seed` must be an integer in [0, 2**63), got {seed!r}")
+    out = check_output_file(out, source)
+    src = open_source(source)
     if reward_shaping is None:
-        reward_shaping = bool(env_args["env_kwargs"].get("reward_shaping", False))
-    env = make_env_from_env_args(env_args, reward_shaping=reward_shaping)
-    demos = sorted(summary.demos, key=demo_sort_key)
+        reward_shaping = bool(src.env_args["env_kwargs"].get("reward_shaping", False))
+    env = make_env_from_env_args(src.env_args, reward_shaping=reward_shaping)
+    demos = sorted(src.demos, key=demo_sort_key)
     train, valid = _split(demos, valid_fraction, seed)
     samples = 0
 
@@ -173,36 +369,44 @@ def export_robomimic(
         data = f_out.create_group("data")
         with h5py.File(source, "r") as f:
             for name in demos:
-                samples += _export_demo(env, f["data"][name], data.create_group(name))
+                where = f"{source}: data/{name}"
+                samples += _export_demo(env, f["data"][name], data.create_group(name), where)
             data.attrs["total"] = samples
-            data.attrs["env_args"] = json.dumps(env_args)
+            data.attrs["env_args"] = json.dumps(src.env_args)
+            data.attrs["object_layout"] = json.dumps(
+                object_state_layout(env, env._get_observations(force_update=True))
+            )
             for attr in ("env", "env_info", "repository_version"):
                 data.attrs[attr] = f["data"].attrs[attr]
         f_out.create_dataset("mask/train", data=np.array(train, dtype="S"))
         f_out.create_dataset("mask/valid", data=np.array(valid, dtype="S"))
 
     try:
-        atomic_write_hdf5(out, fill)
+        check_demos_fit(env, src)
+        write_atomically(out, fill, source)
     finally:
         env.close()
     logger.info("exported %d demos (%d samples) to %s", len(demos), samples, out)
     return ExportResult(out, len(demos), samples, tuple(train), tuple(valid))
 
 
-def _read_env_args(source: Path) -> dict[str, Any]:
-    """robomimic's ``env_args`` that the gather stored in ``data``."""
-    with h5py.File(source, "r") as f:
-        if "env_args" not in f["data"].attrs:
-            raise DemoFileError(f"{source}: `data` has no `env_args`; gather it again")
-        return json.loads(f["data"].attrs["env_args"])
+def _check_finite(values: dict[str, np.ndarray], where: str, what: str) -> None:
+    for key, array in values.items():
+        bad = ~np.isfinite(array)
+        if bad.any():
+            step = int(np.argwhere(bad)[0][0])
+            raise DemoFileError(
+                f"{where}: the recorded state of step {step} gives a non-finite `{what}/{key}`;"
+                " the demo is damaged"
+            )
 
 
-def _export_demo(env: Any, src: Any, dst: Any) -> int:
+def _export_demo(env: Any, src: Any, dst: Any, where: str) -> int:
     """robomimic's ``extract_trajectory`` (``done_mode`` 2) for one demo; returns ``T``."""
     states = src["states"][()]
     actions = src["actions"][()]
     steps = len(actions)
-    reset_to_model(env, src.attrs["model_file"], src.attrs.get("ep_meta"))
+    _reset_to_demo(env, src, where)
     obs = [_observation_at(env, states[0])]
     next_obs, rewards, dones = [], [], []
     for t in range(1, steps + 1):
@@ -217,10 +421,11 @@ def _export_demo(env: Any, src: Any, dst: Any) -> int:
         next_obs.append(following)
         if t < steps:
             obs.append(following)
-    for key, values in _stack(obs).items():
-        dst.create_dataset(f"obs/{key}", data=values)
-    for key, values in _stack(next_obs).items():
-        dst.create_dataset(f"next_obs/{key}", data=values)
+    for prefix, rows in (("obs", obs), ("next_obs", next_obs)):
+        stacked = _stack(rows)
+        _check_finite(stacked, where, prefix)
+        for key, values in stacked.items():
+            dst.create_dataset(f"{prefix}/{key}", data=values)
     dst.create_dataset("actions", data=actions)
     dst.create_dataset("states", data=states)
     dst.create_dataset("rewards", data=np.array(rewards))

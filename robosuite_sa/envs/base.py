@@ -358,10 +358,29 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
         reward, done, info = super()._post_action(action)
         info["task_phase"] = self._phase
         info["success"] = self.succeeded
+        self._sample_observables()
         return reward, done, info
+
+    def _sample_observables(self) -> None:
+        """Sample every observable at the state the step ends in.
+
+        robosuite samples an observable at the first physics substep of each of its sampling
+        periods, so the observations ``step`` returns would show the state of one substep into
+        the step (the end effector up to about 1 cm behind at full speed, the phase and goals
+        of the step before): what a restored state gives (export, playback) and what
+        robomimic's wrapper hands a policy at rollout would differ. The timers are left as
+        they are (``timestep`` 0).
+        """
+        for observable in self._observables.values():
+            observable.update(timestep=0.0, obs_cache=self._obs_cache, force=True)
 
     def _setup_observables(self) -> OrderedDict[str, Observable]:
         observables = super()._setup_observables()
+        for name, observable in observables.items():
+            # qacc follows from the controller's torques, which no saved state holds: a
+            # restored state cannot give the accelerations the robot had (export, playback).
+            if name.endswith("joint_acc"):
+                observable.set_active(False)
         if not self.use_object_obs:
             return observables
         for observable in task_observables(self):

@@ -121,7 +121,7 @@ def test_export_matches_robomimics_loop_and_the_recorded_streams(
         steps = int(demo.attrs["num_samples"])
         assert steps == len(recorded["actions"]) > 100
         ref = reference["demo_1"]
-        for key in ("object", "robot0_eef_pos", "robot0_joint_pos", "goal_pos", "phase_index"):
+        for key in ("object", "robot0_eef_pos", "robot0_joint_pos"):
             np.testing.assert_array_equal(
                 demo[f"obs/{key}"][()], np.array([o[key] for o in ref["obs"]]), err_msg=key
             )
@@ -137,7 +137,8 @@ def test_export_matches_robomimics_loop_and_the_recorded_streams(
         phases = [p.decode() for p in recorded["phase"][()]]
         env_phases = ("reach_item", "carry_to_target", "return", "done")
         want = [env_phases.index(p) for p in phases]
-        assert demo["obs/phase_index"][:, 0].tolist() == want
+        start, stop = json.loads(f["data"].attrs["object_layout"])["phase_index"]
+        assert demo["obs/object"][:, start:stop].ravel().tolist() == want
         assert len(set(want)) == 4  # every phase
         # done: at success (reward 1.0 after the step) and at the end
         success = np.isclose(recorded["rewards"][()], 1.0)
@@ -189,3 +190,90 @@ def test_export_refuses_bad_arguments(seasoning_demo: Path, tmp_path: Path) -> N
     with pytest.raises(InvalidConfig, match="overwrite its source"):
         export_robomimic(seasoning_demo, seasoning_demo)
     assert collect_main(["export", str(tmp_path / "missing.hdf5"), "--robomimic", "o.hdf5"]) == 2
+
+
+class RobomimicEnvRobosuite:
+    """The parts of robomimic 0.5's ``EnvRobosuite`` (``envs/env_robosuite.py``) a rollout uses,
+    reproduced from its source: the kwargs ``__init__`` forces and the observables it
+    activates, ``reset_to`` with a model and episode metadata, ``step`` and
+    ``get_observation`` (no cameras: no image keys)."""
+
+    def __init__(self, env_meta: dict[str, Any]) -> None:
+        import robosuite
+
+        kwargs = dict(env_meta["env_kwargs"])
+        kwargs.update(
+            has_renderer=False,
+            has_offscreen_renderer=False,
+            ignore_done=True,
+            use_object_obs=True,
+            use_camera_obs=False,
+            camera_depths=False,
+        )
+        self.env = robosuite.make(env_meta["env_name"], **kwargs)
+        for name in self.env.observation_names:
+            if "joint_pos" in name or "eef_vel" in name:
+                self.env.modify_observable(observable_name=name, attribute="active", modifier=True)
+
+    def get_observation(self, di: dict[str, Any] | None = None) -> dict[str, np.ndarray]:
+        if di is None:
+            di = self.env._get_observations(force_update=True)
+        ret = {"object": np.array(di["object-state"])}
+        for robot in self.env.robots:
+            pf = robot.robot_model.naming_prefix
+            for k in di:
+                if k.startswith(pf) and k not in ret and not k.endswith("proprio-state"):
+                    ret[k] = np.array(di[k])
+        return ret
+
+    def reset_to(self, model: str, ep_meta: str, state: np.ndarray) -> dict[str, np.ndarray]:
+        self.env.set_ep_meta(json.loads(ep_meta))
+        self.env.reset()
+        self.env.reset_from_xml_string(self.env.edit_model_xml(model))
+        self.env.sim.reset()
+        self.env.sim.set_state_from_flattened(state)
+        self.env.sim.forward()
+        return self.get_observation()
+
+    def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, Any]:
+        obs, reward, _, info = self.env.step(action)
+        return self.get_observation(obs), reward, False, info
+
+
+def test_every_exported_key_is_what_robomimics_wrapper_hands_a_policy_at_rollout(
+    seasoning_demo: Path, tmp_path: Path
+) -> None:
+    """A policy trained on all the export's keys can be rolled out: robomimic's wrapper, run
+    live from the demo's first state with its actions, gives each key at each step, with the
+    exported values (the task's goals and phase inside ``object``, where ``object_layout``
+    says). Before, ``goal_pos``, ``phase_index`` and ``object_pos`` were keys of their own that
+    the wrapper never hands over, and a step's observations were of one substep into the step
+    (the end effector up to 1.2 cm, the phase one step behind the restored state's)."""
+    out = tmp_path / "robomimic.hdf5"
+    export_robomimic(seasoning_demo, out)
+    with h5py.File(out, "r") as f:
+        demo = f["data/demo_1"]
+        keys = sorted(demo["obs"])
+        exported = {k: demo[f"obs/{k}"][()] for k in keys}
+        states, actions = demo["states"][()], demo["actions"][()]
+        model, ep_meta = demo.attrs["model_file"], demo.attrs["ep_meta"]
+        env_args = json.loads(f["data"].attrs["env_args"])
+        layout = json.loads(f["data"].attrs["object_layout"])
+    rm_env = RobomimicEnvRobosuite(env_args)
+    try:
+        live = [rm_env.reset_to(model, ep_meta, states[0])]
+        assert sorted(live[0]) == keys  # every exported key, and nothing the export lacks
+        for action in actions[:-1]:
+            live.append(rm_env.step(action)[0])
+        env = rm_env.env
+        assert list(layout) == ["goal_pos", "phase_index", "object_pos"]
+        assert layout["object_pos"][1] == exported["object"].shape[1]
+        assert layout["object_pos"][1] - layout["object_pos"][0] == 3 * len(env.object_names)
+    finally:
+        rm_env.env.close()
+    for key in keys:
+        rollout = np.array([obs[key] for obs in live])
+        assert rollout.shape == exported[key].shape, key
+        np.testing.assert_array_equal(rollout, exported[key], err_msg=key)
+    phase = slice(*layout["phase_index"])
+    assert len(np.unique(exported["object"][:, phase])) == 4  # the rollout went through every phase

@@ -13,10 +13,11 @@ export PYNPUT_BACKEND ?= dummy
 
 .PHONY: demo core-demo test test-fast lint bench install clean
 
-$(VENV)/.installed: pyproject.toml
+$(VENV)/.installed: pyproject.toml requirements/lerobot-no-deps.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[dev,gym,ray]'
+	$(PY) -m pip install --quiet -e '.[dev,gym,ray,lerobot]'
+	$(PY) -m pip install --quiet --no-deps -r requirements/lerobot-no-deps.txt
 	touch $@
 
 install: $(VENV)/.installed

@@ -39,6 +39,7 @@ its states and actions have the env's widths and lie within MuJoCo's own bound o
 
 from __future__ import annotations
 
+import io
 import json
 import logging
 import os
@@ -51,7 +52,7 @@ import h5py
 import numpy as np
 import robosuite
 
-from robosuite_sa.collection.episode import atomic_write_hdf5
+from robosuite_sa.collection.episode import fsync_directory
 from robosuite_sa.collection.layout import (
     STEP_DATASETS,
     DemoFileError,
@@ -296,15 +297,32 @@ def check_demos_fit(env: Any, source: DemoSource) -> None:
 
 def _reset_to_demo(env: Any, group: Any, where: str) -> None:
     """Reset ``env`` to the demo's model and metadata, and check its widths against it."""
+    _reset_and_check(
+        env,
+        group.attrs["model_file"],
+        group.attrs.get("ep_meta"),
+        (group["states"].shape[1], group["actions"].shape[1]),
+        where,
+    )
+
+
+def _reset_to_recorded(env: Any, src: _Recorded, where: str) -> None:
+    widths = (src.datasets["states"].shape[1], src.datasets["actions"].shape[1])
+    _reset_and_check(env, src.attrs["model_file"], src.attrs.get("ep_meta"), widths, where)
+
+
+def _reset_and_check(
+    env: Any, model_file: Any, ep_meta: Any, widths: tuple[int, int], where: str
+) -> None:
     try:
-        reset_to_model(env, group.attrs["model_file"], group.attrs.get("ep_meta"))
+        reset_to_model(env, model_file, ep_meta)
     except Exception as exc:  # MuJoCo's and robosuite's errors on a model they cannot load
         raise DemoFileError(
             f"{where}: its `model_file` or `ep_meta` does not load in the {type(env).__name__} "
             f"env of `env_args`: {type(exc).__name__}: {exc}"
         ) from None
     state_size = len(env.sim.get_state().flatten())
-    states, actions = group["states"].shape[1], group["actions"].shape[1]
+    states, actions = widths
     if states != state_size or actions != env.action_dim:
         raise DemoFileError(
             f"{where}: states of width {states} and actions of width {actions} do not fit the "
@@ -313,14 +331,32 @@ def _reset_to_demo(env: Any, group: Any, where: str) -> None:
 
 
 def write_atomically(out: Path, fill: Callable[[Any], None], source: Path) -> None:
-    """``atomic_write_hdf5(out, fill)``; a full disk is a DiskFull saying ``no space left on
-    DIR`` (the temporary file is removed and ``out``, if it existed, is unchanged)."""
+    """Write the HDF5 file ``fill`` makes to ``out``, atomically and durably.
+
+    The file is built in memory and its bytes written with plain writes (temporary name,
+    fsync, rename, fsync of the directory): HDF5 itself never meets a full disk, after which
+    it fails to close its files and can crash the process even at exit. A full disk is then
+    one clear error, and the temporary file is removed (``out``, if it existed, is unchanged).
+
+    Raises:
+        DiskFull: ``no space left on DIR``.
+    """
+    image = io.BytesIO()
+    with h5py.File(image, "w") as f:
+        fill(f)
+    tmp = out.with_name(f".{out.name}.tmp")
     try:
-        atomic_write_hdf5(out, fill)
-    except OSError as exc:
-        if is_no_space(exc):
+        with open(tmp, "wb") as stream:
+            stream.write(image.getbuffer())
+            stream.flush()
+            os.fsync(stream.fileno())
+        os.replace(tmp, out)
+    except BaseException as exc:
+        tmp.unlink(missing_ok=True)  # an error (or Ctrl-C) mid-write leaves no debris
+        if isinstance(exc, OSError) and is_no_space(exc):
             raise disk_full(out.parent, f"{out} not written (from {source})") from None
         raise
+    fsync_directory(out.parent)
 
 
 def export_robomimic(
@@ -364,20 +400,26 @@ def export_robomimic(
     train, valid = _split(demos, valid_fraction, seed)
     samples = 0
 
+    with h5py.File(source, "r") as f:
+        data_attrs = {a: f["data"].attrs[a] for a in ("env", "env_info", "repository_version")}
+
     def fill(f_out: Any) -> None:
+        # The source is open only while a demo is read: HDF5 can crash closing a file that
+        # was open while a write to another failed (a full disk gave a segmentation fault).
         nonlocal samples
         data = f_out.create_group("data")
-        with h5py.File(source, "r") as f:
-            for name in demos:
-                where = f"{source}: data/{name}"
-                samples += _export_demo(env, f["data"][name], data.create_group(name), where)
-            data.attrs["total"] = samples
-            data.attrs["env_args"] = json.dumps(src.env_args)
-            data.attrs["object_layout"] = json.dumps(
-                object_state_layout(env, env._get_observations(force_update=True))
-            )
-            for attr in ("env", "env_info", "repository_version"):
-                data.attrs[attr] = f["data"].attrs[attr]
+        for name in demos:
+            where = f"{source}: data/{name}"
+            with h5py.File(source, "r") as f:
+                recorded = _read_demo(f["data"][name])
+            samples += _export_demo(env, recorded, data.create_group(name), where)
+        data.attrs["total"] = samples
+        data.attrs["env_args"] = json.dumps(src.env_args)
+        data.attrs["object_layout"] = json.dumps(
+            object_state_layout(env, env._get_observations(force_update=True))
+        )
+        for attr, value in data_attrs.items():
+            data.attrs[attr] = value
         f_out.create_dataset("mask/train", data=np.array(train, dtype="S"))
         f_out.create_dataset("mask/valid", data=np.array(valid, dtype="S"))
 
@@ -401,12 +443,30 @@ def _check_finite(values: dict[str, np.ndarray], where: str, what: str) -> None:
             )
 
 
-def _export_demo(env: Any, src: Any, dst: Any, where: str) -> int:
+_DEMO_ATTRS = ("model_file", "ep_meta", "mode", "assist_config", "success", "operator", "seed")
+
+
+@dataclass(frozen=True)
+class _Recorded:
+    """One demo of the source, read whole: its datasets and attributes."""
+
+    datasets: dict[str, np.ndarray]
+    attrs: dict[str, Any]
+
+
+def _read_demo(group: Any) -> _Recorded:
+    return _Recorded(
+        {name: group[name][()] for name in ("states", "actions", *SA_STREAMS)},
+        {attr: group.attrs[attr] for attr in _DEMO_ATTRS if attr in group.attrs},
+    )
+
+
+def _export_demo(env: Any, src: _Recorded, dst: Any, where: str) -> int:
     """robomimic's ``extract_trajectory`` (``done_mode`` 2) for one demo; returns ``T``."""
-    states = src["states"][()]
-    actions = src["actions"][()]
+    states = src.datasets["states"]
+    actions = src.datasets["actions"]
     steps = len(actions)
-    _reset_to_demo(env, src, where)
+    _reset_to_recorded(env, src, where)
     obs = [_observation_at(env, states[0])]
     next_obs, rewards, dones = [], [], []
     for t in range(1, steps + 1):
@@ -431,9 +491,8 @@ def _export_demo(env: Any, src: Any, dst: Any, where: str) -> int:
     dst.create_dataset("rewards", data=np.array(rewards))
     dst.create_dataset("dones", data=np.array(dones, dtype=np.int64))
     for name in SA_STREAMS:
-        src.file.copy(src[name], dst, name=name)
-    for attr in ("model_file", "ep_meta", "mode", "assist_config", "success", "operator", "seed"):
-        if attr in src.attrs:
-            dst.attrs[attr] = src.attrs[attr]
+        dst.create_dataset(name, data=src.datasets[name])
+    for attr, value in src.attrs.items():
+        dst.attrs[attr] = value
     dst.attrs["num_samples"] = steps
     return steps

@@ -7,6 +7,7 @@ Usage::
     robosuite-sa-collect --directory DIR --resume [--episodes N]   # continue a session
     robosuite-sa-collect gather DIR [--keep all]                   # rebuild demo.hdf5
     robosuite-sa-collect export DIR/demo.hdf5 --robomimic OUT.hdf5 # robomimic's dataset
+    robosuite-sa-collect export DIR/demo.hdf5 --lerobot OUT_DIR    # a LeRobot dataset
 
 Every finished episode is durable in DIR/episodes/ before the next starts; a crash or
 ``kill -9`` loses at most the episode in progress, and ``gather`` (or ``--resume``) rebuilds
@@ -33,6 +34,7 @@ from robosuite.controllers import load_composite_controller_config
 from robosuite.controllers.composite import ALL_COMPOSITE_CONTROLLERS
 
 from robosuite_sa.assist.config import MODES, PRESETS
+from robosuite_sa.checks import check_output_dir
 from robosuite_sa.collection import (
     DEVICES,
     KEEP_POLICIES,
@@ -43,9 +45,16 @@ from robosuite_sa.collection import (
     gather,
     load_settings,
 )
-from robosuite_sa.collection.export import export_robomimic
+from robosuite_sa.collection.export import check_output_file, export_robomimic
 from robosuite_sa.collection.gather import describe
-from robosuite_sa.errors import InvalidConfig
+from robosuite_sa.collection.lerobot_export import (
+    DEFAULT_CAMERA,
+    DEFAULT_SIZE,
+    MissingLeRobot,
+    check_output_dataset,
+    export_lerobot,
+)
+from robosuite_sa.errors import EXIT_NO_SPACE, DiskFull, InvalidConfig
 from robosuite_sa.locking import DirectoryLocked
 from robosuite_sa.scripts._common import (
     CAMERAS,
@@ -231,28 +240,79 @@ def _gather_main(argv: Sequence[str]) -> int:
     return 0 if result.path is not None else 1
 
 
+def _path(text: str) -> Path:
+    """A command-line path; an empty one (which would mean the working directory) is refused."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("an empty path; give a file or directory name")
+    return Path(text)
+
+
 def parse_export_args(argv: Sequence[str]) -> argparse.Namespace:
-    """Arguments of ``robosuite-sa-collect export DEMO --robomimic OUT``."""
+    """Arguments of ``robosuite-sa-collect export DEMO (--robomimic OUT | --lerobot DIR)``."""
     parser = argparse.ArgumentParser(
         prog="robosuite-sa-collect export",
         description="Write a robomimic dataset (obs/, next_obs/, rewards, dones, train/valid "
-        "masks, the shared-autonomy streams) from a collected demo.hdf5.",
+        "masks, the shared-autonomy streams) or a LeRobot dataset (states, rendered videos, "
+        "actions, the shared-autonomy streams) from a collected demo.hdf5.",
+        epilog=f"Exit codes: 0 written, 2 a bad option or input (nothing written), "
+        f"{EXIT_NO_SPACE} the disk filled (nothing written, no temporary file left), "
+        "130 interrupted (nothing written).",
     )
-    parser.add_argument("demo", type=Path, help="the collected DIR/demo.hdf5")
-    parser.add_argument("--robomimic", type=Path, required=True, help="the file to write")
-    parser.add_argument(
+    parser.add_argument("demo", type=_path, help="the collected DIR/demo.hdf5")
+    target = parser.add_mutually_exclusive_group(required=True)
+    target.add_argument("--robomimic", type=_path, metavar="OUT.hdf5", help="the file to write")
+    target.add_argument(
+        "--lerobot", type=_path, metavar="OUT_DIR", help="the LeRobot dataset directory to create"
+    )
+    robomimic = parser.add_argument_group("robomimic")
+    robomimic.add_argument(
         "--valid-fraction", type=float, default=0.1, help="share of demos in mask/valid"
     )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the train/valid split")
-    parser.add_argument(
+    robomimic.add_argument("--seed", type=int, default=0, help="seed of the train/valid split")
+    robomimic.add_argument(
         "--sparse", action="store_true", help="sparse rewards (default: as collected)"
     )
-    return parser.parse_args(argv)
+    lerobot = parser.add_argument_group("LeRobot")
+    lerobot.add_argument(
+        "--camera", default=None, help=f"camera of the videos (default {DEFAULT_CAMERA})"
+    )
+    lerobot.add_argument(
+        "--size", type=int, default=None, help=f"frame width and height (default {DEFAULT_SIZE})"
+    )
+    args = parser.parse_args(argv)
+    if args.lerobot is None and (args.camera is not None or args.size is not None):
+        parser.error("--camera and --size are for --lerobot")
+    if args.lerobot is not None:
+        args.camera = resolve_name(parser, "camera", args.camera or DEFAULT_CAMERA, CAMERAS)
+        args.size = check_size(parser, DEFAULT_SIZE if args.size is None else args.size)
+    return args
 
 
 def _export_main(argv: Sequence[str]) -> int:
     args = parse_export_args(argv)
+    prog = "robosuite-sa-collect export"
     try:
+        out, flag = (
+            (args.lerobot, "--lerobot")
+            if args.lerobot is not None
+            else (
+                args.robomimic,
+                "--robomimic",
+            )
+        )
+        check_output_dir(out.parent, f"{flag} in")  # created now, as the other apps do
+        if args.lerobot is not None:
+            check_output_dataset(out, flag)
+        else:
+            check_output_file(out, args.demo, flag)
+        if args.lerobot is not None:
+            result = export_lerobot(args.demo, args.lerobot, camera=args.camera, size=args.size)
+            print(
+                f"{result.root}: {result.episodes} episode(s), {result.frames} frames, "
+                f"{result.camera} {result.size}x{result.size}; load it with "
+                f"LeRobotDataset({result.repo_id!r}, root={str(result.root)!r})"
+            )
+            return 0
         result = export_robomimic(
             args.demo,
             args.robomimic,
@@ -260,9 +320,15 @@ def _export_main(argv: Sequence[str]) -> int:
             seed=args.seed,
             reward_shaping=False if args.sparse else None,
         )
-    except (DemoFileError, InvalidConfig) as exc:
-        print(f"robosuite-sa-collect export: error: {exc}", file=sys.stderr)
+    except (DemoFileError, InvalidConfig, MissingLeRobot) as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
         return 2
+    except DiskFull as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return EXIT_NO_SPACE
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted; nothing was written", file=sys.stderr)
+        return 130
     print(
         f"{result.path}: {result.demos} demo(s), {result.samples} samples, "
         f"{len(result.train)} train / {len(result.valid)} valid"

@@ -37,6 +37,7 @@ import logging
 import os
 import shutil
 import sys
+import warnings
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -119,17 +120,20 @@ def load_lerobot_dataset_class() -> type:
         import torch
     except ImportError as exc:
         raise MissingLeRobot(f"the LeRobot export needs torch and lerobot: {INSTALL_HINT}") from exc
-    try:
-        import torchvision
-    except RuntimeError as exc:
-        if "torchvision::" not in str(exc):
-            raise
-        for name in [m for m in sys.modules if m == "torchvision" or m.startswith("torchvision.")]:
-            del sys.modules[name]  # the half-imported package
-        _declare_torchvision_ops(torch)
-        import torchvision  # noqa: F401
-    except ImportError as exc:
-        raise MissingLeRobot(f"the LeRobot export needs torchvision: {INSTALL_HINT}") from exc
+    with warnings.catch_warnings():
+        # its image codecs (image.so) do not load either; lerobot writes images with PIL
+        warnings.filterwarnings("ignore", message="Failed to load image Python extension")
+        try:
+            import torchvision
+        except RuntimeError as exc:
+            if "torchvision::" not in str(exc):
+                raise
+            for name in [m for m in sys.modules if m.split(".")[0] == "torchvision"]:
+                del sys.modules[name]  # the half-imported package
+            _declare_torchvision_ops(torch)
+            import torchvision  # noqa: F401
+        except ImportError as exc:
+            raise MissingLeRobot(f"the LeRobot export needs torchvision: {INSTALL_HINT}") from exc
     try:
         from lerobot.datasets.lerobot_dataset import LeRobotDataset
     except ImportError as exc:
@@ -394,6 +398,9 @@ _FULL_BELOW = 1 << 20
 
 def _write(dataset_class: type, plan: _Plan, src: DemoSource, root: Path, repo_id: str) -> int:
     """Every demo as an episode of a new dataset at ``root``; the number of frames."""
+    # SVT-AV1 (lerobot's encoder) prints its configuration to stderr for every episode;
+    # errors only, unless the caller asked for more.
+    os.environ.setdefault("SVT_LOG", "1")
     fps = int(src.env_args["env_kwargs"].get("control_freq", 20))
     robot = src.env_args["env_kwargs"].get("robots", ["robot"])
     dataset = dataset_class.create(

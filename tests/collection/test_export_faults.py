@@ -313,3 +313,22 @@ def test_an_empty_demo_path_and_bad_options_exit_2(
     assert main(["export", demo, "--robomimic", str(tmp_path / "o.hdf5"), "--seed", "-1"]) == 2
     assert "`seed` must be an integer in [0, 2**63)" in capsys.readouterr().err
     assert _leftovers(tmp_path) == []
+
+
+def test_without_lerobot_the_export_says_how_to_install_it(
+    sim_collection: tuple[Path, Any],
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    import sys
+
+    for name in [m for m in sys.modules if m.split(".")[0] == "lerobot"]:
+        monkeypatch.delitem(sys.modules, name)
+    monkeypatch.setitem(sys.modules, "lerobot", None)  # `import lerobot` raises ImportError
+    directory, _ = sim_collection
+    out = tmp_path / "dataset"
+    assert main(["export", str(directory / "demo.hdf5"), "--lerobot", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "the LeRobot export needs lerobot: pip install -e '.[lerobot]'" in err
+    assert "requirements/lerobot-no-deps.txt" in err and _leftovers(tmp_path) == []

@@ -315,13 +315,19 @@ def _frames(plan: _Plan, group: Any, where: str) -> Iterator[dict[str, Any]]:
 
 @contextlib.contextmanager
 def _quiet_writers() -> Iterator[None]:
-    """No progress bars from Hugging Face's datasets while lerobot writes."""
+    """While lerobot writes: no progress bars from Hugging Face's datasets, and FFmpeg's own
+    messages from warnings up (lerobot restores FFmpeg's default logging, which prints every
+    mp4's "moving the moov atom" at INFO)."""
+    import av.logging
     from datasets.utils.logging import disable_progress_bar, enable_progress_bar
 
+    level = av.logging.get_level()
     disable_progress_bar()
+    av.logging.set_level(av.logging.WARNING)
     try:
         yield
     finally:
+        av.logging.set_level(level)
         enable_progress_bar()
 
 

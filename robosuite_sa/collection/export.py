@@ -233,9 +233,11 @@ def open_source(source: str | Path) -> DemoSource:
         env_args = _read_env_args(path, data)
         for name in summary.demos:
             where = f"{path}: data/{name}"
-            group = data[name]
-            check_demo_values(group, where)
-            _check_magnitudes(group, where)
+            try:
+                check_demo_values(data[name], where)
+                _check_magnitudes(data[name], where)
+            except (OSError, KeyError, RuntimeError) as exc:  # h5py's errors on damaged data
+                raise DemoFileError(f"{where} is damaged: {exc}") from None
     return DemoSource(path, env_args, summary.demos, summary.steps)
 
 

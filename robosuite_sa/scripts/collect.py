@@ -290,6 +290,14 @@ def parse_export_args(argv: Sequence[str]) -> argparse.Namespace:
 
 def _export_main(argv: Sequence[str]) -> int:
     args = parse_export_args(argv)
+    previous = signal.signal(signal.SIGTERM, _terminate_as_interrupt)  # as Ctrl-C: no debris
+    try:
+        return _run_export(args)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _run_export(args: argparse.Namespace) -> int:
     prog = "robosuite-sa-collect export"
     try:
         out, flag = (

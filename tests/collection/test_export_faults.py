@@ -332,3 +332,29 @@ def test_without_lerobot_the_export_says_how_to_install_it(
     err = capsys.readouterr().err
     assert "the LeRobot export needs lerobot: pip install -e '.[lerobot]'" in err
     assert "requirements/lerobot-no-deps.txt" in err and _leftovers(tmp_path) == []
+
+
+@pytest.mark.render
+def test_sigterm_mid_export_exits_130_and_leaves_nothing(
+    sim_collection: tuple[Path, Any], tmp_path: Path
+) -> None:
+    """SIGTERM, as Ctrl-C, while the LeRobot dataset is being written: no dataset and no
+    temporary directory stay."""
+    import signal
+    import sys
+    import time
+
+    directory, _ = sim_collection
+    command = [sys.executable, "-m", "robosuite_sa.scripts.collect", "export"]
+    command += [str(directory / "demo.hdf5"), "--lerobot", str(tmp_path / "dataset")]
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    tmp = tmp_path / ".dataset.tmp"
+    deadline = time.monotonic() + 300
+    while not tmp.exists() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert tmp.exists(), "the export never began writing"
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode == 130, err
+    assert "robosuite-sa-collect export: interrupted; nothing was written" in err
+    assert _leftovers(tmp_path) == []

@@ -16,10 +16,12 @@ from pathlib import Path
 from robosuite_sa.errors import InvalidConfig, RobosuiteSAError, unknown_name
 
 __all__ = [
+    "SEED_LIMIT",
     "check_choice",
     "check_color",
     "check_number",
     "check_output_dir",
+    "check_seed",
     "has_display",
     "is_number",
 ]
@@ -63,6 +65,27 @@ def check_number(
     if (x <= lo if lo_open else x < lo) or (x >= hi if hi_open else x > hi):
         raise error(f"`{name}` must be in the range {allowed}, got {value!r}")
     return x
+
+
+SEED_LIMIT = 2**63
+"""Seeds are integers in ``[0, 2**63)``: what NumPy's generators and an HDF5 int64 hold."""
+
+
+def check_seed(value: object, label: str = "`seed`") -> int:
+    """``value`` as an int if it is an integer in ``[0, 2**63)``, else InvalidConfig.
+
+    The one seed check of every app and config (a seed that passed and then failed writing
+    the episode lost it). ``label`` names it: ``--seed`` on a command line, a field name in
+    backticks in a file or a config.
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise InvalidConfig(
+            f"{label} must be an integer in the range [0, 2**63), got {value!r} "
+            f"({type(value).__name__})"
+        )
+    if not 0 <= int(value) < SEED_LIMIT:
+        raise InvalidConfig(f"{label} must be in the range [0, 2**63), got {value!r}")
+    return int(value)
 
 
 def check_choice(kind: str, value: object, allowed: Sequence[str]) -> str:

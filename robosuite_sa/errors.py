@@ -7,13 +7,24 @@ package's errors apart can catch :class:`RobosuiteSAError`.
 
 from __future__ import annotations
 
+import errno
+from pathlib import Path
+
 __all__ = [
+    "EXIT_NO_SPACE",
+    "DiskFull",
     "InvalidConfig",
     "InvalidInput",
     "RobosuiteSAError",
     "UnknownName",
+    "disk_full",
+    "is_no_space",
     "unknown_name",
 ]
+
+EXIT_NO_SPACE = 74
+"""Every app's exit status when the disk filled (sysexits.h's EX_IOERR): what was finished
+before is kept, no temporary file is left."""
 
 
 class RobosuiteSAError(Exception):
@@ -35,3 +46,42 @@ class UnknownName(RobosuiteSAError, ValueError):
 def unknown_name(kind: str, name: object, allowed: list[str] | tuple[str, ...]) -> UnknownName:
     """Build an :class:`UnknownName` whose message lists the allowed values."""
     return UnknownName(f"unknown {kind} {name!r}; allowed: {', '.join(map(str, allowed))}")
+
+
+class DiskFull(RobosuiteSAError, OSError):
+    """A write failed because the file system is full (``ENOSPC`` or ``EDQUOT``).
+
+    The message starts with ``no space left on DIR``; whoever raises it has removed its
+    temporary files and kept what was durable before.
+    """
+
+    def __str__(self) -> str:
+        return str(self.strerror) if self.strerror else super().__str__()
+
+
+_NO_SPACE_ERRNOS = {errno.ENOSPC, errno.EDQUOT}
+
+
+def is_no_space(exc: BaseException | None) -> bool:
+    """Whether ``exc``, or an exception it was raised from, says the disk is full.
+
+    h5py reports HDF5's failed writes as ``OSError`` whose ``errno`` is set, or only in the
+    text (``errno = 28``, ``No space left on device``), and chains the close's errors to it.
+    """
+    seen: set[int] = set()
+    while exc is not None and id(exc) not in seen:
+        seen.add(id(exc))
+        if isinstance(exc, DiskFull):
+            return True
+        if isinstance(exc, OSError) and exc.errno in _NO_SPACE_ERRNOS:
+            return True
+        text = str(exc)
+        if "No space left on device" in text or "errno = 28," in text or "Disk quota" in text:
+            return True
+        exc = exc.__cause__ or exc.__context__
+    return False
+
+
+def disk_full(directory: str | Path, what: str = "") -> DiskFull:
+    """A :class:`DiskFull` saying ``no space left on DIR`` and, after a colon, ``what``."""
+    return DiskFull(errno.ENOSPC, f"no space left on {directory}" + (f": {what}" if what else ""))

@@ -5,16 +5,22 @@ A collection directory or a study's output directory is written by one process a
 holder's pid and purpose into it; a second process gets :class:`DirectoryLocked` naming them.
 The lock belongs to the open file, so a crash or ``kill -9`` never leaves a stale lock: the
 file stays, the lock goes with the process.
+
+A ``flock`` is shared by every descriptor of the open file, forked children's included: a pool
+worker forked while its parent held the lock would hold it on after the parent's death. So a
+forked child closes its copies of the held locks' descriptors at once (``os.register_at_fork``):
+only the process that took a lock holds it.
 """
 
 from __future__ import annotations
 
 import logging
 import os
+import weakref
 from pathlib import Path
 from types import TracebackType
 
-from robosuite_sa.errors import RobosuiteSAError
+from robosuite_sa.errors import RobosuiteSAError, disk_full, is_no_space
 
 __all__ = ["LOCK_FILE", "DirectoryLock", "DirectoryLocked", "lock_holder"]
 
@@ -33,7 +39,11 @@ class DirectoryLocked(RobosuiteSAError, RuntimeError):
 
 
 def lock_holder(directory: str | Path) -> str:
-    """What the lock file of ``directory`` says about its holder (``pid N (purpose)``)."""
+    """What the lock file of ``directory`` says about its holder (``pid N (purpose)``).
+
+    If that pid no longer runs, another process holds the lock (one that the holder started
+    and that inherited it outside this package): the text says so rather than blame the dead.
+    """
     try:
         text = (Path(directory) / LOCK_FILE).read_text(errors="replace").strip()
     except OSError:
@@ -41,7 +51,43 @@ def lock_holder(directory: str | Path) -> str:
     pid, _, purpose = text.partition(" ")
     if not pid.isdigit():
         return "another process"
-    return f"pid {pid}" + (f" ({purpose})" if purpose else "")
+    holder = f"pid {pid}" + (f" ({purpose})" if purpose else "")
+    if not _alive(int(pid)):
+        return (
+            f"another process: the lock file names {holder}, which no longer runs, so a "
+            f"process it started holds the lock (`fuser {Path(directory) / LOCK_FILE}` names it)"
+        )
+    return holder
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # another user's process: alive
+        return True
+    return True
+
+
+#: Every lock held in this process, so that a forked child can let go of them.
+_HELD: weakref.WeakSet[DirectoryLock] = weakref.WeakSet()
+
+
+def _forget_locks_in_child() -> None:
+    """In a forked child: close its copies of the held locks' descriptors (never unlock)."""
+    for lock in list(_HELD):
+        fd, lock._fd = lock._fd, None
+        if fd is not None:
+            try:
+                os.close(fd)
+            except OSError:
+                pass
+    _HELD.clear()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_forget_locks_in_child)
 
 
 class DirectoryLock:
@@ -66,6 +112,7 @@ class DirectoryLock:
 
         Raises:
             DirectoryLocked: naming the holder's pid and purpose.
+            DiskFull: if the disk is too full to write the holder's pid (no lock then).
             OSError: if the lock file cannot be created (unwritable directory).
         """
         if self._fd is not None:
@@ -83,9 +130,18 @@ class DirectoryLock:
                     f"{self.directory} is in use by {lock_holder(self.directory)}; wait for it "
                     "to finish or stop it (the lock goes with the process: nothing to clean up)"
                 ) from None
-        os.ftruncate(fd, 0)
-        os.write(fd, f"{os.getpid()} {self.purpose}\n".encode())
+        try:
+            os.ftruncate(fd, 0)
+            os.write(fd, f"{os.getpid()} {self.purpose}\n".encode())
+        except OSError as exc:
+            if fcntl is not None:
+                fcntl.flock(fd, fcntl.LOCK_UN)
+            os.close(fd)
+            if is_no_space(exc):
+                raise disk_full(self.directory, f"cannot write the lock file {path}") from None
+            raise
         self._fd = fd
+        _HELD.add(self)
         return self
 
     def release(self) -> None:
@@ -93,6 +149,7 @@ class DirectoryLock:
         fd, self._fd = self._fd, None
         if fd is None:
             return
+        _HELD.discard(self)
         try:
             os.ftruncate(fd, 0)
         except OSError:

@@ -10,11 +10,15 @@ the env).
   more start a :class:`concurrent.futures.ProcessPoolExecutor` of at most as many processes as
   there are episodes to run, capped at the CPU count unless ``force``. Each worker keeps one env
   per task. A worker that dies (``kill -9``, out of memory) stops the run with
-  :class:`WorkerDied`; the episodes already finished are kept by the caller.
+  :class:`WorkerDied`; the episodes already finished are kept by the caller. A worker never
+  outlives the process that started it: it ends within :data:`ORPHAN_POLL_S` of that
+  process's death (even by ``kill -9``), and it holds none of its directory locks
+  (:mod:`robosuite_sa.locking`), so ``--resume`` works at once.
 - :class:`RayExecutor` (``pip install 'robosuite-sa[ray]'``): one Ray actor per worker, each
   keeping one env per task as a pool worker does; the actors are restartable and their tasks
   retried (``max_restarts=-1``, ``max_task_retries=-1``), so a dead worker's episode runs
-  again on a restarted actor instead of being lost.
+  again on a restarted actor instead of being lost. A local Ray instance that the executor
+  started ends with it, also when its process is killed (:mod:`robosuite_sa.study.reaper`).
 """
 
 from __future__ import annotations
@@ -22,6 +26,8 @@ from __future__ import annotations
 import logging
 import os
 import signal
+import threading
+import time
 from collections.abc import Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -49,6 +55,9 @@ MAX_WORKERS = 4096
 """Workers at most, even when forced (a typo such as 100000 must not fork-bomb a machine)."""
 
 EpisodeResult = tuple[dict[str, Any], EpisodeTrace]
+
+ORPHAN_POLL_S = 0.2
+"""Seconds between a pool worker's checks that the process that started it still runs."""
 
 
 class WorkerDied(RobosuiteSAError, RuntimeError):
@@ -91,11 +100,22 @@ def cap_workers(workers: int, *, force: bool = False) -> int:
     return workers
 
 
-def _worker_init() -> None:
+def _worker_init(parent: int) -> None:
     # The parent handles Ctrl-C and SIGTERM and then ends the workers itself: no traceback from
     # every worker, no wait for their episodes.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    threading.Thread(
+        target=_exit_with_parent, args=(parent,), name="exit-with-parent", daemon=True
+    ).start()
+
+
+def _exit_with_parent(parent: int) -> None:
+    """End this worker once ``parent`` is no longer its parent (it died, even by kill -9):
+    a worker of a dead pool would wait on its pipe forever."""
+    while os.getppid() == parent:
+        time.sleep(ORPHAN_POLL_S)
+    os._exit(1)
 
 
 class LocalExecutor:
@@ -118,7 +138,9 @@ class LocalExecutor:
             for i, ep in enumerate(episodes):
                 yield i, run_episode(ep)
             return
-        self._pool = ProcessPoolExecutor(max_workers=workers, initializer=_worker_init)
+        self._pool = ProcessPoolExecutor(
+            max_workers=workers, initializer=_worker_init, initargs=(os.getpid(),)
+        )
         futures: dict[Future[EpisodeResult], int] = {}
         try:
             futures = {self._pool.submit(run_episode, ep): i for i, ep in enumerate(episodes)}
@@ -183,6 +205,7 @@ class RayExecutor:
         self.last_workers = 0
         """Actors the last :meth:`run` started."""
         self._started = False
+        self._reaper: Any = None
         if not ray.is_initialized():
             env_vars = {
                 k: os.environ[k]
@@ -196,12 +219,20 @@ class RayExecutor:
             }
             if address is None:
                 kwargs["num_cpus"] = self.workers or os.cpu_count() or 1
+                from robosuite_sa.study.reaper import start_reaper
+
+                # before init: a kill during Ray's start-up is followed too
+                self._reaper = start_reaper(os.path.dirname(ray.__file__))
             else:
                 _probe(address)  # Ray itself retries an unreachable GCS for minutes
             try:
                 ray.init(address=address, **kwargs)
             except (ConnectionError, RuntimeError, ValueError) as exc:
+                self._close_reaper()
                 raise InvalidConfig(f"cannot reach a Ray cluster at {address!r}: {exc}") from exc
+            except BaseException:
+                self._close_reaper()
+                raise
             self._started = True
 
     def cluster_cpus(self) -> int:
@@ -244,11 +275,18 @@ class RayExecutor:
         self._actors = []
 
     def close(self) -> None:
-        """Kill the actors; shut Ray down if this executor started it."""
+        """Kill the actors; shut Ray down if this executor started it (and end whatever of
+        its processes Ray leaves running)."""
         self._kill_actors()
         if self._started and self._ray.is_initialized():
             self._ray.shutdown()
         self._started = False
+        self._close_reaper()
+
+    def _close_reaper(self) -> None:
+        reaper, self._reaper = self._reaper, None
+        if reaper is not None:
+            reaper.close()
 
 
 def _probe(address: str, timeout_s: float = 5.0) -> None:

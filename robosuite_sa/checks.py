@@ -13,7 +13,13 @@ import os
 from collections.abc import Sequence
 from pathlib import Path
 
-from robosuite_sa.errors import InvalidConfig, RobosuiteSAError, unknown_name
+from robosuite_sa.errors import (
+    InvalidConfig,
+    RobosuiteSAError,
+    disk_full,
+    is_no_space,
+    unknown_name,
+)
 
 __all__ = [
     "SEED_LIMIT",
@@ -113,12 +119,15 @@ def check_output_dir(directory: Path, flag: str = "--out") -> Path:
     Raises:
         InvalidConfig: if it is a file, cannot be created or is not writable; the message
             names ``flag``.
+        DiskFull: if the disk is too full to create it.
     """
     if directory.exists() and not directory.is_dir():
         raise InvalidConfig(f"{flag} {directory} is a file; give a directory")
     try:
         directory.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
+        if is_no_space(exc):
+            raise disk_full(directory.parent, f"cannot create {flag} {directory}") from None
         raise InvalidConfig(f"{flag} {directory}: cannot create it ({exc.strerror})") from exc
     if not os.access(directory, os.W_OK | os.X_OK):
         raise InvalidConfig(f"{flag} {directory} is not writable")

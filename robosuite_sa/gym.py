@@ -19,8 +19,10 @@ space, makes ``reset(seed=s)`` reproducible (it reseeds the env's own generator,
 the objects and draws the intent; robosuite's wrapper seeds only NumPy's global one), reports
 the horizon as ``truncated`` rather than ``terminated`` (``terminated`` is the task's
 success), is its own ``unwrapped`` (robosuite's returns the robosuite env, which is no
-``gymnasium.Env``) and may be closed twice. The action is the operator's: robosuite's flat
-OSC_POSE action, blended with the robot's assistance inside.
+``gymnasium.Env``) and may be closed twice; ``reset``, ``step`` or ``render`` after ``close``
+raise Gymnasium's ``ClosedEnvironmentError`` saying so (robosuite's failed on a freed sim).
+The action is the operator's: robosuite's flat OSC_POSE action, blended with the robot's
+assistance inside.
 """
 
 from __future__ import annotations
@@ -105,6 +107,7 @@ class SharedAutonomyGymEnv(GymWrapper):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[NDArray[np.float32], dict[str, Any]]:
         """Reset; with ``seed``, the env's generator restarts from it (placements, intent)."""
+        self._check_open("reset")
         gymnasium.Env.reset(self, seed=seed)
         if seed is not None:
             self.robosuite_env.reseed(seed)
@@ -114,6 +117,7 @@ class SharedAutonomyGymEnv(GymWrapper):
     def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         """One step of the operator's action; ``terminated`` on success, ``truncated`` at the
         horizon."""
+        self._check_open("step")
         obs_dict, reward, done, info = self.env.step(np.asarray(action, dtype=np.float64))
         terminated = self.terminate_on_success and bool(info.get("success", False))
         return self._flatten_obs(obs_dict), float(reward), terminated, bool(done), info
@@ -122,7 +126,15 @@ class SharedAutonomyGymEnv(GymWrapper):
         """The camera frame with the belief HUD (``rgb_array``), or None without a mode."""
         if self.render_mode is None:
             return None
+        self._check_open("render")
         return self.env.render_frame(self.camera, self.size, self.size)
+
+    def _check_open(self, call: str) -> None:
+        if self._closed:
+            raise gymnasium.error.ClosedEnvironmentError(
+                f"{call}() on a closed env: {type(self.robosuite_env).__name__} was closed; "
+                "make a new one with gymnasium.make"
+            )
 
     def close(self) -> None:
         """Close the env; closing again does nothing."""

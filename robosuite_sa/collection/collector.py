@@ -43,6 +43,7 @@ from robosuite_sa import episode as episode_loop
 from robosuite_sa.assist import AssistConfig
 from robosuite_sa.checks import has_display
 from robosuite_sa.collection.directory import (
+    attempt_seed,
     check_directory,
     check_resumed_env,
     lock_collection,
@@ -65,7 +66,7 @@ from robosuite_sa.collection.settings import (
     CollectionSettings,
     write_json_durably,
 )
-from robosuite_sa.errors import InvalidConfig
+from robosuite_sa.errors import DiskFull, InvalidConfig, disk_full, is_no_space
 from robosuite_sa.render.window import Window
 from robosuite_sa.sources import (
     ActionSource,
@@ -114,6 +115,12 @@ class CollectionReport:
     """Seconds to make each saved episode durable."""
     gathered: GatherResult | None = None
     interrupted: bool = False
+    discarded: bool = False
+    """Whether the interrupt discarded an episode in progress (not one between episodes, in a
+    save, which finishes first, or in the final assembly)."""
+    no_space: str | None = None
+    """Set when the disk filled: what could not be written (the session stopped there; every
+    episode saved before is durable)."""
 
     def count(self, outcome: EpisodeOutcome, durable_s: float, kept: bool) -> None:
         """Add one episode's outcome (``durable_s``: its save's seconds, if saved)."""
@@ -175,6 +182,8 @@ class Collector:
         try:
             self.episodes_dir.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
+            if is_no_space(exc):
+                raise disk_full(self.directory, f"cannot create {self.episodes_dir}") from None
             raise DemoFileError(f"cannot create {self.episodes_dir}: {exc.strerror}") from exc
         want_window = settings.device != "sim" and settings.window and has_display()
         if settings.device == "gamepad" and settings.window and not want_window:
@@ -213,6 +222,9 @@ class Collector:
         self.next_attempt = next_attempt(existing, settings.seed)
         self.last_save_s = 0.0
         """Seconds the last :meth:`save` took to make its episode durable."""
+        self._unreported: EpisodeOutcome | None = None
+        """The outcome of an episode saved while an interrupt was held (it arrives after the
+        save, before :meth:`run_episode` returns): :meth:`run` counts it all the same."""
 
     # ------------------------------------------------------------------ set-up
     def _write_manifest(self) -> None:
@@ -276,8 +288,8 @@ class Collector:
         or when the operator ends it (save, discard or quit).
         """
         attempt = self.next_attempt
+        seed = attempt_seed(self.settings.seed, attempt)
         self.next_attempt += 1
-        seed = self.settings.seed + attempt
         buffer = EpisodeBuffer()
 
         def record(step: episode_loop.StepRecord) -> None:
@@ -300,7 +312,8 @@ class Collector:
                 "discard" if reason == "save" else reason, result.steps, result.success
             )
         path = self.save(self._finish(buffer, seed, result.success))
-        return EpisodeOutcome("save", result.steps, result.success, path)
+        outcome, self._unreported = EpisodeOutcome("save", result.steps, result.success, path), None
+        return outcome
 
     def _finish(self, buffer: EpisodeBuffer, seed: int, success: bool) -> Episode:
         """The finished episode: the buffer's streams and what the recorder kept."""
@@ -321,14 +334,26 @@ class Collector:
         return self.settings.size, self.settings.size
 
     def save(self, episode: Episode) -> Path:
-        """Write ``episode`` durably as the next episode file."""
+        """Write ``episode`` durably as the next episode file.
+
+        Raises:
+            DiskFull: if the disk filled: that episode is lost (no temporary file is left),
+                every one saved before stays.
+        """
         started = time.perf_counter()
+        path = episode_path(self.episodes_dir, self.next_index)
         with interrupts_deferred():  # Ctrl-C or SIGTERM now: the finished episode is kept
-            path = write_episode(
-                episode_path(self.episodes_dir, self.next_index), episode, self.session_attrs
-            )
+            try:
+                write_episode(path, episode, self.session_attrs)
+            except DiskFull as exc:
+                raise DiskFull(
+                    exc.errno,
+                    f"{exc}; that episode ({episode.num_samples} steps) is lost, the ones "
+                    "saved before are kept",
+                ) from None
             self.last_save_s = time.perf_counter() - started
             self.next_index += 1
+            self._unreported = EpisodeOutcome("save", episode.num_samples, episode.success, path)
         return path
 
     def kept(self, outcome: EpisodeOutcome) -> bool:
@@ -353,20 +378,24 @@ class Collector:
             max_attempts: stop after this many episodes even if fewer were kept.
             progress: show a tqdm bar of kept demos.
             on_episode: called after every episode (logging, tests).
+
+        A full disk ends the run too (``report.no_space`` says what could not be written):
+        every episode saved before is durable, and ``demo.hdf5`` is assembled if it fits.
         """
         self.lock.acquire()  # held since __init__, or taken again for a second run
         report = CollectionReport()
         bar = self._progress(episodes) if progress else None
-        first_index = self.next_index
+        in_episode = False
         try:
             for _ in self._attempts(max_attempts):
                 if episodes is not None and report.kept >= episodes:
                     break
+                in_episode = True
                 outcome = self.run_episode()
-                kept = self.kept(outcome)
-                report.count(outcome, self.last_save_s, kept)
+                in_episode = False
+                self._count(report, outcome)
                 if bar is not None:
-                    bar.update(int(kept))
+                    bar.update(int(self.kept(outcome)))
                     bar.set_postfix(attempts=report.attempts, steps=outcome.steps)
                 if on_episode is not None:
                     on_episode(outcome)
@@ -374,21 +403,31 @@ class Collector:
                     break
         except KeyboardInterrupt:
             report.interrupted = True
-            logger.warning("interrupted: the episode in progress is discarded")
+            saved = self._unreported  # saved to its end, the interrupt held until then
+            if saved is not None:
+                self._count(report, saved)
+            report.discarded = in_episode and saved is None
+            if report.discarded:
+                logger.warning("interrupted: the episode in progress is discarded")
+        except DiskFull as exc:
+            report.no_space = str(exc)
         finally:
             if bar is not None:
                 bar.close()
-            # an interrupt held during a save arrives after it: count that file too
-            for index in range(first_index + len(report.saved), self.next_index):
-                report.saved.append(episode_path(self.episodes_dir, index))
             try:
                 with interrupts_deferred():  # the assembly finishes; the signal follows
                     report.gathered = self.gather()
             except KeyboardInterrupt:
                 report.interrupted = True
+            except DiskFull as exc:
+                report.no_space = report.no_space or str(exc)
             finally:
                 self.lock.release()  # the session is over: gather or --resume may follow
         return report
+
+    def _count(self, report: CollectionReport, outcome: EpisodeOutcome) -> None:
+        report.count(outcome, self.last_save_s if outcome.path else 0.0, self.kept(outcome))
+        self._unreported = None
 
     def _attempts(self, max_attempts: int | None) -> Iterator[int]:
         count = 0

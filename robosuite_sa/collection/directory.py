@@ -9,12 +9,20 @@ from pathlib import Path
 
 import h5py
 
+from robosuite_sa.checks import SEED_LIMIT
 from robosuite_sa.collection.episode import EPISODE_GROUP, list_episode_files
 from robosuite_sa.collection.layout import DEMO_FILE, EPISODES_DIR, DemoFileError
 from robosuite_sa.collection.settings import MANIFEST, CollectionSettings, read_manifest
+from robosuite_sa.errors import DiskFull, InvalidConfig, disk_full, is_no_space
 from robosuite_sa.locking import DirectoryLock, DirectoryLocked
 
-__all__ = ["check_directory", "check_resumed_env", "lock_collection", "next_attempt"]
+__all__ = [
+    "attempt_seed",
+    "check_directory",
+    "check_resumed_env",
+    "lock_collection",
+    "next_attempt",
+]
 
 logger = logging.getLogger(__name__)
 
@@ -24,7 +32,9 @@ def check_directory(directory: Path, settings: CollectionSettings, *, resume: bo
 
     A new session needs a directory without a session (no manifest, episode files or
     ``demo.hdf5``); a resumed one needs a session there whose settings agree on
-    :attr:`CollectionSettings.ENV_FIELDS` (one ``demo.hdf5`` holds one env and mode).
+    :attr:`CollectionSettings.ENV_FIELDS` (one ``demo.hdf5`` holds one env and mode) and whose
+    episode files are whole (checked as gather checks them: a damaged one would stop the
+    session's final gather after the new episodes were collected).
 
     Raises:
         DemoFileError: naming what was found, and what to do instead.
@@ -49,6 +59,15 @@ def check_directory(directory: Path, settings: CollectionSettings, *, resume: bo
                     f"--resume: the session in {directory} was collected with "
                     f"{', '.join(differ)}; one demo.hdf5 holds one env and mode"
                 )
+        from robosuite_sa.collection.gather import damaged_episodes
+
+        damaged = damaged_episodes(episodes_dir)
+        if damaged:
+            raise DemoFileError(
+                f"--resume: {len(damaged)} damaged episode file(s) in {episodes_dir}: "
+                + "; ".join(reason for _, reason in damaged)
+                + ". Move them away first (gather --skip-damaged rebuilds demo.hdf5 without them)"
+            )
         return
     found = []
     if (directory / DEMO_FILE).exists():
@@ -96,12 +115,29 @@ def next_attempt(existing: list[tuple[int, Path]], base_seed: int) -> int:
     return largest + 1
 
 
+def attempt_seed(base_seed: int, attempt: int) -> int:
+    """The seed attempt ``attempt`` runs with, ``base_seed + attempt``.
+
+    Raises:
+        InvalidConfig: if it reaches 2**63 (its episode could not be written): before the
+            episode runs, not after.
+    """
+    seed = base_seed + attempt
+    if seed >= SEED_LIMIT:
+        raise InvalidConfig(
+            f"attempt {attempt} would run with seed {seed}, beyond 2**63 - 1: the session's "
+            "seeds are used up; start another with a smaller --seed"
+        )
+    return seed
+
+
 def lock_collection(directory: Path, purpose: str) -> DirectoryLock:
     """Create ``directory`` if needed and take its lock for ``purpose``.
 
     Raises:
         DemoFileError: if it is a file, cannot be created or written (unwritable, immutable).
         DirectoryLocked: if a live collector or gather holds it, naming its pid.
+        DiskFull: if the disk is too full to write the lock file.
     """
     if directory.exists() and not directory.is_dir():
         raise DemoFileError(f"--directory {directory} is a file; give a directory")
@@ -114,10 +150,12 @@ def lock_collection(directory: Path, purpose: str) -> DirectoryLock:
         probe.write_bytes(b"")
         probe.unlink()
         return lock
-    except DirectoryLocked:
+    except (DirectoryLocked, DiskFull):
         raise
     except OSError as exc:
         lock.release()
+        if is_no_space(exc):
+            raise disk_full(directory, "cannot create it or its lock file") from None
         raise DemoFileError(
             f"--directory {directory} is not writable ({exc.strerror}); give a directory you "
             "can write"

@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from robosuite_sa.collection.layout import DemoFileError, check_demo_group
+from robosuite_sa.errors import disk_full, is_no_space
 
 __all__ = [
     "EPISODE_GROUP",
@@ -106,6 +107,10 @@ def atomic_write_hdf5(path: Path, fill: Callable[[Any], None]) -> Path:
 
     Returns:
         ``path``.
+
+    Raises:
+        DiskFull: if the disk filled (``no space left on DIR``); the old file, if any, stays
+            and the temporary one is removed.
     """
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp")
@@ -119,8 +124,11 @@ def atomic_write_hdf5(path: Path, fill: Callable[[Any], None]) -> Path:
         finally:
             os.close(fd)
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         tmp.unlink(missing_ok=True)  # an exception (or Ctrl-C) mid-write leaves no debris
+        if isinstance(exc, (OSError, RuntimeError)) and is_no_space(exc):
+            # h5py chains the failed close's errors to the write's: one clear message instead
+            raise disk_full(path.parent, f"cannot write {path.name}") from None
         raise
     fsync_directory(path.parent)
     return path
@@ -181,7 +189,8 @@ class Episode:
         return len(self.actions)
 
     def write_group(self, group: Any) -> None:
-        """Write the attributes and datasets into an open (empty) h5py group."""
+        """Write the attributes and datasets into an open (empty) h5py group; every dataset
+        with the Fletcher-32 checksum filter (a damaged byte fails the read)."""
         text = h5py.string_dtype()
         group.attrs["model_file"] = self.model_file
         group.attrs["ep_meta"] = json.dumps(self.ep_meta)
@@ -192,13 +201,19 @@ class Episode:
         group.attrs["operator"] = self.operator
         group.attrs["seed"] = int(self.seed)
         for name in ("states", "actions", "human_actions", "robot_actions", "alpha", "rewards"):
-            group.create_dataset(name, data=np.asarray(getattr(self, name), dtype=np.float64))
-        group.create_dataset("dones", data=np.asarray(self.dones, dtype=np.int64))
-        belief = group.create_dataset("belief", data=self.belief)
+            _checked_dataset(group, name, np.asarray(getattr(self, name), dtype=np.float64))
+        _checked_dataset(group, "dones", np.asarray(self.dones, dtype=np.int64))
+        belief = _checked_dataset(group, "belief", np.asarray(self.belief, dtype=np.float64))
         belief.attrs["goal_names_by_phase"] = json.dumps(self.goal_names_by_phase)
         belief.attrs["padding"] = "NaN beyond the step's number of goals"
         for name in ("goal_names", "phase", "intended_goal"):
-            group.create_dataset(name, data=getattr(self, name), dtype=text)
+            _checked_dataset(group, name, np.asarray(getattr(self, name), dtype=object), text)
+
+
+def _checked_dataset(group: Any, name: str, data: NDArray[Any], dtype: Any = None) -> Any:
+    """``group[name] = data`` with the Fletcher-32 checksum filter (HDF5 filters no empty
+    dataset: one without a goal column is written plain)."""
+    return group.create_dataset(name, data=data, dtype=dtype, fletcher32=data.size > 0)
 
 
 def write_episode(path: Path, episode: Episode, session_attrs: Mapping[str, str]) -> Path:

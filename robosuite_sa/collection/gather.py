@@ -6,6 +6,12 @@ so an interrupted gather leaves the previous ``demo.hdf5`` intact. An existing `
 is replaced only if every demo it holds came from an episode file that the new one keeps;
 otherwise :class:`~robosuite_sa.collection.layout.DemoFileError` says which demos would be
 lost, and nothing is written.
+
+Every episode file is checked as playback checks a demo
+(:func:`~robosuite_sa.collection.layout.check_demo`: layout, values, checksums, the states'
+width against its model, and the session's ``env_info``) before anything is written. A damaged
+one stops the gather, naming it and what is wrong; with ``skip_damaged`` (``--skip-damaged``)
+it is left out, left on disk and reported.
 """
 
 from __future__ import annotations
@@ -28,6 +34,7 @@ from robosuite_sa.collection.layout import (
     DEMO_FILE,
     EPISODES_DIR,
     DemoFileError,
+    check_demo,
     check_hdf5,
 )
 from robosuite_sa.errors import unknown_name
@@ -36,7 +43,9 @@ __all__ = [
     "KEEP_POLICIES",
     "GatherResult",
     "Keep",
+    "check_episode_file",
     "check_keep",
+    "damaged_episodes",
     "describe",
     "gather",
     "robomimic_env_args",
@@ -69,9 +78,11 @@ class GatherResult:
     skipped_unsuccessful: int
     """Episode files left out by the ``success`` policy."""
     damaged: tuple[Path, ...]
-    """Episode files that could not be read (left on disk, left out of the file)."""
+    """Damaged episode files left out (with ``skip_damaged``; left on disk)."""
     removed_partial: tuple[Path, ...]
     """Temporary files of interrupted writes, removed."""
+    damage: tuple[str, ...] = ()
+    """What is wrong with each of ``damaged``, in its order."""
 
 
 def robomimic_env_args(
@@ -110,7 +121,13 @@ def _existing_sources(path: Path) -> list[tuple[str, str | None]]:
         return [(name, f["data"][name].attrs.get("episode")) for name in f["data"]]
 
 
-def gather(directory: str | Path, keep: Keep = "success", *, lock: bool = True) -> GatherResult:
+def gather(
+    directory: str | Path,
+    keep: Keep = "success",
+    *,
+    lock: bool = True,
+    skip_damaged: bool = False,
+) -> GatherResult:
     """Rebuild ``directory/demo.hdf5`` from ``directory/episodes/ep_*.hdf5``.
 
     Args:
@@ -119,13 +136,16 @@ def gather(directory: str | Path, keep: Keep = "success", *, lock: bool = True) 
         lock: take the directory's lock for the gather (a collector that holds it passes
             False); while a live collector holds it, nothing is touched: its temporary files
             are its own.
+        skip_damaged: leave damaged episode files out (and report them) instead of refusing.
 
     Returns:
         What was written and skipped.
 
     Raises:
-        DemoFileError: if the episode files disagree on the env, or an existing
+        DemoFileError: if ``directory`` is no collection directory, an episode file is damaged
+            (without ``skip_damaged``), the episode files disagree on the env, or an existing
             ``demo.hdf5`` would lose demos (or is foreign or damaged); nothing is written then.
+        DiskFull: if the disk filled; the old ``demo.hdf5`` stays, no temporary file is left.
         UnknownName: for an unknown ``keep``.
         DirectoryLocked: while a live collector (or another gather) holds the directory.
     """
@@ -133,13 +153,14 @@ def gather(directory: str | Path, keep: Keep = "success", *, lock: bool = True) 
     directory = Path(directory)
     if not directory.is_dir():
         raise DemoFileError(f"{directory}: no such collection directory")
+    _check_is_collection(directory)
     if not lock:
-        return _gather(directory, keep)
+        return _gather(directory, keep, skip_damaged)
     from robosuite_sa.locking import DirectoryLock, DirectoryLocked
 
     try:
         with DirectoryLock(directory, "gather"):
-            return _gather(directory, keep)
+            return _gather(directory, keep, skip_damaged)
     except DirectoryLocked as exc:
         raise DirectoryLocked(
             f"{exc}; a collector rebuilds demo.hdf5 itself when it ends, so gather is needed "
@@ -149,45 +170,101 @@ def gather(directory: str | Path, keep: Keep = "success", *, lock: bool = True) 
         raise DemoFileError(f"{directory} is not writable: {exc.strerror}") from exc
 
 
-def _gather(directory: Path, keep: Keep) -> GatherResult:
+def _check_is_collection(directory: Path) -> None:
+    """Refuse a directory without ``episodes/`` or ``collection.json`` (a study's, say)."""
+    from robosuite_sa.collection.settings import MANIFEST
+
+    if (directory / EPISODES_DIR).is_dir() or (directory / MANIFEST).is_file():
+        return
+    hint = "give the directory robosuite-sa-collect --directory wrote"
+    if (directory / "run.json").is_file() or (directory / "episodes.jsonl").is_file():
+        hint = (
+            "it holds a study (run.json, episodes.jsonl): `robosuite-sa-study --resume "
+            f"{directory}` finishes one"
+        )
+    raise DemoFileError(
+        f"{directory} is not a collection directory (it has no {EPISODES_DIR}/ and no "
+        f"{MANIFEST}); {hint}"
+    )
+
+
+def _gather(directory: Path, keep: Keep, skip_damaged: bool) -> GatherResult:
     import robosuite
 
     episodes_dir = directory / EPISODES_DIR
     removed = _remove_partials(directory, episodes_dir)
     readable, damaged = _read_episodes(episodes_dir)
+    if damaged and not skip_damaged:
+        raise DemoFileError(
+            f"{len(damaged)} damaged episode file(s) in {episodes_dir}, so nothing was written: "
+            + "; ".join(reason for _, reason in damaged)
+            + f". Move them away, or `robosuite-sa-collect gather {directory} --skip-damaged` "
+            "leaves them out"
+        )
+    for _, reason in damaged:
+        logger.error("skipping a damaged episode file: %s", reason)
     _check_one_env(readable, episodes_dir)
     chosen = [(p, a) for p, a, ok in readable if ok or keep == "all"]
     skipped = len(readable) - len(chosen)
     out = directory / DEMO_FILE
     if out.exists():
         _check_nothing_lost(out, chosen, episodes_dir, keep)
+    paths, reasons = tuple(p for p, _ in damaged), tuple(r for _, r in damaged)
     if not chosen:
         logger.warning("no episode in %s qualifies (keep=%s); nothing written", episodes_dir, keep)
-        return GatherResult(None, 0, len(readable), skipped, tuple(damaged), tuple(removed))
+        return GatherResult(None, 0, len(readable), skipped, paths, tuple(removed), reasons)
     session = chosen[0][1]
     version = session.get("repository_version", robosuite.__version__)
     atomic_write_hdf5(out, lambda f: _fill_demo(f, chosen, session, version))
     logger.info("wrote %s: %d demos from %d episode files", out, len(chosen), len(readable))
-    return GatherResult(out, len(chosen), len(readable), skipped, tuple(damaged), tuple(removed))
+    return GatherResult(out, len(chosen), len(readable), skipped, paths, tuple(removed), reasons)
+
+
+def check_episode_file(path: Path) -> tuple[dict[str, str], bool]:
+    """Check one episode file as playback checks a demo; its session attributes and success.
+
+    Raises:
+        DemoFileError: naming the file and what is wrong with it.
+    """
+    import h5py
+
+    attrs = read_session_attrs(path)
+    where = f"episode file {path}"
+    for key in ("env_info", "env_kwargs"):
+        if key not in attrs:
+            continue
+        try:
+            value = json.loads(attrs[key])
+        except ValueError as exc:
+            raise DemoFileError(f"{where}: attribute `{key}` is not JSON: {exc}") from None
+        if not isinstance(value, dict) or (key == "env_info" and "env_name" not in value):
+            raise DemoFileError(f"{where}: attribute `{key}` does not name an env (`env_name`)")
+    try:
+        with h5py.File(path, "r") as f:
+            group = f[EPISODE_GROUP]
+            check_demo(group, where)
+            return attrs, bool(group.attrs["success"])
+    except (OSError, KeyError, RuntimeError) as exc:  # h5py on damaged objects
+        raise DemoFileError(f"{where} is damaged: {exc}") from exc
+
+
+def damaged_episodes(episodes_dir: Path) -> list[tuple[Path, str]]:
+    """The damaged episode files of ``episodes_dir`` and what is wrong with each."""
+    return _read_episodes(episodes_dir)[1]
 
 
 def _read_episodes(
     episodes_dir: Path,
-) -> tuple[list[tuple[Path, dict[str, str], bool]], list[Path]]:
+) -> tuple[list[tuple[Path, dict[str, str], bool]], list[tuple[Path, str]]]:
     """The episode files as ``(path, session attributes, success)``, and the damaged ones
-    (logged and left out)."""
-    import h5py
-
+    with what is wrong with them."""
     readable: list[tuple[Path, dict[str, str], bool]] = []
-    damaged: list[Path] = []
+    damaged: list[tuple[Path, str]] = []
     for _, path in list_episode_files(episodes_dir):
         try:
-            attrs = read_session_attrs(path)
-            with h5py.File(path, "r") as f:
-                success = bool(f[EPISODE_GROUP].attrs["success"])
+            attrs, success = check_episode_file(path)
         except DemoFileError as exc:
-            logger.error("skipping damaged episode file: %s", exc)
-            damaged.append(path)
+            damaged.append((path, str(exc)))
             continue
         readable.append((path, attrs, success))
     return readable, damaged
@@ -264,8 +341,9 @@ def describe(result: GatherResult) -> Sequence[str]:
             f"{result.skipped_unsuccessful} unsuccessful episode(s) left out "
             "(kept on disk; --keep all includes them)"
         )
-    for path in result.damaged:
-        lines.append(f"damaged episode file left out: {path}")
+    reasons = result.damage or tuple(str(p) for p in result.damaged)
+    for reason in reasons:
+        lines.append(f"damaged episode file left out (kept on disk): {reason}")
     for path in result.removed_partial:
         lines.append(f"removed a partial write: {path}")
     return lines

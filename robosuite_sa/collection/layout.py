@@ -19,7 +19,12 @@ shared-autonomy streams added to every demo::
         intended_goal (T,)    the goal the task wanted before each step
         rewards    (T,), dones (T,)  for robomimic-style loaders
 
-Every per-step dataset has the length of ``actions``.
+Every per-step dataset has the length of ``actions``. Every dataset is written with HDF5's
+Fletcher-32 checksum filter, so a flipped bit fails its read, naming the dataset (files
+written before the filter have none and read as before).
+
+:func:`check_demo` is the check every reader applies to a demo before using it (playback,
+gather, export): the layout, the values, and the states' width against the demo's own model.
 """
 
 from __future__ import annotations
@@ -39,10 +44,14 @@ __all__ = [
     "STEP_DATASETS",
     "DemoFileError",
     "DemoFileSummary",
+    "check_demo",
     "check_demo_group",
+    "check_demo_model",
     "check_demo_values",
     "check_hdf5",
     "demo_sort_key",
+    "model_state_size",
+    "read_dataset",
 ]
 
 DEMO_FILE = "demo.hdf5"
@@ -231,17 +240,19 @@ def _check_dataset(group: Any, name: str, ndim: int, kind: str, where: str) -> N
     if kind == "s":
         if dtype.kind not in "SUO":
             raise DemoFileError(f"{where}: `{name}` must hold strings, it holds {dtype}")
+        read_dataset(dataset, where)  # its checksum
         return
     if kind == "b":
         if dtype.kind not in "biu":
             raise DemoFileError(f"{where}: `{name}` must hold flags, it holds {dtype}")
+        read_dataset(dataset, where)
         return
     if dtype.kind not in "fiu":
         raise DemoFileError(f"{where}: `{name}` must hold numbers, it holds {dtype}")
-    values = np.asarray(dataset[()], dtype=np.float64)
+    values = np.asarray(read_dataset(dataset, where), dtype=np.float64)
     bad = ~np.isfinite(values)
     if name == "belief":
-        names = np.asarray(group["goal_names"][()])
+        names = np.asarray(read_dataset(group["goal_names"], where))
         if names.shape != values.shape:
             raise DemoFileError(
                 f"{where}: `belief` has shape {values.shape} but `goal_names` {names.shape}"
@@ -283,3 +294,128 @@ def _attr_text(value: Any) -> str:
     if not isinstance(value, str):
         raise TypeError(f"expected a string, got {type(value).__name__}")
     return value
+
+
+def read_dataset(dataset: Any, where: str) -> Any:
+    """All of ``dataset``; a read that fails (a Fletcher-32 checksum that does not match, a
+    damaged chunk) is a DemoFileError naming the dataset.
+
+    Raises:
+        DemoFileError: ``{where}: `{name}` is damaged (...)``.
+    """
+    try:
+        return dataset[()]
+    except (OSError, RuntimeError) as exc:  # h5py's errors on a damaged chunk or checksum
+        name = str(dataset.name).rsplit("/", 1)[-1]
+        reason = (
+            "its Fletcher-32 checksum does not match"
+            if "filter" in str(exc).lower() or "checksum" in str(exc).lower()
+            else str(exc)
+        )
+        raise DemoFileError(
+            f"{where}: `{name}` is damaged ({reason}); the file is damaged"
+        ) from exc
+
+
+#: MuJoCo joint types and their ``(qpos, qvel)`` sizes.
+_JOINT_SIZES = {"free": (7, 6), "ball": (4, 3), "slide": (1, 1), "hinge": (1, 1)}
+#: Elements that make joints MuJoCo's compiler adds (the quick count cannot see them).
+_GENERATORS = ("include", "composite", "flexcomp", "replicate", "attach", "frame")
+
+
+def model_state_size(model_file: str) -> int:
+    """The size of MuJoCo's flattened state (time, qpos, qvel) of a model's XML.
+
+    robosuite's ``model_file`` is one XML with every joint written out, so its joints are
+    counted from the XML (milliseconds, no meshes loaded). A model where the compiler would add
+    joints or set their types (``include``, ``composite``, a ``default`` joint type) is compiled
+    with MuJoCo instead.
+
+    Raises:
+        DemoFileError: if the XML does not parse, is not a MuJoCo model, or does not compile.
+    """
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.fromstring(model_file)
+    except ET.ParseError as exc:
+        raise DemoFileError(f"attribute `model_file` is not well-formed XML ({exc})") from None
+    if root.tag != "mujoco":
+        raise DemoFileError(f"attribute `model_file` is not MuJoCo XML (its root is <{root.tag}>)")
+    worldbody = root.find("worldbody")
+    defaults_set_type = any(j.get("type") for d in root.iter("default") for j in d.iter("joint"))
+    if (
+        worldbody is None
+        or defaults_set_type
+        or any(root.find(f".//{tag}") is not None for tag in _GENERATORS)
+    ):
+        return _compiled_state_size(model_file)
+    nq = nv = 0
+    for element in worldbody.iter():
+        if element.tag == "freejoint":
+            kind = "free"
+        elif element.tag == "joint":
+            kind = element.get("type", "hinge")
+        else:
+            continue
+        if kind not in _JOINT_SIZES:
+            raise DemoFileError(f"attribute `model_file` has a joint of unknown type {kind!r}")
+        q, v = _JOINT_SIZES[kind]
+        nq, nv = nq + q, nv + v
+    return 1 + nq + nv
+
+
+def _compiled_state_size(model_file: str) -> int:
+    import mujoco
+    from robosuite.environments.base import MujocoEnv
+
+    try:  # robosuite's own path fix for a model saved on another machine
+        xml = MujocoEnv.edit_model_xml(None, model_file)  # type: ignore[arg-type]
+        model = mujoco.MjModel.from_xml_string(xml)
+    except Exception as exc:  # MuJoCo's compiler errors are ValueErrors; ET's ParseError too
+        raise DemoFileError(f"attribute `model_file` does not compile in MuJoCo: {exc}") from None
+    return 1 + int(model.nq) + int(model.nv)
+
+
+def check_demo_model(group: Any, where: str) -> None:
+    """``states`` has the width of the demo's own model's state, and ``actions`` that of
+    ``human_actions`` (both are env actions).
+
+    Raises:
+        DemoFileError: naming the demo and what does not fit.
+    """
+    try:
+        size = model_state_size(_attr_text(group.attrs["model_file"]))
+    except DemoFileError as exc:
+        raise DemoFileError(f"{where}: {exc}") from None
+    except TypeError as exc:
+        raise DemoFileError(f"{where}: attribute `model_file` is not a string: {exc}") from None
+    states = group["states"].shape[1]
+    if states != size:
+        raise DemoFileError(
+            f"{where}: `states` has {states} columns but its `model_file`'s state has {size} "
+            "(time, qpos, qvel); the demo is damaged or from another model"
+        )
+    actions, human = group["actions"].shape[1], group["human_actions"].shape[1]
+    if actions != human:
+        raise DemoFileError(
+            f"{where}: `actions` has {actions} columns but `human_actions` {human}; both are "
+            "the env's action"
+        )
+
+
+def check_demo(group: Any, where: str) -> int:
+    """Every check a demo passes before it is played back, gathered or exported: its layout
+    (:func:`check_demo_group`), its values (:func:`check_demo_values`, which also reads every
+    dataset's checksum) and its model (:func:`check_demo_model`).
+
+    Returns:
+        The number of steps ``T``.
+
+    Raises:
+        DemoFileError: naming ``where`` and the first thing that is wrong.
+    """
+    steps = check_demo_group(group, where)
+    check_demo_values(group, where)
+    check_demo_model(group, where)
+    return steps

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from robosuite_sa.collection.layout import DemoFileError, check_demo_group, check_demo_values
+from robosuite_sa.collection.layout import DemoFileError, check_demo
 
 __all__ = [
     "PlaybackResult",
@@ -58,22 +58,33 @@ class PlaybackResult:
     ``recorded_success`` is whether it did at any step of the recording)."""
 
 
+def _file_of(attrs: Any) -> str:
+    """The file an h5py attribute manager belongs to, for messages (``demo.hdf5: ``)."""
+    try:
+        import h5py
+
+        return h5py.h5i.get_file_id(attrs._id).name.decode() + ": "
+    except Exception:  # not an h5py object (a dict in tests): no file to name
+        return ""
+
+
 def make_playback_env(data_attrs: Any, *, offscreen: bool = False) -> Any:
     """``robosuite.make(**env_info, ...)`` with the headless flags of robosuite's playback.
 
     Raises:
-        DemoFileError: if ``env_info`` is not JSON naming an env.
+        DemoFileError: if ``env_info`` is not JSON naming an env; the message names the file.
     """
     import robosuite
 
     import robosuite_sa  # noqa: F401  (registers the tasks)
 
+    where = _file_of(data_attrs)
     try:
         env_info = json.loads(data_attrs["env_info"])
     except (json.JSONDecodeError, TypeError) as exc:
-        raise DemoFileError(f"`data` attribute `env_info` is not JSON: {exc}") from exc
+        raise DemoFileError(f"{where}`data` attribute `env_info` is not JSON: {exc}") from exc
     if not isinstance(env_info, dict) or "env_name" not in env_info:
-        raise DemoFileError("`data` attribute `env_info` does not name an env (`env_name`)")
+        raise DemoFileError(f"{where}`data` attribute `env_info` does not name an env (`env_name`)")
     try:
         return robosuite.make(
             **env_info,
@@ -86,7 +97,7 @@ def make_playback_env(data_attrs: Any, *, offscreen: bool = False) -> Any:
         )
     except Exception as exc:  # robosuite raises bare exceptions of many kinds for a bad config
         raise DemoFileError(
-            f"`data` attribute `env_info` does not make an env robosuite knows "
+            f"{where}`data` attribute `env_info` does not make an env robosuite knows "
             f"({env_info.get('env_name')!r}): {type(exc).__name__}: {exc}"
         ) from exc
 
@@ -203,8 +214,7 @@ def _load_demo(
     Raises:
         DemoFileError: as :func:`playback_demo`.
     """
-    steps = check_demo_group(group, name)
-    check_demo_values(group, name)  # NaN, strings or 1-D where numbers belong: a clear error
+    steps = check_demo(group, name)  # NaN, checksums, states that do not fit the model
     states = np.asarray(group["states"][()], dtype=np.float64)
     actions = np.asarray(group["actions"][()], dtype=np.float64)
     try:

@@ -13,11 +13,11 @@ from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
-from robosuite_sa.checks import is_number
+from robosuite_sa.checks import check_seed, is_number
 from robosuite_sa.collection.episode import fsync_directory
 from robosuite_sa.collection.gather import check_keep
 from robosuite_sa.collection.layout import DemoFileError
-from robosuite_sa.errors import InvalidConfig
+from robosuite_sa.errors import InvalidConfig, disk_full, is_no_space
 
 __all__ = [
     "DEVICES",
@@ -47,7 +47,8 @@ class CollectionSettings:
     mode: str = "aligned"
     """Assistance mode: teleop, learning, communication or aligned."""
     robots: tuple[str, ...] = ("Panda",)
-    """robosuite robot names (one single-arm robot)."""
+    """robosuite robot names (one single-arm robot); one name alone is taken as ``(name,)``,
+    as ``robosuite.make(robots="Panda")`` takes it."""
     controller: str | None = None
     """robosuite composite controller name or JSON file; None: the robot's default."""
     preset: str = "paper"
@@ -81,13 +82,28 @@ class CollectionSettings:
     ENV_FIELDS = ("task", "mode", "robots", "controller", "preset")
 
     def __post_init__(self) -> None:
+        if isinstance(self.robots, str):
+            object.__setattr__(self, "robots", (self.robots,))
+        if not isinstance(self.robots, (list, tuple)) or not all(
+            isinstance(r, str) for r in self.robots
+        ):
+            raise InvalidConfig(f"`robots` must be a list of robot names, got {self.robots!r}")
+        for name in ("task", "mode", "preset", "device", "keep", "camera"):
+            if not isinstance(getattr(self, name), str):
+                raise InvalidConfig(f"`{name}` must be a name, got {getattr(self, name)!r}")
+        if self.controller is not None and not isinstance(self.controller, str):
+            raise InvalidConfig(f"`controller` must be a name or a file, got {self.controller!r}")
         if self.device not in DEVICES:
             raise InvalidConfig(f"unknown device {self.device!r}; allowed: {', '.join(DEVICES)}")
         check_keep(self.keep)
-        if self.horizon is not None and self.horizon < 1:
-            raise InvalidConfig(f"`horizon` must be at least 1, got {self.horizon}")
-        if self.success_hold < 0:
-            raise InvalidConfig(f"`success_hold` must be >= 0, got {self.success_hold}")
+        for name, low in (("horizon", 1), ("success_hold", 0), ("size", 1)):
+            value = getattr(self, name)
+            if value is None and name == "horizon":
+                continue
+            if isinstance(value, bool) or not isinstance(value, int) or value < low:
+                raise InvalidConfig(f"`{name}` must be an integer of at least {low}, got {value!r}")
+        if not isinstance(self.window, bool):
+            raise InvalidConfig(f"`window` must be true or false, got {self.window!r}")
         if self.max_fr is not None and not (is_number(self.max_fr) and 0 < self.max_fr < 1e6):
             raise InvalidConfig(
                 f"`max_fr` must be a positive number of steps/s, got {self.max_fr!r}"
@@ -96,8 +112,7 @@ class CollectionSettings:
             value = getattr(self, name)
             if not (is_number(value) and 0 < value <= 10):
                 raise InvalidConfig(f"`{name}` must be in the range (0, 10], got {value!r}")
-        if not (isinstance(self.seed, int) and not isinstance(self.seed, bool) and self.seed >= 0):
-            raise InvalidConfig(f"`seed` must be an integer >= 0, got {self.seed!r}")
+        check_seed(self.seed)
         object.__setattr__(self, "robots", tuple(self.robots))
 
     def to_dict(self) -> dict[str, Any]:
@@ -140,13 +155,23 @@ def read_manifest(path: Path) -> dict[str, Any]:
 
 def write_json_durably(path: Path, data: dict[str, Any]) -> None:
     """Write ``data`` as JSON to ``path``: temporary name, fsync, rename, fsync of the
-    directory (a crash leaves the old file or the new one)."""
+    directory (a crash leaves the old file or the new one).
+
+    Raises:
+        DiskFull: on a full disk (the old file stays, the temporary one is removed).
+    """
     tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "w") as f:
-        json.dump(data, f, indent=2)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "w") as f:
+            json.dump(data, f, indent=2)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException as exc:
+        tmp.unlink(missing_ok=True)
+        if isinstance(exc, OSError) and is_no_space(exc):
+            raise disk_full(path.parent, f"cannot write {path.name}") from None
+        raise
     fsync_directory(path.parent)
 
 

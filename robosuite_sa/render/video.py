@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -11,7 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 from PIL import Image
 
-from robosuite_sa.errors import InvalidConfig, InvalidInput
+from robosuite_sa.errors import InvalidConfig, InvalidInput, disk_full, is_no_space
 from robosuite_sa.render.frames import check_frame
 
 __all__ = ["VideoRecorder", "save_png"]
@@ -27,11 +28,18 @@ def save_png(path: str | Path, frame: NDArray[np.uint8]) -> Path:
 
     Raises:
         InvalidInput: if ``frame`` is not an ``(H, W, 3)`` uint8 array.
+        DiskFull: if the disk filled (the partial file is removed).
     """
     check_frame(frame)
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
-    Image.fromarray(np.ascontiguousarray(frame), mode="RGB").save(out, format="PNG")
+    try:
+        Image.fromarray(np.ascontiguousarray(frame), mode="RGB").save(out, format="PNG")
+    except OSError as exc:
+        out.unlink(missing_ok=True)
+        if is_no_space(exc):
+            raise disk_full(out.parent, f"the image {out} could not be written") from None
+        raise
     return out
 
 
@@ -61,6 +69,10 @@ class VideoRecorder:
 
     Raises:
         InvalidConfig: on a non-positive fps or a quality out of [1, 10].
+
+    A write that fails (ffmpeg ends, the disk fills) removes the partial file and raises
+    :class:`~robosuite_sa.errors.DiskFull` (``no space left on DIR``) when the disk is full,
+    else an ``OSError`` naming the video: never an error that seems to be about the input.
     """
 
     def __init__(
@@ -144,7 +156,10 @@ class VideoRecorder:
         pad_rows, pad_cols = shape[0] % 2, shape[1] % 2
         if pad_rows or pad_cols:
             frame = np.pad(frame, ((0, pad_rows), (0, pad_cols), (0, 0)), mode="edge")
-        self._writer.append_data(np.ascontiguousarray(frame))
+        try:
+            self._writer.append_data(np.ascontiguousarray(frame))
+        except OSError as exc:
+            raise self._failed(exc) from None
         self._frame_count += 1
 
     def close(self) -> None:
@@ -155,7 +170,14 @@ class VideoRecorder:
         if self._writer is None:
             logger.warning("no frame was added; %s was not written", self._path)
             return
-        self._writer.close()
+        try:
+            self._writer.close()
+        except OSError as exc:
+            raise self._failed(exc) from None
+        # imageio does not look at ffmpeg's exit status: a trailer that did not fit is silent
+        if _nearly_full(self._path.parent) and not _mp4_complete(self._path):
+            self._path.unlink(missing_ok=True)
+            raise disk_full(self._path.parent, f"the video {self._path} could not be finished")
         logger.info(
             "wrote %d frames (%dx%d at %g fps) to %s",
             self._frame_count,
@@ -169,9 +191,26 @@ class VideoRecorder:
         import imageio.v2 as imageio  # deferred: spawning ffmpeg is only needed here
 
         self._frame_shape = shape
-        self._writer = imageio.get_writer(
-            str(self._path), format="FFMPEG", mode="I", **self._writer_kwargs
-        )
+        try:
+            self._writer = imageio.get_writer(
+                str(self._path), format="FFMPEG", mode="I", **self._writer_kwargs
+            )
+        except OSError as exc:
+            raise self._failed(exc) from None
+
+    def _failed(self, exc: OSError) -> OSError:
+        """The error of a failed write, after ending ffmpeg and removing the partial file."""
+        writer, self._writer = self._writer, None
+        self._closed = True
+        if writer is not None:
+            try:
+                writer.close()
+            except Exception:  # ffmpeg is gone already; the file is removed below
+                logger.debug("closing the failed writer", exc_info=True)
+        self._path.unlink(missing_ok=True)
+        if is_no_space(exc) or _nearly_full(self._path.parent):
+            return disk_full(self._path.parent, f"the video {self._path} could not be written")
+        return OSError(f"the video {self._path} could not be written: {str(exc).splitlines()[0]}")
 
     def __enter__(self) -> VideoRecorder:
         return self
@@ -185,3 +224,41 @@ class VideoRecorder:
             f"VideoRecorder({str(self._path)!r}, fps={self._fps:g}, "
             f"frames={self._frame_count}, {state})"
         )
+
+
+def _nearly_full(directory: Path, margin: int = 1 << 20) -> bool:
+    """Whether the file system of ``directory`` has less than ``margin`` bytes free (ffmpeg
+    reports a full disk only on its own stderr: imageio sees a broken pipe)."""
+    try:
+        stat = os.statvfs(directory)
+    except (OSError, AttributeError):  # no statvfs (Windows): cannot tell
+        return False
+    return stat.f_bavail * stat.f_frsize < margin
+
+
+def _mp4_complete(path: Path) -> bool:
+    """Whether ``path`` is an MP4 whose top-level boxes fill it exactly, ``moov`` among them
+    (ffmpeg writes ``moov`` last: a file cut short by a full disk lacks it). Another
+    container (not ``.mp4`` or ``.mov``) counts as complete: nothing to check."""
+    if path.suffix.lower() not in (".mp4", ".mov", ".m4v"):
+        return True
+    try:
+        size = path.stat().st_size
+        found = False
+        with path.open("rb") as fh:
+            offset = 0
+            while offset < size:
+                fh.seek(offset)
+                header = fh.read(16)
+                if len(header) < 8:
+                    return False
+                box = int.from_bytes(header[:4], "big")
+                if box == 1 and len(header) == 16:  # a 64-bit size follows the type
+                    box = int.from_bytes(header[8:16], "big")
+                if box < 8:
+                    return False
+                found = found or header[4:8] == b"moov"
+                offset += box
+        return found and offset == size
+    except OSError:
+        return False

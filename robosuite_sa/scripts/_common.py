@@ -14,11 +14,13 @@ import robosuite as suite
 
 from robosuite_sa.assist.config import MODES, PRESETS
 from robosuite_sa.checks import check_output_dir as _check_output_dir
+from robosuite_sa.checks import check_seed
 from robosuite_sa.envs import TASKS, robot_options
-from robosuite_sa.errors import InvalidConfig, unknown_name
+from robosuite_sa.errors import EXIT_NO_SPACE, InvalidConfig, unknown_name
 
 __all__ = [
     "CAMERAS",
+    "EXIT_NO_SPACE",
     "ROBOTS",
     "TASKS",
     "SessionConfig",
@@ -28,7 +30,9 @@ __all__ = [
     "check_size",
     "configure_logging",
     "make_session_env",
+    "path_argument",
     "resolve_name",
+    "seed_argument",
     "session_from_args",
 ]
 
@@ -83,12 +87,37 @@ def resolve_name(
     raise AssertionError("unreachable")  # parser.error exits
 
 
+def path_argument(text: str) -> Path:
+    """argparse ``type`` of a path option: refuses an empty one (``--out ''``), which would
+    otherwise mean the current directory."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError(
+            "an empty path; give a file or directory name (use . for the current directory)"
+        )
+    return Path(text)
+
+
+def seed_argument(text: str) -> int:
+    """argparse ``type`` of every app's ``--seed``: an integer in ``[0, 2**63)``
+    (:func:`robosuite_sa.checks.check_seed`, the one seed check)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    try:
+        return check_seed(value, "the seed")
+    except InvalidConfig as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
 def add_session_arguments(parser: argparse.ArgumentParser, *, size: int) -> None:
     """The options every app shares: task, mode, robot, seed, preset, camera and size."""
     parser.add_argument("--task", default="Seasoning", help=f"one of {', '.join(TASKS)}")
     parser.add_argument("--mode", default="aligned", help=f"one of {', '.join(MODES)}")
     parser.add_argument("--robot", default="Panda", help=f"one of {', '.join(ROBOTS)}")
-    parser.add_argument("--seed", type=int, default=0, help="the env's seed (placements, intent)")
+    parser.add_argument(
+        "--seed", type=seed_argument, default=0, help="the env's seed (placements, intent)"
+    )
     parser.add_argument("--preset", default="paper", help=f"one of {', '.join(PRESETS)}")
     parser.add_argument("--camera", default="operatorview", help=f"one of {', '.join(CAMERAS)}")
     parser.add_argument("--size", type=int, default=size, help="frame width and height, pixels")

@@ -13,9 +13,12 @@ Every finished episode is durable in DIR/episodes/ before the next starts; a cra
 demo.hdf5 from the episode files. Gamepad: Back stops and saves the episode, Start discards
 it and restarts; keyboard (window): Enter saves, R discards, Esc quits. Ctrl-C ends the
 session, discarding the episode in progress (a finished episode being written is kept);
-SIGTERM does the same. The directory is locked while a collector or ``gather`` uses it: a
-second one is refused with the holder's pid. Exit codes: 0 demo.hdf5 written, 1 none written
-(no episode qualified), 2 a bad option or directory, 130 interrupted.
+SIGTERM does the same, also while the env is being built. The directory is locked while a
+collector or ``gather`` uses it: a second one is refused with the holder's pid. ``gather``
+refuses a damaged episode file, naming it; ``--skip-damaged`` leaves it out and reports it.
+Exit codes: 0 demo.hdf5 written, 1 none written (no episode qualified), 2 a bad option,
+directory or file, 4 no gamepad, 74 no space left on the disk (the episodes saved before are
+kept, no temporary file is left), 130 interrupted.
 """
 
 from __future__ import annotations
@@ -45,7 +48,7 @@ from robosuite_sa.collection import (
 )
 from robosuite_sa.collection.export import export_robomimic
 from robosuite_sa.collection.gather import describe
-from robosuite_sa.errors import InvalidConfig
+from robosuite_sa.errors import EXIT_NO_SPACE, DiskFull, InvalidConfig
 from robosuite_sa.locking import DirectoryLocked
 from robosuite_sa.scripts._common import (
     CAMERAS,
@@ -53,7 +56,9 @@ from robosuite_sa.scripts._common import (
     TASKS,
     check_size,
     configure_logging,
+    path_argument,
     resolve_name,
+    seed_argument,
 )
 
 __all__ = ["main", "parse_collect_args", "parse_export_args", "parse_gather_args"]
@@ -70,7 +75,9 @@ def _collect_parser() -> argparse.ArgumentParser:
         "writes robomimic's dataset.",
     )
     # None defaults: with --resume, unset flags come from the session's collection.json.
-    parser.add_argument("--directory", type=Path, required=True, help="collection directory")
+    parser.add_argument(
+        "--directory", type=path_argument, required=True, help="collection directory"
+    )
     parser.add_argument("--task", "--environment", dest="task", help=f"one of {', '.join(TASKS)}")
     parser.add_argument("--mode", help=f"one of {', '.join(MODES)} (default aligned)")
     parser.add_argument(
@@ -86,7 +93,9 @@ def _collect_parser() -> argparse.ArgumentParser:
         "--keep", help="success (default, robosuite's rule) or all: which episodes demo.hdf5 holds"
     )
     parser.add_argument("--max-attempts", type=int, default=None, help="episodes at most (sim)")
-    parser.add_argument("--seed", type=int, help="base seed of the env's placements (default 0)")
+    parser.add_argument(
+        "--seed", type=seed_argument, help="base seed of the env's placements (default 0)"
+    )
     parser.add_argument("--horizon", type=int, help="control steps at most per episode")
     parser.add_argument(
         "--max_fr", type=float, help="steps per second (default 20 with a person, unpaced sim)"
@@ -202,8 +211,13 @@ def parse_gather_args(argv: Sequence[str]) -> argparse.Namespace:
         prog="robosuite-sa-collect gather",
         description="Rebuild DIR/demo.hdf5 from the episode files in DIR/episodes.",
     )
-    parser.add_argument("directory", type=Path, help="collection directory")
+    parser.add_argument("directory", type=path_argument, help="collection directory")
     parser.add_argument("--keep", help="success or all (default: the session's policy)")
+    parser.add_argument(
+        "--skip-damaged",
+        action="store_true",
+        help="leave damaged episode files out (and report them) instead of refusing",
+    )
     args = parser.parse_args(argv)
     if args.keep is not None:
         args.keep = resolve_name(parser, "keep", args.keep, KEEP_POLICIES)
@@ -219,7 +233,10 @@ def _gather_main(argv: Sequence[str]) -> int:
         except DemoFileError:
             keep = "success"
     try:
-        result = gather(args.directory, keep)
+        result = gather(args.directory, keep, skip_damaged=args.skip_damaged)
+    except DiskFull as exc:
+        print(f"robosuite-sa-collect gather: {exc}; demo.hdf5 is unchanged", file=sys.stderr)
+        return EXIT_NO_SPACE
     except (DemoFileError, DirectoryLocked) as exc:
         print(f"robosuite-sa-collect gather: error: {exc}", file=sys.stderr)
         return 2
@@ -283,16 +300,28 @@ def main(argv: Sequence[str] | None = None) -> int:
     if argv and argv[0] == "export":
         return _export_main(argv[1:])
     settings, args = parse_collect_args(argv)
-    collector = _open_collector(settings, args)
-    if isinstance(collector, int):
-        return collector
-    print(
-        f"robosuite-sa collect: {settings.task} on {', '.join(settings.robots)}, mode "
-        f"{settings.mode}, device {settings.device}, keep {settings.keep} -> {args.directory}"
-    )
-    if settings.device in _HINTS:
-        print(_HINTS[settings.device])
-    report = _run_session(collector, settings, args)
+    # SIGTERM as Ctrl-C from here on: also while the env is built, which takes seconds
+    previous = signal.signal(signal.SIGTERM, _terminate_as_interrupt)
+    try:
+        try:
+            collector = _open_collector(settings, args)
+        except KeyboardInterrupt:
+            print(
+                "robosuite-sa-collect: interrupted while starting; nothing was collected",
+                file=sys.stderr,
+            )
+            return 130
+        if isinstance(collector, int):
+            return collector
+        print(
+            f"robosuite-sa collect: {settings.task} on {', '.join(settings.robots)}, mode "
+            f"{settings.mode}, device {settings.device}, keep {settings.keep} -> {args.directory}"
+        )
+        if settings.device in _HINTS:
+            print(_HINTS[settings.device])
+        report = _run_session(collector, settings, args)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     return report if isinstance(report, int) else _summarise(collector, report)
 
 
@@ -312,6 +341,9 @@ def _open_collector(settings: CollectionSettings, args: argparse.Namespace) -> C
         not_found = (GamepadNotFound,)
     try:
         return Collector(args.directory, settings, resume=args.resume)
+    except DiskFull as exc:
+        print(f"robosuite-sa-collect: {exc}; nothing was collected", file=sys.stderr)
+        return EXIT_NO_SPACE
     except (DemoFileError, InvalidConfig, DirectoryLocked) as exc:
         print(f"robosuite-sa-collect: error: {exc}", file=sys.stderr)
         return 2
@@ -323,9 +355,8 @@ def _open_collector(settings: CollectionSettings, args: argparse.Namespace) -> C
 def _run_session(
     collector: Collector, settings: CollectionSettings, args: argparse.Namespace
 ) -> CollectionReport | int:
-    """Run the session (SIGTERM as Ctrl-C), closing the collector; the report, or the exit
-    code (and a message) of an error or a second interrupt."""
-    previous = signal.signal(signal.SIGTERM, _terminate_as_interrupt)
+    """Run the session, closing the collector; the report, or the exit code (and a message)
+    of an error or a second interrupt."""
     max_attempts = args.max_attempts
     if max_attempts is None and settings.device == "sim" and args.episodes is not None:
         max_attempts = 3 * args.episodes  # a failing simulated operator must not loop forever
@@ -335,7 +366,7 @@ def _run_session(
             max_attempts=max_attempts,
             progress=settings.device == "sim" and not args.quiet,
         )
-    except DemoFileError as exc:
+    except (DemoFileError, InvalidConfig) as exc:
         print(f"robosuite-sa-collect: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:  # a second interrupt while the session was closing
@@ -347,7 +378,6 @@ def _run_session(
         )
         return 130
     finally:
-        signal.signal(signal.SIGTERM, previous)
         collector.close()
 
 
@@ -363,8 +393,18 @@ def _summarise(collector: Collector, report: CollectionReport) -> int:
     if report.gathered is not None:
         for line in describe(report.gathered):
             print(line)
+    if report.no_space is not None:
+        print(
+            f"robosuite-sa-collect: {report.no_space}; free some space, then "
+            f"`robosuite-sa-collect gather {collector.directory}` (or --resume)",
+            file=sys.stderr,
+        )
+        return EXIT_NO_SPACE
     if report.interrupted:
-        print("interrupted: the episode in progress was discarded")
+        if report.discarded:
+            print("interrupted: the episode in progress was discarded")
+        else:
+            print("interrupted: no episode was in progress; every finished one is saved")
         return 130
     if report.gathered is None or report.gathered.path is None:
         return 1  # no demo.hdf5: `describe` said why

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import sys
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -19,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from robosuite_sa import AssistConfig, SharedAutonomyWrapper, episode
+from robosuite_sa.errors import EXIT_NO_SPACE, DiskFull
 from robosuite_sa.render import VideoRecorder, save_png
 from robosuite_sa.scripts._common import (
     TASKS,
@@ -27,6 +29,7 @@ from robosuite_sa.scripts._common import (
     check_output_dir,
     configure_logging,
     make_session_env,
+    path_argument,
     session_from_args,
 )
 from robosuite_sa.sources import SimSource, make_sim_operator
@@ -63,7 +66,9 @@ def parse_args(argv: Sequence[str] | None = None) -> DemoConfig:
     """Parse and check the command line; unknown names exit with the allowed values."""
     parser = argparse.ArgumentParser(prog="robosuite-sa-demo", description=__doc__.split("\n")[0])
     add_session_arguments(parser, size=256)
-    parser.add_argument("--out", type=Path, default=Path("out/demo"), help="output directory")
+    parser.add_argument(
+        "--out", type=path_argument, default=Path("out/demo"), help="output directory"
+    )
     parser.add_argument("--horizon", type=int, default=None, help="control steps at most")
     args = parser.parse_args(argv)
     if args.horizon is not None and args.horizon < 1:
@@ -110,11 +115,19 @@ def run_demo(cfg: DemoConfig) -> DemoResult:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Console entry point: ``robosuite-sa-demo --help``."""
+    """Console entry point: ``robosuite-sa-demo --help``.
+
+    Exit status: 0 done, 2 a bad option, 74 no space left for the video or the PNG (the
+    partial file is removed).
+    """
     configure_logging(logging.WARNING)
     cfg = parse_args(argv)
     print(f"robosuite-sa demo: {cfg.task} on {cfg.robot}, mode {cfg.mode}, preset {cfg.preset}")
-    result = run_demo(cfg)
+    try:
+        result = run_demo(cfg)
+    except DiskFull as exc:
+        print(f"robosuite-sa-demo: error: {exc}", file=sys.stderr)
+        return EXIT_NO_SPACE
     print(f"success:          {result.success}")
     print(f"task time:        {result.task_time_s:.2f} s ({result.steps} control steps)")
     print(f"operator inputs:  {result.operator_inputs} (stick samples every 0.02 s)")

@@ -16,14 +16,15 @@ import argparse
 import logging
 import sys
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
+from robosuite_sa.errors import EXIT_NO_SPACE, DiskFull
 from robosuite_sa.scripts._common import (
     CAMERAS,
     check_output_file,
     check_size,
     configure_logging,
+    path_argument,
     resolve_name,
 )
 
@@ -49,14 +50,16 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(
         prog="robosuite-sa-playback", description=__doc__.split("\n")[0]
     )
-    parser.add_argument("file", type=Path, help="a demo.hdf5 (or the directory holding one)")
+    parser.add_argument(
+        "file", type=path_argument, help="a demo.hdf5 (or the directory holding one)"
+    )
     parser.add_argument(
         "--demo", type=_demo_number, default=None, help="only demo_N: N or demo_N (default: all)"
     )
     parser.add_argument(
         "--use-actions", action="store_true", help="replay the actions instead of the states"
     )
-    parser.add_argument("--video", type=Path, default=None, help="write an mp4 here")
+    parser.add_argument("--video", type=path_argument, default=None, help="write an mp4 here")
     parser.add_argument("--camera", default="frontview", help=f"one of {', '.join(CAMERAS)}")
     parser.add_argument("--size", type=int, default=256, help="video width and height")
     parser.add_argument("--no-overlay", action="store_true", help="video without the HUD")
@@ -147,7 +150,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point: ``robosuite-sa-playback --help``.
 
     Exit status: 0 if every demo played back within the tolerance, 1 if one diverged, 2 for
-    a corrupt or foreign file.
+    a corrupt or foreign file, 74 when the disk filled writing ``--video`` (the partial video
+    is removed).
     """
     configure_logging(logging.WARNING)
     args = parse_args(argv)
@@ -158,8 +162,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except DemoFileError as exc:
         print(f"robosuite-sa-playback: error: {exc}", file=sys.stderr)
         return 2
-    except OSError as exc:  # h5py on a dataset damaged past the checks, or the video path
-        print(f"robosuite-sa-playback: error: {args.file}: {exc}", file=sys.stderr)
+    except DiskFull as exc:  # the video's disk, not the input
+        print(f"robosuite-sa-playback: error: {exc}", file=sys.stderr)
+        return EXIT_NO_SPACE
+    except OSError as exc:  # h5py on a dataset damaged past the checks, or the video
+        where = "" if str(exc).startswith("the video") else f"{args.file}: "
+        print(f"robosuite-sa-playback: error: {where}{exc}", file=sys.stderr)
         return 2
     how = "actions replayed" if args.use_actions else "states restored"
     print(f"{args.file}: {len(results)} demo(s), {how}")

@@ -6,24 +6,40 @@ summary.json, total_inputs.png, input_magnitude_over_time.png and report.md.
 ``study1`` runs ReachCube's three layouts with and without the interface (10 participants).
 ``sweep`` runs the sensitivity sweep over two operator parameters (docs/study.md).
 Every finished episode is appended to ``OUT/episodes.jsonl`` as it ends; after a crash, a kill
-or Ctrl-C, ``robosuite-sa-study --resume OUT`` finishes the rest. ``--executor ray`` runs the
-episodes on a Ray cluster (``pip install 'robosuite-sa[ray]'``).
+(``kill -9`` included: the workers end with the study), Ctrl-C or a full disk,
+``robosuite-sa-study --resume OUT`` finishes the rest. ``--executor ray`` runs the episodes on a
+Ray cluster (``pip install 'robosuite-sa[ray]'``).
+
+Exit status: 0 done; 1 a worker died; 2 a bad option, output directory or file to resume
+(nothing run); 74 no space left on the disk; 130 interrupted (Ctrl-C or SIGTERM). In every case
+but 2 the finished episodes are kept and ``--resume OUT`` finishes the study.
 """
 
 from __future__ import annotations
 
 import argparse
 import logging
+import os
+import shutil
 import signal
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from robosuite_sa.assist.config import MODES, PRESETS
-from robosuite_sa.errors import InvalidConfig, RobosuiteSAError, unknown_name
-from robosuite_sa.scripts._common import configure_logging, resolve_name
+from robosuite_sa.checks import check_seed
+from robosuite_sa.errors import (
+    EXIT_NO_SPACE,
+    DiskFull,
+    InvalidConfig,
+    RobosuiteSAError,
+    disk_full,
+    is_no_space,
+    unknown_name,
+)
+from robosuite_sa.scripts._common import configure_logging, path_argument, resolve_name
 
 if TYPE_CHECKING:
     from robosuite_sa.study.executor import Executor
@@ -57,9 +73,9 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--tasks", nargs="+", default=None, help="task names (or ReachCube/1)")
     parser.add_argument("--modes", nargs="+", default=None, help=f"of {', '.join(MODES)}")
     parser.add_argument("--seed", type=int, default=None, help="master seed (default 0)")
-    parser.add_argument("--out", type=Path, default=None, help="output directory")
+    parser.add_argument("--out", type=path_argument, default=None, help="output directory")
     parser.add_argument(
-        "--resume", type=Path, default=None, metavar="OUT", help="finish the study in OUT"
+        "--resume", type=path_argument, default=None, metavar="OUT", help="finish the study in OUT"
     )
     parser.add_argument(
         "--executor", default="process", help=f"one of {', '.join(EXECUTORS)} (default process)"
@@ -87,64 +103,123 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+class _Where:
+    """How the checks name a value: ``--seed`` on the command line, ``OUT/run.json: `seed```
+    when ``--resume OUT`` read it from the run file."""
+
+    def __init__(self, parser: argparse.ArgumentParser, run_file: Path | None) -> None:
+        self.parser = parser
+        self.run_file = run_file
+
+    def __call__(self, name: str) -> str:
+        return f"--{name}" if self.run_file is None else f"`{name}`"
+
+    def error(self, message: str) -> NoReturn:
+        """Exit 2 with ``message``, after the run file's name when it comes from there."""
+        prefix = "" if self.run_file is None else f"{self.run_file}: "
+        self.parser.error(prefix + message)
+
+
 def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
     """Parse and check the command line; every bad value exits 2 with the allowed ones.
 
     With ``--resume OUT`` the study's options come from ``OUT/run.json`` (only the executor
-    options may be given). ``args.run`` holds the options that define the run, ``args.specs``
-    the checked studies (one per sweep cell) and ``args.outputs`` the files to be written.
+    options may be given), checked as the command line's are; a bad one is named by the file
+    and its field. ``args.run`` holds the options that define the run, ``args.specs`` the
+    checked studies (one per sweep cell) and ``args.outputs`` the files to be written.
     """
     from robosuite_sa.study.executor import EXECUTORS
 
     parser = _parser()
     args = parser.parse_args(argv)
     args.executor = resolve_name(parser, "executor", args.executor, EXECUTORS)
+    where = _Where(parser, None)
     if args.resume is not None:
-        _take_run_options(parser, args)
+        where = _take_run_options(parser, args)
     elif args.study is None:
         parser.error("give the study (study1, study2 or sweep), or --resume OUT")
-    _check_numbers(parser, args)
-    args.preset = resolve_name(parser, "preset", args.preset or "paper", PRESETS)
+    _check_numbers(where, args)
+    args.preset = _resolve(where, "preset", args.preset or "paper", PRESETS)
     if args.modes:
-        args.modes = [resolve_name(parser, "mode", m, MODES) for m in args.modes]
+        args.modes = [_resolve(where, "mode", m, MODES) for m in args.modes]
+        _refuse_twice(where, "modes", args.modes)
+    if args.tasks:
+        _refuse_twice(where, "tasks", args.tasks)
     if args.study == "sweep":
-        args.grid = _grid_strings(parser, args.grid)
+        args.grid = _grid_strings(where, args.grid)
     elif args.grid is not None:
-        parser.error("--grid is for the sweep")
+        where.error(f"{where('grid')} is for the sweep")
     if args.out is None:
         args.out = Path("out") / args.study
     args.run = {k: getattr(args, k) for k in _RUN_OPTIONS}
     if args.study == "sweep" and args.modes is not None and len(args.modes) < 2:
-        parser.error("the sweep compares two modes: give --modes A B")
+        where.error(f"the sweep compares two modes: give {where('modes')} A B")
     try:
         args.specs = _specs(args)
     except RobosuiteSAError as exc:
-        parser.error(str(exc))
+        where.error(str(exc))
     args.outputs = _SWEEP_OUTPUTS if args.study == "sweep" else _STUDY_OUTPUTS
     return args
 
 
-def _check_numbers(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
+def _resolve(where: _Where, kind: str, value: str, allowed: Sequence[str]) -> str:
+    """``value`` matched case-insensitively against ``allowed``, else exit listing them."""
+    for name in allowed:
+        if name.lower() == value.lower():
+            return name
+    where.error(str(unknown_name(kind, value, allowed)))
+
+
+def _refuse_twice(where: _Where, field: str, names: Sequence[str]) -> None:
+    """Exit naming the names given twice (case-insensitively): a mode run twice is no pair, a
+    sweep of a mode against itself has no test."""
+    seen: set[str] = set()
+    twice: list[str] = []
+    for name in names:
+        if name.lower() in seen and name not in twice:
+            twice.append(name)
+        seen.add(name.lower())
+    if twice:
+        where.error(f"{where(field)} gives {', '.join(twice)} twice; give each once")
+
+
+def _check_numbers(where: _Where, args: argparse.Namespace) -> None:
     """The counts, the seed and the horizon in range (seed and horizon defaulted)."""
     if args.participants is not None and args.participants < 1:
-        parser.error(f"--participants must be at least 1, got {args.participants}")
+        where.error(f"{where('participants')} must be at least 1, got {args.participants}")
     if args.workers is not None and args.workers < 1:
-        parser.error(f"--workers must be at least 1, got {args.workers}")
+        where.parser.error(f"--workers must be at least 1, got {args.workers}")
     if args.address is not None and args.executor != "ray":
-        parser.error("--address is for --executor ray")
+        where.parser.error("--address is for --executor ray")
     if args.seed is None:
         args.seed = 0
-    if not 0 <= args.seed < 2**63:
-        parser.error(f"--seed must be in the range [0, 2**63), got {args.seed}")
+    try:
+        check_seed(args.seed, where("seed"))
+    except InvalidConfig as exc:
+        where.error(str(exc))
     if args.horizon is None:
         args.horizon = 1000
     if args.horizon < 1:
-        parser.error(f"--horizon must be at least 1, got {args.horizon}")
+        where.error(f"{where('horizon')} must be at least 1, got {args.horizon}")
 
 
-def _take_run_options(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
-    """``--resume OUT``: the study's options from ``OUT/run.json``, none given beside it."""
-    from robosuite_sa.study.journal import read_run
+#: What each option of ``run.json`` holds: ``int``, ``str``, or ``list`` (of strings).
+_RUN_KINDS = {
+    "study": "str",
+    "participants": "int",
+    "tasks": "list",
+    "modes": "list",
+    "seed": "int",
+    "horizon": "int",
+    "preset": "str",
+    "grid": "list",
+}
+
+
+def _take_run_options(parser: argparse.ArgumentParser, args: argparse.Namespace) -> _Where:
+    """``--resume OUT``: the study's options from ``OUT/run.json``, none given beside it, each
+    of the kind the command line gives (a hand-edited file fails naming the field)."""
+    from robosuite_sa.study.journal import RUN_FILE, read_run
 
     given = [
         f"--{k}" if k != "study" else "the study"
@@ -162,12 +237,29 @@ def _take_run_options(parser: argparse.ArgumentParser, args: argparse.Namespace)
         run = read_run(args.resume)
     except InvalidConfig as exc:
         parser.error(f"--resume {args.resume}: {exc}")
+    where = _Where(parser, args.resume / RUN_FILE)
+    if run.get("study") not in ("study1", "study2", "sweep"):
+        where.error(f"`study` must be study1, study2 or sweep, got {run.get('study')!r}")
     for k in _RUN_OPTIONS:
-        setattr(args, k, run.get(k))
+        value = run.get(k)
+        if value is not None and not _of_kind(value, _RUN_KINDS[k]):
+            what = {"int": "an integer", "str": "a string", "list": "a list of strings"}
+            got = f"the string {value!r}" if isinstance(value, str) else repr(value)
+            where.error(f"`{k}` must be {what[_RUN_KINDS[k]]}, got {got}")
+        setattr(args, k, value)
     args.out = args.resume
+    return where
 
 
-def _grid_strings(parser: argparse.ArgumentParser, spec: Sequence[str] | None) -> list[str]:
+def _of_kind(value: Any, kind: str) -> bool:
+    if kind == "int":
+        return isinstance(value, int) and not isinstance(value, bool)
+    if kind == "str":
+        return isinstance(value, str)
+    return isinstance(value, list) and all(isinstance(v, str) for v in value)
+
+
+def _grid_strings(where: _Where, spec: Sequence[str] | None) -> list[str]:
     """``--grid`` checked (fields known, values numbers in the field's range), as given."""
     from dataclasses import fields
 
@@ -177,30 +269,35 @@ def _grid_strings(parser: argparse.ArgumentParser, spec: Sequence[str] | None) -
     if not spec:
         return [f"{k}={','.join(f'{v:g}' for v in vs)}" for k, vs in DEFAULT_GRID.items()]
     allowed = sorted(f.name for f in fields(OperatorParams))
+    grid = where("grid")
     seen: set[str] = set()
     for item in spec:
         name, eq, values = item.partition("=")
         if not eq:
-            parser.error(f"--grid {item!r}: expected FIELD=V1,V2,... (e.g. rationality=5,20,80)")
+            where.error(f"{grid} {item!r}: expected FIELD=V1,V2,... (e.g. rationality=5,20,80)")
         if name not in allowed:
-            parser.error(
-                f"--grid: unknown operator parameter {name!r}; allowed: " + ", ".join(allowed)
+            where.error(
+                f"{grid}: unknown operator parameter {name!r}; allowed: " + ", ".join(allowed)
             )
         if name in seen:
-            parser.error(f"--grid: {name} is given twice")
+            where.error(f"{grid}: {name} is given twice")
         seen.add(name)
         parts = [v.strip() for v in values.split(",")]
         if not values.strip() or any(not v for v in parts):
-            parser.error(f"--grid {item!r}: give one or more numbers after '=', comma-separated")
+            where.error(f"{grid} {item!r}: give one or more numbers after '=', comma-separated")
+        numbers: list[float] = []
         for v in parts:
             try:
                 x = float(v)
             except ValueError:
-                parser.error(f"--grid {item!r}: {v!r} is not a number")
+                where.error(f"{grid} {item!r}: {v!r} is not a number")
+            if x in numbers:
+                where.error(f"{grid} {item!r}: {v} is given twice (one cell each)")
+            numbers.append(x)
             try:
                 OperatorParams(**{name: x})
             except InvalidConfig as exc:
-                parser.error(f"--grid {item!r}: {exc}")
+                where.error(f"{grid} {item!r}: {exc}")
     return list(spec)
 
 
@@ -275,11 +372,16 @@ def _as_interrupt(signum: int, frame: object) -> None:
     raise KeyboardInterrupt(f"signal {signum}")
 
 
+#: The exit status of a study stopped early, by what stopped it (``StudyInterrupted``'s cause).
+_STOPPED_STATUS: dict[type[BaseException], int] = {KeyboardInterrupt: 130, DiskFull: EXIT_NO_SPACE}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point: ``robosuite-sa-study --help``.
 
-    Exit codes: 0 done; 1 a worker died (finished episodes kept); 2 a bad option or output
-    directory (nothing run); 130 interrupted (Ctrl-C or SIGTERM; finished episodes kept).
+    Exit codes: 0 done; 1 a worker died (finished episodes kept); 2 a bad option, output
+    directory or file to resume (nothing run); 74 no space left on the disk (finished episodes
+    kept, no temporary file left); 130 interrupted (Ctrl-C or SIGTERM; finished episodes kept).
     """
     configure_logging(logging.WARNING)
     args = parse_args(argv)
@@ -289,6 +391,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     prog = "robosuite-sa-study"
     try:
         executor, journal = _open_run(args)
+    except DiskFull as exc:
+        print(f"{prog}: error: {exc}; nothing was run", file=sys.stderr)
+        return EXIT_NO_SPACE
     except RobosuiteSAError as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 2
@@ -298,11 +403,17 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"resuming {args.out}: {len(journal.done)} episode(s) already done")
         paths = _run(args, executor, journal)
     except StudyInterrupted as exc:
-        print(f"{prog}: {exc}; {_resume_hint(args.out)}", file=sys.stderr)
-        return 130 if isinstance(exc.__cause__, KeyboardInterrupt) else 1
+        hint = _resume_hint(args.out)
+        if isinstance(exc.__cause__, DiskFull):
+            hint = f"free some space, then {hint}"
+        print(f"{prog}: {exc}; {hint}", file=sys.stderr)
+        return _STOPPED_STATUS.get(type(exc.__cause__), 1)
     except KeyboardInterrupt:
         print(f"{prog}: interrupted; {_resume_hint(args.out)}", file=sys.stderr)
         return 130
+    except DiskFull as exc:
+        print(f"{prog}: {exc}; free some space, then {_resume_hint(args.out)}", file=sys.stderr)
+        return EXIT_NO_SPACE
     except RobosuiteSAError as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 2
@@ -328,7 +439,8 @@ def _open_run(args: argparse.Namespace) -> tuple[Executor, StudyJournal]:
         executor = make_executor(
             args.executor, workers=args.workers, address=args.address, force=args.force_workers
         )
-        journal = StudyJournal(args.out, args.run, resume=args.resume is not None)
+        # a resume's options came from the directory's run.json: nothing to compare
+        journal = StudyJournal(args.out, {} if args.resume else args.run, resume=bool(args.resume))
     except RobosuiteSAError:
         if executor is not None:
             executor.close()
@@ -336,23 +448,58 @@ def _open_run(args: argparse.Namespace) -> tuple[Executor, StudyJournal]:
     return executor, journal
 
 
+#: Where the outputs are written before they are moved into OUT, each whole.
+_STAGING = ".outputs.tmp"
+
+
+def _staged(out: Path, write: Callable[[Path], dict[str, Path]]) -> dict[str, Path]:
+    """``write(staging)`` in ``OUT/.outputs.tmp``, then each output moved into ``out``.
+
+    A full disk leaves no half-written output and no temporary file: only the journal (every
+    episode), from which ``--resume`` writes the outputs again.
+
+    Raises:
+        DiskFull: naming ``out``.
+    """
+    staging = out / _STAGING
+    shutil.rmtree(staging, ignore_errors=True)  # left by a kill -9 of an earlier run
+    try:
+        paths = write(staging)
+        moved = {}
+        for name, path in paths.items():
+            moved[name] = out / path.name
+            os.replace(path, moved[name])
+        return moved
+    except OSError as exc:
+        if is_no_space(exc):
+            raise disk_full(
+                out, "the outputs could not be written; every finished episode is in the journal"
+            ) from None
+        raise
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+
+
 def _run(args: argparse.Namespace, executor: Executor, journal: StudyJournal) -> dict[str, Path]:
     """Run the sweep or the study, write its outputs (and print a study's report)."""
     if args.study == "sweep":
         from robosuite_sa.study.sweep import run_sweep
 
-        return run_sweep(
-            _grid(args.grid),
-            out=args.out,
-            participants=args.participants or 4,
-            tasks=[c.task for c in args.specs[0].conditions],
-            modes=list(args.specs[0].modes),
-            seed=args.seed,
-            horizon=args.horizon,
-            preset=args.preset,
-            progress=not args.no_progress,
-            executor=executor,
-            journal=journal,
+        return _staged(
+            args.out,
+            lambda staging: run_sweep(
+                _grid(args.grid),
+                out=staging,
+                participants=args.participants or 4,
+                tasks=[c.task for c in args.specs[0].conditions],
+                modes=list(args.specs[0].modes),
+                seed=args.seed,
+                horizon=args.horizon,
+                preset=args.preset,
+                progress=not args.no_progress,
+                executor=executor,
+                journal=journal,
+            ),
         )
     from robosuite_sa.study.report import write_outputs
     from robosuite_sa.study.runner import run_study
@@ -364,7 +511,7 @@ def _run(args: argparse.Namespace, executor: Executor, journal: StudyJournal) ->
         f"executor {executor.name}, {executor.workers or 'all'} worker(s)"
     )
     result = run_study(spec, progress=not args.no_progress, executor=executor, journal=journal)
-    paths = write_outputs(result, args.out)
+    paths = _staged(args.out, lambda staging: write_outputs(result, staging))
     print((args.out / "report.md").read_text())
     return paths
 

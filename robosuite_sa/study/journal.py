@@ -7,12 +7,18 @@ moment leaves every finished episode on disk: the line is written and fsync'd be
 result is taken, and a line torn by a kill of this process is dropped on resume (that episode
 runs again). The directory is locked (:class:`~robosuite_sa.locking.DirectoryLock`) while a
 study writes it.
+
+A resume checks every line as the command line checks its options (:func:`check_entry`): a
+hand-edited or foreign line fails naming the file, the line and the field. A full disk stops
+the record with :class:`~robosuite_sa.errors.DiskFull`: the episode that did not fit is cut
+off again, every line before it stays.
 """
 
 from __future__ import annotations
 
 import json
 import logging
+import math
 import os
 from collections.abc import Iterable
 from pathlib import Path
@@ -21,15 +27,18 @@ from typing import Any
 import numpy as np
 
 from robosuite_sa.checks import check_output_dir as _check_output_dir
-from robosuite_sa.errors import InvalidConfig
+from robosuite_sa.checks import is_number
+from robosuite_sa.errors import InvalidConfig, disk_full, is_no_space
 from robosuite_sa.locking import DirectoryLock
 from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace
 from robosuite_sa.study.metrics import input_magnitude_per_step
 
 __all__ = [
     "JOURNAL_FILE",
+    "ROW_FIELDS",
     "RUN_FILE",
     "StudyJournal",
+    "check_entry",
     "check_output_dir",
     "episode_key",
     "read_run",
@@ -51,6 +60,104 @@ def _plain(value: Any) -> Any:
     if isinstance(value, np.generic):
         return value.item()
     raise TypeError(f"{type(value).__name__} is not JSON serialisable")
+
+
+#: What every episode's CSV row holds (:func:`robosuite_sa.study.episode.run_episode`): ``int``
+#: an integer, ``float`` a number (NaN allowed: a metric without data), ``bool`` a flag,
+#: ``str`` a string.
+ROW_FIELDS: dict[str, str] = {
+    "participant": "int",
+    "task": "str",
+    "condition": "str",
+    "mode": "str",
+    "order": "int",
+    "target": "str",
+    "success": "bool",
+    "steps": "int",
+    "task_time_s": "float",
+    "total_inputs": "int",
+    "input_magnitude": "float",
+    "path_length_m": "float",
+    "robot_led_share": "float",
+    "mean_alpha": "float",
+    "belief_accuracy": "float",
+    "top_goal_accuracy": "float",
+    "release_share": "float",
+    "intervene_share": "float",
+    "env_seed": "int",
+    "operator_seed": "int",
+}
+
+_KINDS = {
+    "int": "an integer",
+    "float": "a number",
+    "bool": "true or false",
+    "str": "a string",
+}
+
+
+def _is_kind(value: Any, kind: str) -> bool:
+    if kind == "bool":
+        return isinstance(value, bool)
+    if kind == "str":
+        return isinstance(value, str)
+    if isinstance(value, bool):
+        return False
+    if kind == "int":
+        return isinstance(value, int)
+    return (isinstance(value, float) and math.isnan(value)) or is_number(value)
+
+
+def check_entry(entry: Any) -> str:
+    """Check one journal line's record; its key.
+
+    Raises:
+        ValueError: naming the field that is missing or wrong, what it must be and what it is
+            (the caller adds the file and the line).
+    """
+    if not isinstance(entry, dict):
+        raise ValueError(f"the line must be a JSON object, got {_short(entry)}")
+    for field, kind in (("key", "str"), ("seeds", "list"), ("row", "dict")):
+        if field not in entry:
+            raise ValueError(f"`{field}` is missing")
+        value = entry[field]
+        if not isinstance(value, {"str": str, "list": list, "dict": dict}[kind]):
+            what = {"str": "a string", "list": "a list", "dict": "a JSON object"}[kind]
+            raise ValueError(f"`{field}` must be {what}, got {_short(value)}")
+    try:
+        key = json.loads(entry["key"])
+    except ValueError:
+        key = None
+    if not (isinstance(key, list) and len(key) == 4):
+        raise ValueError(
+            f"`key` must be [study, participant, condition, mode], got {entry['key']!r}"
+        )
+    row = entry["row"]
+    for field, kind in ROW_FIELDS.items():
+        if field not in row:
+            raise ValueError(f"`row.{field}` is missing")
+        if not _is_kind(row[field], kind):
+            raise ValueError(f"`row.{field}` must be {_KINDS[kind]}, got {_short(row[field])}")
+    for field, position in (("participant", 1), ("condition", 2), ("mode", 3)):
+        if row[field] != key[position]:
+            raise ValueError(
+                f"`row.{field}` is {row[field]!r} but the line's `key` says {key[position]!r}"
+            )
+    seeds = entry["seeds"]
+    if seeds != [row["env_seed"], row["operator_seed"]]:
+        raise ValueError(
+            f"`seeds` {_short(seeds)} differ from the row's env_seed and operator_seed "
+            f"{[row['env_seed'], row['operator_seed']]}"
+        )
+    magnitude = entry.get("magnitude", [])
+    if not isinstance(magnitude, list) or not all(_is_kind(m, "float") for m in magnitude):
+        raise ValueError(f"`magnitude` must be a list of numbers, got {_short(magnitude)}")
+    return entry["key"]
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def check_output_dir(directory: Path, names: Iterable[str] = ()) -> None:
@@ -118,16 +225,33 @@ class StudyJournal:
                     f"with --resume {self.directory} or choose another --out"
                 )
             self.run = run
-            tmp = run_path.with_suffix(".json.tmp")
+            self._write_run(run_path, run)
+        self._fd: int | None = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+        self._size = os.fstat(self._fd).st_size
+        _fsync_dir(self.directory)
+
+    def _write_run(self, run_path: Path, run: dict[str, Any]) -> None:
+        """``run.json``, durably (temporary name, fsync, rename); on a full disk nothing."""
+        tmp = run_path.with_name(f".{run_path.name}.tmp")
+        try:
             with tmp.open("w") as fh:
                 fh.write(json.dumps(run, indent=1, sort_keys=True) + "\n")
                 fh.flush()
                 os.fsync(fh.fileno())
             os.replace(tmp, run_path)
-        self._fh = self.path.open("a", encoding="utf-8")
-        _fsync_dir(self.directory)
+        except OSError as exc:
+            tmp.unlink(missing_ok=True)
+            if is_no_space(exc):
+                raise disk_full(self.directory, f"cannot write {run_path.name}") from None
+            raise
 
     def _load(self) -> dict[str, dict[str, Any]]:
+        """The records of the journal, each checked (:func:`check_entry`); a last line torn by
+        a kill (no newline, not a whole record) is cut off, and that episode runs again.
+
+        Raises:
+            InvalidConfig: naming the file, the line and the field of a bad record.
+        """
         if not self.path.exists():
             return {}
         raw = self.path.read_bytes()
@@ -135,22 +259,27 @@ class StudyJournal:
         good = 0
         lines = raw.split(b"\n")
         for number, line in enumerate(lines, start=1):
+            last = number == len(lines)  # no newline after it: a kill may have torn it
             if not line.strip():
-                good += len(line) + 1
+                good += len(line) + (0 if last else 1)
                 continue
             try:
                 entry = json.loads(line)
-                key = entry["key"]
-                entry["row"], entry["seeds"]
-            except (ValueError, KeyError, TypeError) as exc:
-                if number == len(lines):  # torn by a kill mid-write: that episode runs again
+                key = check_entry(entry)
+            except ValueError as exc:
+                if last:
                     logger.warning("%s: dropping an incomplete last line", self.path)
                     with self.path.open("r+b") as fh:
                         fh.truncate(good)
                     break
-                raise InvalidConfig(f"{self.path}: line {number} is not an episode record") from exc
+                raise InvalidConfig(f"{self.path}, line {number}: {exc}") from None
+            if key in done:
+                raise InvalidConfig(f"{self.path}, line {number}: episode {key} is recorded twice")
             done[key] = entry
             good += len(line) + 1
+            if last:  # a whole record whose newline was lost: give it back
+                with self.path.open("ab") as fh:
+                    fh.write(b"\n")
         return done
 
     def check(self, key: str, spec: EpisodeSpec) -> None:
@@ -167,7 +296,11 @@ class StudyJournal:
             )
 
     def append(self, key: str, spec: EpisodeSpec, row: dict[str, Any], trace: EpisodeTrace) -> dict:
-        """Write one finished episode durably (written, flushed, fsync'd) and return its record."""
+        """Write one finished episode durably (written, fsync'd) and return its record.
+
+        Raises:
+            DiskFull: if the disk is full; the journal is cut back to its records before.
+        """
         human = np.array(trace.human) if trace.human else np.zeros((0, 6))
         entry = {
             "key": key,
@@ -176,18 +309,33 @@ class StudyJournal:
             "magnitude": [round(float(m), 6) for m in input_magnitude_per_step(human)],
         }
         line = json.dumps(entry, default=_plain, separators=(",", ":"))
-        self._fh.write(line + "\n")
-        self._fh.flush()
-        os.fsync(self._fh.fileno())
+        data = (line + "\n").encode("utf-8")
+        if self._fd is None:
+            raise InvalidConfig(f"{self.path} is closed")
+        try:
+            written = 0
+            while written < len(data):
+                written += os.write(self._fd, data[written:])
+            os.fsync(self._fd)
+        except OSError as exc:
+            os.ftruncate(self._fd, self._size)  # no torn line: the record is whole or absent
+            if is_no_space(exc):
+                raise disk_full(
+                    self.directory,
+                    f"episode {key} could not be recorded; the {len(self.done)} episode(s) "
+                    f"before it are in {self.path}",
+                ) from None
+            raise
+        self._size += len(data)
         entry = json.loads(line)  # what a resume would read: the same CSV either way
         self.done[key] = entry
         return entry
 
     def close(self) -> None:
         """Close the file and release the lock (idempotent)."""
-        fh = getattr(self, "_fh", None)
-        if fh is not None and not fh.closed:
-            fh.close()
+        fd, self._fd = getattr(self, "_fd", None), None
+        if fd is not None:
+            os.close(fd)
         self._lock.release()
 
 

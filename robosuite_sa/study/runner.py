@@ -20,7 +20,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from robosuite_sa.assist.config import MODES
-from robosuite_sa.errors import InvalidConfig, RobosuiteSAError, unknown_name
+from robosuite_sa.checks import check_seed
+from robosuite_sa.errors import DiskFull, InvalidConfig, RobosuiteSAError, unknown_name
 from robosuite_sa.operators.model import OperatorParams, ParticipantDistribution
 from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace
 from robosuite_sa.study.executor import Executor, LocalExecutor, WorkerDied
@@ -81,15 +82,30 @@ class StudySpec:
     distribution: ParticipantDistribution = field(default_factory=ParticipantDistribution)
 
     def __post_init__(self) -> None:
-        if self.participants < 1:
-            raise InvalidConfig(f"`participants` must be at least 1, got {self.participants}")
+        for name in ("participants", "horizon"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise InvalidConfig(f"`{name}` must be an integer of at least 1, got {value!r}")
+        check_seed(self.seed)
         if not self.conditions or not self.modes:
             raise InvalidConfig("a study needs at least one condition and one mode")
         for mode in self.modes:
             if mode not in MODES:
                 raise unknown_name("mode", mode, MODES)
-        if self.horizon < 1:
-            raise InvalidConfig(f"`horizon` must be at least 1, got {self.horizon}")
+        _refuse_duplicates("modes", self.modes)
+        _refuse_duplicates("conditions", [c.label for c in self.conditions])
+
+
+def _refuse_duplicates(field: str, names: Sequence[str]) -> None:
+    """InvalidConfig naming the names given more than once (a mode run twice is no pair)."""
+    seen: set[str] = set()
+    twice = []
+    for name in names:
+        if name.lower() in seen and name not in twice:
+            twice.append(name)
+        seen.add(name.lower())
+    if twice:
+        raise InvalidConfig(f"`{field}` gives {', '.join(map(repr, twice))} twice; give each once")
 
 
 def study_preset(
@@ -122,11 +138,16 @@ def study_preset(
         default_modes, default_n = ("teleop", "learning", "communication", "aligned"), 12
     else:
         raise unknown_name("study", name, STUDIES)
+    if isinstance(tasks, str) or isinstance(modes, str):
+        field, value = ("tasks", tasks) if isinstance(tasks, str) else ("modes", modes)
+        raise InvalidConfig(f"`{field}` must be a list of names, got the string {value!r}")
     if tasks:
         allowed = list(dict.fromkeys([c.task for c in conditions] + [c.label for c in conditions]))
         for t in tasks:
             if not isinstance(t, str) or t.lower() not in {a.lower() for a in allowed}:
                 raise unknown_name(f"task of {name}", t, allowed)
+        _refuse_duplicates("tasks", tasks)
+        _refuse_overlaps(tasks, conditions)
         wanted = {t.lower() for t in tasks}
         conditions = tuple(
             c for c in conditions if c.task.lower() in wanted or c.label.lower() in wanted
@@ -138,6 +159,21 @@ def study_preset(
         participants=participants if participants is not None else default_n,
         **kwargs,
     )
+
+
+def _refuse_overlaps(tasks: Sequence[str], conditions: Sequence[Condition]) -> None:
+    """InvalidConfig for a task variant given beside its whole task (``ReachCube ReachCube/1``)."""
+    whole = {t.lower() for t in tasks}
+    for t in tasks:
+        for c in conditions:
+            if (
+                c.label.lower() == t.lower()
+                and c.task.lower() != t.lower()
+                and c.task.lower() in whole
+            ):
+                raise InvalidConfig(
+                    f"`tasks` gives {t!r} and {c.task!r}, which already holds it; give one"
+                )
 
 
 def condition_key(label: str) -> int:
@@ -231,8 +267,9 @@ def run_study(
             appended as it finishes, and the result is read from it.
 
     Raises:
-        StudyInterrupted: on Ctrl-C (or SIGTERM raised as KeyboardInterrupt) or a dead worker
-            while a journal records the study; every finished episode is in it.
+        StudyInterrupted: on Ctrl-C (or SIGTERM raised as KeyboardInterrupt), a dead worker or
+            a full disk (:class:`~robosuite_sa.errors.DiskFull`) while a journal records the
+            study; every finished episode is in it, and ``__cause__`` says which it was.
     """
     return run_studies(
         [spec],
@@ -290,11 +327,13 @@ def run_studies(
     )
     try:
         fresh = _run_jobs(executor, todo, journal, on_episode, bar.update)
-    except (KeyboardInterrupt, WorkerDied) as exc:
+    except (KeyboardInterrupt, WorkerDied, DiskFull) as exc:
         if journal is None:
             raise
         saved = sum(1 for _, key, _ in jobs if key in journal.done)
-        cause = "a worker died" if isinstance(exc, WorkerDied) else "interrupted"
+        cause = {KeyboardInterrupt: "interrupted", WorkerDied: "a worker died"}.get(
+            type(exc), str(exc).split(":")[0]
+        )
         raise StudyInterrupted(
             f"{cause}: {saved} of {len(jobs)} episodes are saved in {journal.path}",
             saved=saved,

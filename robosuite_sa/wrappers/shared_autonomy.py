@@ -147,6 +147,8 @@ class SharedAutonomyWrapper(Wrapper):
         ctrl = composite.part_controllers.get(self._arm)
         if ctrl is None or getattr(ctrl, "name", None) != "OSC_POSE" or ctrl.input_type != "delta":
             name = getattr(ctrl, "name", type(ctrl).__name__)
+            if name == "OSC_POSE":  # the right controller with another input type
+                name = f'OSC_POSE with {ctrl.input_type!r} input (set "input_type": "delta")'
             raise InvalidConfig(
                 f"the arm's controller must be OSC_POSE with delta input; got {name}"
             )

@@ -153,7 +153,7 @@ def _manifest(directory: Path, **settings: Any) -> Path:
         (["--controller", "missing.json"], "missing.json: no such controller JSON file"),
         (["--pos-sensitivity", "nan"], "`pos_sensitivity` must be in the range (0, 10], got nan"),
         (["--rot-sensitivity", "0"], "`rot_sensitivity` must be in the range (0, 10]"),
-        (["--seed", "-3"], "`seed` must be an integer >= 0"),
+        (["--seed", "-3"], "--seed: the seed must be in the range [0, 2**63), got -3"),
     ],
     ids=["controller-name", "controller-file", "pos-nan", "rot-zero", "seed"],
 )
@@ -172,7 +172,7 @@ def test_bad_collect_options_exit_before_any_simulation(
     [
         ({"task": "Ketchup"}, "unknown task 'Ketchup' (in "),
         ({"device": "joystick"}, "unknown device 'joystick'; allowed: gamepad, keyboard, sim"),
-        ({"robots": 7}, "value of the wrong kind"),
+        ({"robots": 7}, "`robots` must be a list of robot names, got 7"),
     ],
     ids=["task", "device", "robots"],
 )

@@ -11,6 +11,7 @@ import time
 from pathlib import Path
 
 import pytest
+from helpers import journal_entry
 
 from robosuite_sa.locking import DirectoryLock, DirectoryLocked
 from robosuite_sa.scripts import study
@@ -148,12 +149,12 @@ def test_ray_on_two_local_cpus_gives_the_pool_csv_even_when_a_worker_is_killed(
 
 
 def test_resume_of_a_torn_last_line_drops_it(tmp_path: Path) -> None:
-    good = {"key": "k", "seeds": [1, 2], "row": {"a": 1}, "magnitude": []}
+    good = journal_entry()
     (tmp_path / "run.json").write_text(json.dumps({"study": "x"}))
     (tmp_path / JOURNAL_FILE).write_text(json.dumps(good) + "\n" + '{"key": "k2", "se')
     journal = StudyJournal(tmp_path, {"study": "x"}, resume=True)
     try:
-        assert list(journal.done) == ["k"]
+        assert list(journal.done) == [good["key"]]
     finally:
         journal.close()
     assert (tmp_path / JOURNAL_FILE).read_text() == json.dumps(good) + "\n"

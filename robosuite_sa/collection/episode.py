@@ -191,7 +191,6 @@ class Episode:
     def write_group(self, group: Any) -> None:
         """Write the attributes and datasets into an open (empty) h5py group; every dataset
         with the Fletcher-32 checksum filter (a damaged byte fails the read)."""
-        text = h5py.string_dtype()
         group.attrs["model_file"] = self.model_file
         group.attrs["ep_meta"] = json.dumps(self.ep_meta)
         group.attrs["num_samples"] = self.num_samples
@@ -207,13 +206,21 @@ class Episode:
         belief.attrs["goal_names_by_phase"] = json.dumps(self.goal_names_by_phase)
         belief.attrs["padding"] = "NaN beyond the step's number of goals"
         for name in ("goal_names", "phase", "intended_goal"):
-            _checked_dataset(group, name, np.asarray(getattr(self, name), dtype=object), text)
+            _checked_dataset(group, name, np.asarray(getattr(self, name), dtype=object))
 
 
-def _checked_dataset(group: Any, name: str, data: NDArray[Any], dtype: Any = None) -> Any:
-    """``group[name] = data`` with the Fletcher-32 checksum filter (HDF5 filters no empty
-    dataset: one without a goal column is written plain)."""
-    return group.create_dataset(name, data=data, dtype=dtype, fletcher32=data.size > 0)
+def _checked_dataset(group: Any, name: str, data: NDArray[Any]) -> Any:
+    """``group[name] = data`` with the Fletcher-32 checksum filter.
+
+    Strings are stored as fixed-length UTF-8 (HDF5 filters no variable-length data; readers
+    get bytes, as from h5py's variable-length strings, and ``.asstr()`` works alike). HDF5
+    filters no empty dataset either: one without a goal column is written plain.
+    """
+    if data.dtype == object:
+        encoded = np.array([str(v).encode("utf-8") for v in data.ravel()]).reshape(data.shape)
+        width = max(encoded.dtype.itemsize if encoded.size else 1, 1)
+        data = encoded.astype(h5py.string_dtype("utf-8", width))
+    return group.create_dataset(name, data=data, fletcher32=data.size > 0)
 
 
 def write_episode(path: Path, episode: Episode, session_attrs: Mapping[str, str]) -> Path:

@@ -13,15 +13,17 @@ shared-autonomy streams added to every demo::
         human_actions (T, A)  the operator's env action, before assistance
         robot_actions (T, 3)  the robot's translation action, in the env action's (base) frame
         alpha      (T,)       arbitration weight used at each step
-        belief     (T, G)     belief after each step over that step's goals, NaN-padded to G
-        goal_names (T, G)     names of those goals ("" padding); attr goal_names_by_phase
+        belief     (T, G)     belief after each step over that step's goals, NaN-padded to G;
+                              attr goal_names_by_phase
+        goal_names (T, G)     names of those goals ("" padding)
         phase      (T,)       task phase before each step
         intended_goal (T,)    the goal the task wanted before each step
         rewards    (T,), dones (T,)  for robomimic-style loaders
 
 Every per-step dataset has the length of ``actions``. Every dataset is written with HDF5's
 Fletcher-32 checksum filter, so a flipped bit fails its read, naming the dataset (files
-written before the filter have none and read as before).
+written before the filter have none and read as before); the string datasets are therefore
+fixed-length UTF-8 (HDF5 filters no variable-length data), read as bytes like before.
 
 :func:`check_demo` is the check every reader applies to a demo before using it (playback,
 gather, export): the layout, the values, and the states' width against the demo's own model.

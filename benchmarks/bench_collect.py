@@ -12,12 +12,18 @@ Options: ``--task``, ``--steps`` (steps per episode), ``--reps``, ``--episodes``
    (the recording reset reloads the model from its XML, as robosuite's DataCollectionWrapper
    does).
 2. Durability: the time to write one finished episode to its own file with fsync and rename
-   (what happens between two episodes), and to assemble ``demo.hdf5`` from N episode files.
+   (what happens between two episodes), and to assemble ``demo.hdf5`` from N episode files
+   (gather checks every episode file as playback does, then copies it).
+3. Fletcher-32: the same episode written with the checksum filter on every dataset (what the
+   collector does) and without it, alternating file by file, and each file read back and
+   checked (``check_episode_file``, which reads every dataset): the cost per episode of the
+   checksums, as a ratio measured in the same run.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import statistics
 import tempfile
@@ -28,6 +34,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 os.environ.setdefault("PYNPUT_BACKEND", "dummy")
 
+import h5py
 import numpy as np
 
 from robosuite_sa import AssistConfig, SharedAutonomyWrapper, episode
@@ -40,6 +47,7 @@ from robosuite_sa.collection import (
     make_sim_operator,
 )
 from robosuite_sa.collection.episode import episode_path, write_episode
+from robosuite_sa.collection.gather import check_episode_file
 from robosuite_sa.sources import ReplaySource, SimSource
 
 SEED = 7  # every episode of both stacks starts from the same placements
@@ -126,6 +134,51 @@ def recording_work_s(env: object, buffer: EpisodeBuffer, reps: int = 5) -> float
     return best
 
 
+@contextlib.contextmanager
+def no_checksums() -> object:
+    """Write datasets without the Fletcher-32 filter, for the comparison (the collector's
+    own writes always have it)."""
+    real = h5py.Group.create_dataset
+
+    def plain(self: h5py.Group, name: str, *args: object, **kwargs: object) -> object:
+        kwargs["fletcher32"] = False
+        return real(self, name, *args, **kwargs)
+
+    h5py.Group.create_dataset = plain  # type: ignore[method-assign]
+    try:
+        yield
+    finally:
+        h5py.Group.create_dataset = real  # type: ignore[method-assign]
+
+
+def checksum_cost(
+    directory: Path, finished: object, session: dict[str, str], n: int
+) -> dict[str, list[float]]:
+    """Seconds to write and to read back and check one episode, with and without Fletcher-32,
+    alternating (``n`` files each)."""
+    directory.mkdir(parents=True)
+    times: dict[str, list[float]] = {k: [] for k in ("write", "write0", "read", "read0")}
+    sizes: dict[str, int] = {}
+    for index in range(1, 2 * n + 1):
+        checked = index % 2 == 1
+        path = episode_path(directory, index)
+        context = contextlib.nullcontext() if checked else no_checksums()
+        started = time.perf_counter()
+        with context:
+            write_episode(path, finished, session)  # type: ignore[arg-type]
+        times["write" if checked else "write0"].append(time.perf_counter() - started)
+        started = time.perf_counter()
+        check_episode_file(path)
+        times["read" if checked else "read0"].append(time.perf_counter() - started)
+        sizes["checked" if checked else "plain"] = path.stat().st_size
+    with h5py.File(episode_path(directory, 1), "r") as f:
+        assert all(f["episode"][k].fletcher32 for k in f["episode"])
+    with h5py.File(episode_path(directory, 2), "r") as f:
+        assert not any(f["episode"][k].fletcher32 for k in f["episode"])
+    times["size"] = [float(sizes["checked"]), float(sizes["plain"])]
+    return times
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--task", default="Seasoning")
@@ -181,6 +234,7 @@ def main() -> None:
         gather(directory, "all")
         gather_s = time.perf_counter() - started
         demo_mb = (directory / "demo.hdf5").stat().st_size / 2**20
+        fletcher = checksum_cost(Path(tmp) / "fletcher", finished, session, args.episodes)
     env.close()
 
     p, c = statistics.median(plain_step), statistics.median(collect_step)
@@ -210,6 +264,20 @@ def main() -> None:
         f"gather of {args.episodes} episodes into demo.hdf5 ({demo_mb:.1f} MB): "
         f"{gather_s * 1e3:.0f} ms"
     )
+    med = {k: statistics.median(v) * 1e3 for k, v in fletcher.items() if k != "size"}
+    checked_kb, plain_kb = (x / 1024 for x in fletcher["size"])
+    print(f"\nFletcher-32 on every dataset, {args.episodes} episode files each, alternating:")
+    print(
+        f"  write (+ fsync):  {med['write']:.2f} ms with, {med['write0']:.2f} ms without "
+        f"(ratio {med['write'] / med['write0']:.3f}, +{med['write'] - med['write0']:.2f} ms "
+        "per episode)"
+    )
+    print(
+        f"  read and check:   {med['read']:.2f} ms with, {med['read0']:.2f} ms without "
+        f"(ratio {med['read'] / med['read0']:.3f}, +{med['read'] - med['read0']:.2f} ms "
+        "per episode)"
+    )
+    print(f"  file size:        {checked_kb:.0f} kB with, {plain_kb:.0f} kB without")
 
 
 if __name__ == "__main__":

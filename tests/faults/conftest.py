@@ -13,12 +13,9 @@ import shutil
 import subprocess
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any
 
 import pytest
-
-#: Short sim episodes: the scripted operator reaches the green cube in about 25 steps.
-HORIZON = 30
+from fault_helpers import HORIZON
 
 
 def can_mount() -> bool:
@@ -52,29 +49,6 @@ def small_disk(tmp_path: Path) -> Iterator[Callable[[int], Path]]:
         subprocess.run(["umount", "-l", str(target)], check=False)
 
 
-def fill(disk: Path) -> Path:
-    """Fill ``disk`` to its last byte with a ballast file (delete it to free the space)."""
-    ballast = disk / "ballast"
-    chunk = b"\0" * 4096
-    with ballast.open("ab", buffering=0) as fh:
-        try:
-            while True:
-                fh.write(chunk)
-        except OSError:
-            pass
-        try:  # the last partial page
-            while True:
-                fh.write(b"\0")
-        except OSError:
-            pass
-    return ballast
-
-
-def temporary_files(root: Path) -> list[Path]:
-    """Every temporary file (``.*.tmp``) and staging directory left under ``root``."""
-    return sorted(p for p in root.rglob("*") if p.name.endswith(".tmp"))
-
-
 @pytest.fixture(scope="session")
 def reach_episodes(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A collection directory with three short ReachCube sim episodes (kept, gathered)."""
@@ -88,21 +62,3 @@ def reach_episodes(tmp_path_factory: pytest.TempPathFactory) -> Path:
     finally:
         env.close()
     return directory
-
-
-def copy_collection(source: Path, target: Path) -> Path:
-    """A copy of a collection directory without its demo.hdf5 (to be gathered again)."""
-    shutil.copytree(source, target, ignore=shutil.ignore_patterns("demo.hdf5", ".lock"))
-    return target
-
-
-def episode_file(directory: Path, index: int) -> Path:
-    return directory / "episodes" / f"ep_{index:06d}.hdf5"
-
-
-def edit_episode(path: Path, edit: Callable[[Any], None]) -> None:
-    """Open an episode file for writing and apply ``edit`` to its ``episode`` group."""
-    import h5py
-
-    with h5py.File(path, "r+") as f:
-        edit(f["episode"])

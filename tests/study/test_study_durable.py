@@ -142,10 +142,36 @@ def test_ray_on_two_local_cpus_gives_the_pool_csv_even_when_a_worker_is_killed(
 
     try:
         result = run_study(_spec(), progress=False, executor=executor, on_episode=kill_one)
+        ray_started = _ray_processes()
     finally:
         executor.close()
     assert killed and result.executor == "ray"
     assert write_csv(result.rows, tmp_path / "ray.csv").read_text() == reference_csv
+    # the local instance it started ends with it, the raylet's agents included
+    deadline = time.monotonic() + 20
+    while any(map(_running, ray_started)) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert ray_started and not [p for p in ray_started if _running(p)]
+
+
+def _running(pid: int) -> bool:
+    """Alive and no zombie (an orphan's zombie waits for init, holding nothing)."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] not in "ZX"
+    except (OSError, IndexError):
+        return False
+
+
+def _ray_processes() -> list[int]:
+    """Ray's processes below this one (found through /proc)."""
+    found, todo = [], [os.getpid()]
+    while todo:
+        for child in _children(todo.pop()):
+            todo.append(child)
+            command = Path(f"/proc/{child}/cmdline").read_bytes()
+            if b"/ray/" in command or command.startswith(b"ray::"):
+                found.append(child)
+    return found
 
 
 def test_resume_of_a_torn_last_line_drops_it(tmp_path: Path) -> None:

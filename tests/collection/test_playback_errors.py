@@ -138,7 +138,12 @@ def _env_info_of_another_env(f: Any) -> None:
             ["--video"],
             marks=pytest.mark.render,
         ),
-        (lambda f: _xml_that_does_not_load(f["data/demo_1"]), "does not load", []),
+        # its joints are counted before it loads: none, so no state of 60 fits it
+        (
+            lambda f: _xml_that_does_not_load(f["data/demo_1"]),
+            "demo_1: `states` has 60 columns but its `model_file`'s state has 1",
+            [],
+        ),
         (_env_info_of_no_env, "does not make an env robosuite knows ('NoSuchEnv')", []),
         (_env_info_of_another_env, "does not load in the env from `env_info`", []),
     ],

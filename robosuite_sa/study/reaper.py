@@ -19,16 +19,20 @@ import select
 import signal
 import subprocess
 import sys
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 __all__ = ["Reaper", "start_reaper"]
 
 logger = logging.getLogger(__name__)
 
-#: Seconds between two looks at the driver's process tree.
-POLL_S = 0.25
+#: Seconds between two looks at the driver's process tree while Ray starts (its first
+#: ``STARTUP_S`` seconds), then after.
+POLL_S = (0.25, 1.0)
+STARTUP_S = 30.0
 
 
 @dataclass
@@ -91,50 +95,71 @@ def start_reaper(ray_dir: str, timeout_s: float = 30.0) -> Reaper | None:
     return reaper
 
 
-def _family(ray_dir: str, driver: int, tracked: dict[int, float]) -> None:
-    """Add to ``tracked`` (pid: start time) the driver's children that run from ``ray_dir``,
-    and every process below them or below one tracked before (one look at the process table)."""
+def _children(pid: int) -> list[int]:
+    """The children of ``pid``: from ``/proc/PID/task/*/children`` (Linux; one small read per
+    thread), else from psutil's scan of every process."""
     import psutil
 
-    children: dict[int, list[Any]] = {}
-    for process in psutil.process_iter(["ppid", "create_time"]):
-        children.setdefault(process.info["ppid"], []).append(process)
-    me = os.getpid()
-    todo = []
-    for child in children.get(driver, []):
+    tasks = Path(f"/proc/{pid}/task")
+    if tasks.is_dir():
+        found: list[int] = []
         try:
-            if child.pid != me and ray_dir in " ".join(child.cmdline()):
-                todo.append(child)
+            for task in tasks.iterdir():
+                found += [int(c) for c in (task / "children").read_text().split()]
+            return found
+        except OSError:
+            pass  # gone, or no CONFIG_PROC_CHILDREN: ask psutil
+    try:
+        return [c.pid for c in psutil.Process(pid).children()]
+    except psutil.Error:
+        return []
+
+
+def _family(ray_dir: str, driver: int, tracked: dict[int, float]) -> None:
+    """Add to ``tracked`` (pid: start time) the driver's children that run from ``ray_dir``,
+    and every process below them or below one tracked before."""
+    import psutil
+
+    todo = []
+    for pid in _children(driver):
+        if pid == os.getpid() or pid in tracked:
+            continue
+        try:
+            if ray_dir in " ".join(psutil.Process(pid).cmdline()):
+                todo.append(pid)
         except psutil.Error:
             continue
-    todo += [process for pid, started in tracked.items() for process in _same(pid, started)]
+    todo += [pid for pid, started in tracked.items() if _same(pid, started)]
+    seen: set[int] = set()
     while todo:
-        process = todo.pop()
-        if process.info.get("create_time") is None:
+        pid = todo.pop()
+        if pid in seen:
             continue
-        tracked.setdefault(process.pid, process.info["create_time"])
-        todo.extend(children.get(process.pid, []))
+        seen.add(pid)
+        if pid not in tracked:
+            try:
+                tracked[pid] = psutil.Process(pid).create_time()
+            except psutil.Error:
+                continue
+        todo.extend(_children(pid))
 
 
-def _same(pid: int, started: float) -> list[Any]:
-    """``[psutil.Process(pid)]`` if that process still runs (same start time), else []."""
+def _same(pid: int, started: float) -> Any:
+    """``psutil.Process(pid)`` if that process still runs (the same start time), else None."""
     import psutil
 
     try:
         process = psutil.Process(pid)
-        if process.create_time() == started:
-            process.info = {"create_time": started}
-            return [process]
+        return process if process.create_time() == started else None
     except psutil.Error:
-        pass
-    return []
+        return None
 
 
 def _kill(tracked: dict[int, float]) -> int:
     """Kill every tracked process still running; how many were."""
     import psutil
 
-    alive = [p for pid, started in tracked.items() for p in _same(pid, started)]
+    alive = [p for p in (_same(pid, t) for pid, t in tracked.items()) if p is not None]
     for process in alive:
         try:
             process.kill()
@@ -156,8 +181,10 @@ def main(argv: Sequence[str]) -> int:
     sys.stdout.write("following\n")
     sys.stdout.flush()
     stdin = sys.stdin.fileno()
+    started = time.monotonic()
     while True:
-        ready, _, _ = select.select([stdin], [], [], POLL_S)
+        poll = POLL_S[0] if time.monotonic() - started < STARTUP_S else POLL_S[1]
+        ready, _, _ = select.select([stdin], [], [], poll)
         if ready and not os.read(stdin, 4096):
             break  # the pipe's end: the driver closed it or died
         if os.getppid() != driver or not psutil.pid_exists(driver):

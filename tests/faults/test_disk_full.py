@@ -106,13 +106,18 @@ def test_taking_the_collection_lock_on_a_full_disk_exits_74(
 def test_gather_on_a_full_disk_leaves_demo_hdf5_as_it_was(
     small_disk: Callable[[int], Path],
     reach_episodes: Path,
+    monkeypatch: pytest.MonkeyPatch,
     capsys: pytest.CaptureFixture[str],
 ) -> None:
+    import importlib
+
+    gather_module = importlib.import_module("robosuite_sa.collection.gather")  # not gather()
     disk = small_disk(4096)
     directory = copy_collection(reach_episodes, disk / "demos")
     shutil.copy(reach_episodes / "demo.hdf5", directory / "demo.hdf5")
     before = _sha(directory / "demo.hdf5")
-    fill(disk)
+    real = gather_module.atomic_write_hdf5  # the disk fills once the lock is taken
+    monkeypatch.setattr(gather_module, "atomic_write_hdf5", _fill_before_call(1, disk, real))
     assert collect_main(["gather", str(directory)]) == EXIT_NO_SPACE
     err = capsys.readouterr().err
     assert f"no space left on {directory}: cannot write demo.hdf5; demo.hdf5 is unchanged" in err
@@ -137,17 +142,57 @@ def test_a_study_whose_journal_fills_the_disk_exits_74_and_resumes(
 ) -> None:
     disk = small_disk(1024)
     out = disk / "study"
-    with monkeypatch.context() as patch:
-        patch.setattr(StudyJournal, "append", _fill_before_call(2, disk, StudyJournal.append))
+    with monkeypatch.context() as patch:  # full when the first episode is to be recorded
+        patch.setattr(StudyJournal, "append", _fill_before_call(1, disk, StudyJournal.append))
         assert study.main([*STUDY, "--out", str(out)]) == EXIT_NO_SPACE
     err = capsys.readouterr().err
-    assert f"no space left on {out}: 1 of 2 episodes are saved in {out / JOURNAL_FILE}" in err
+    assert f"no space left on {out}: 0 of 2 episodes are saved in {out / JOURNAL_FILE}" in err
     assert f"free some space, then finish it with: robosuite-sa-study --resume {out}" in err
-    assert (out / JOURNAL_FILE).read_text().count("\n") == 1  # the one that fit, whole
+    assert (out / JOURNAL_FILE).read_bytes() == b""  # no torn line
     assert temporary_files(disk) == [] and not (out / "episodes.csv").exists()
     (disk / "ballast").unlink()
     assert study.main(["--resume", str(out), "--no-progress"]) == 0
     assert (out / "episodes.csv").read_text() == study_csv
+
+
+def test_a_record_cut_short_by_a_full_disk_is_cut_off_again(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A line that fits only in part (the disk fills within it): the journal keeps exactly the
+    records before it, and the next append starts on a line of its own."""
+    import errno
+    import json
+
+    from helpers import journal_entry
+
+    from robosuite_sa.errors import DiskFull
+    from robosuite_sa.study.episode import EpisodeTrace
+    from robosuite_sa.study.runner import build_episodes, study_preset
+
+    spec = build_episodes(study_preset("study1", participants=1, tasks=["ReachCube/0"]))[0]
+    row = journal_entry(env_seed=spec.env_seed, operator_seed=spec.operator_seed)["row"]
+    journal = StudyJournal(tmp_path, {"study": "x"}, resume=False)
+    try:
+        journal.append("first", spec, row, EpisodeTrace())
+        size = (tmp_path / JOURNAL_FILE).stat().st_size
+        real_write = os.write
+
+        def half_then_full(fd: int, data: bytes) -> int:
+            if len(data) > 100:  # the record: half of it lands, then the disk is full
+                real_write(fd, data[: len(data) // 2])
+                raise OSError(errno.ENOSPC, "No space left on device")
+            return real_write(fd, data)
+
+        monkeypatch.setattr(os, "write", half_then_full)
+        with pytest.raises(DiskFull, match=f"no space left on {tmp_path}: episode second"):
+            journal.append("second", spec, row, EpisodeTrace())
+        monkeypatch.undo()
+        assert (tmp_path / JOURNAL_FILE).stat().st_size == size
+        journal.append("third", spec, row, EpisodeTrace())
+    finally:
+        journal.close()
+    lines = (tmp_path / JOURNAL_FILE).read_text().splitlines()
+    assert [json.loads(line)["key"] for line in lines] == ["first", "third"]
 
 
 @pytest.mark.sim

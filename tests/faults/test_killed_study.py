@@ -18,8 +18,8 @@ from robosuite_sa.scripts import study
 from robosuite_sa.study.journal import JOURNAL_FILE
 
 REPO = Path(__file__).resolve().parents[2]
-# Three ReachCube episodes of 60 steps: one ends within seconds, the others are still running.
-STUDY = ["study1", "--participants", "1", "--tasks", "ReachCube/0", "--horizon", "60"]
+# Three ReachCube episodes of 40 steps: one ends within seconds, the others are still running.
+STUDY = ["study1", "--participants", "1", "--tasks", "ReachCube/0", "--horizon", "40"]
 
 
 def _start(args: list[str]) -> subprocess.Popen[str]:
@@ -110,7 +110,8 @@ def test_kill_9_of_the_driver_ends_its_workers_and_resume_works_at_once(
     proc = _start([*args, "--out", str(out)])
     try:
         if when == "start-up":  # the pool's workers exist, no episode has finished
-            workers = _wait(lambda: _children(proc.pid), 120, "the pool's workers", proc)
+            _wait(lambda: len(_children(proc.pid)) == 2, 120, "the pool's workers", proc)
+            workers = _children(proc.pid)
         else:
             _wait(
                 lambda: (out / JOURNAL_FILE).exists() and (out / JOURNAL_FILE).stat().st_size,

@@ -20,14 +20,15 @@ from robosuite_sa.study.journal import JOURNAL_FILE, StudyJournal
 from robosuite_sa.study.report import write_csv
 from robosuite_sa.study.runner import build_episodes, run_study, study_preset
 
-# One participant, every default mode (teleop included): episodes long enough to kill a worker
-# in the middle.
-RUN = ["study2", "--participants", "1", "--tasks", "Utensil", "--horizon", "80"]
+# One participant, study1's three modes (teleop included) on one ReachCube layout: cheap
+# episodes, yet the third starts only when one of the first two ends, so a kill as the first
+# finishes lands in the middle of one.
+RUN = ["study1", "--participants", "1", "--tasks", "ReachCube/0", "--horizon", "60"]
 REPO = Path(__file__).resolve().parents[2]
 
 
 def _spec():
-    return study_preset("study2", participants=1, tasks=["Utensil"], horizon=80)
+    return study_preset("study1", participants=1, tasks=["ReachCube/0"], horizon=60)
 
 
 @pytest.fixture(scope="module")
@@ -124,7 +125,7 @@ def test_ctrl_c_or_sigterm_stops_at_once_keeps_the_finished_episodes_and_says_ho
     assert f"robosuite-sa-study --resume {out}" in err and "Traceback" not in err
     lines = (out / JOURNAL_FILE).read_text().splitlines()
     assert 1 <= len(lines) < len(build_episodes(_spec()))
-    assert all(json.loads(line)["row"]["task"] == "Utensil" for line in lines)
+    assert all(json.loads(line)["row"]["task"] == "ReachCube" for line in lines)
     _assert_no_worker_left(proc.pid)
 
 

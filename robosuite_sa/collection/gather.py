@@ -28,7 +28,6 @@ from robosuite_sa.collection.episode import (
     EPISODE_GROUP,
     atomic_write_hdf5,
     list_episode_files,
-    read_session_attrs,
 )
 from robosuite_sa.collection.layout import (
     DEMO_FILE,
@@ -228,8 +227,26 @@ def check_episode_file(path: Path) -> tuple[dict[str, str], bool]:
     """
     import h5py
 
-    attrs = read_session_attrs(path)
     where = f"episode file {path}"
+    try:
+        with h5py.File(path, "r") as f:
+            missing = [k for k in ("env", "env_info") if k not in f.attrs]
+            if EPISODE_GROUP not in f:
+                missing.append(f"group `{EPISODE_GROUP}`")
+            if missing:
+                raise DemoFileError(f"{where} is missing {', '.join(missing)}")
+            attrs = {k: str(v) for k, v in f.attrs.items()}
+            _check_session_json(attrs, where)
+            group = f[EPISODE_GROUP]
+            check_demo(group, where)
+            return attrs, bool(group.attrs["success"])
+    except (OSError, KeyError, RuntimeError) as exc:  # h5py on damaged objects
+        raise DemoFileError(f"{where} is damaged or not HDF5: {exc}") from exc
+
+
+def _check_session_json(attrs: dict[str, str], where: str) -> None:
+    """``env_info`` (and ``env_kwargs``, if there) are JSON objects; ``env_info`` names the
+    env, as playback needs it to."""
     for key in ("env_info", "env_kwargs"):
         if key not in attrs:
             continue
@@ -239,13 +256,6 @@ def check_episode_file(path: Path) -> tuple[dict[str, str], bool]:
             raise DemoFileError(f"{where}: attribute `{key}` is not JSON: {exc}") from None
         if not isinstance(value, dict) or (key == "env_info" and "env_name" not in value):
             raise DemoFileError(f"{where}: attribute `{key}` does not name an env (`env_name`)")
-    try:
-        with h5py.File(path, "r") as f:
-            group = f[EPISODE_GROUP]
-            check_demo(group, where)
-            return attrs, bool(group.attrs["success"])
-    except (OSError, KeyError, RuntimeError) as exc:  # h5py on damaged objects
-        raise DemoFileError(f"{where} is damaged: {exc}") from exc
 
 
 def damaged_episodes(episodes_dir: Path) -> list[tuple[Path, str]]:

@@ -31,6 +31,7 @@ gather, export): the layout, the values, and the states' width against the demo'
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -325,6 +326,7 @@ _JOINT_SIZES = {"free": (7, 6), "ball": (4, 3), "slide": (1, 1), "hinge": (1, 1)
 _GENERATORS = ("include", "composite", "flexcomp", "replicate", "attach", "frame")
 
 
+@functools.lru_cache(maxsize=16)  # the episodes of a session share their model
 def model_state_size(model_file: str) -> int:
     """The size of MuJoCo's flattened state (time, qpos, qvel) of a model's XML.
 

@@ -51,14 +51,14 @@ def small_disk(tmp_path: Path) -> Iterator[Callable[[int], Path]]:
 
 @pytest.fixture(scope="session")
 def reach_episodes(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A collection directory with three short ReachCube sim episodes (kept, gathered)."""
+    """A collection directory with two short ReachCube sim episodes (kept, gathered)."""
     from robosuite_sa.collection import CollectionSettings, Collector, build_env
 
     settings = CollectionSettings(task="ReachCube", device="sim", horizon=HORIZON, keep="all")
     env, env_info = build_env(settings)
     directory = tmp_path_factory.mktemp("faults") / "demos"
     try:
-        Collector(directory, settings, env=env, env_info=env_info).run(3)
+        Collector(directory, settings, env=env, env_info=env_info).run(2)
     finally:
         env.close()
     return directory

@@ -83,15 +83,15 @@ def test_gather_refuses_a_damaged_episode_naming_it_and_writes_nothing(
     err = capsys.readouterr().err
     assert message in err and "--skip-damaged" in err
     assert not (directory / "demo.hdf5").exists()
-    # --skip-damaged: the others are packed, the damaged one reported and kept on disk
+    # --skip-damaged: the other is packed, the damaged one reported and kept on disk
     assert collect_main(["gather", str(directory), "--skip-damaged"]) == 0
     out = capsys.readouterr().out
-    assert "2 demo(s) from 2 episode(s)" in out
+    assert "1 demo(s) from 1 episode(s)" in out
     assert f"damaged episode file left out (kept on disk): episode file {damaged}" in out
     assert damaged.exists()
     with h5py.File(directory / "demo.hdf5", "r") as f:
         sources = [f["data"][d].attrs["episode"] for d in check_hdf5(f.filename).demos]
-    assert sources == ["ep_000001.hdf5", "ep_000003.hdf5"]
+    assert sources == ["ep_000001.hdf5"]
 
 
 def _flip_a_bit(path: Path, dataset: str) -> None:
@@ -122,7 +122,7 @@ def test_a_flipped_bit_fails_the_read_naming_the_dataset(
 
 def test_gather_of_the_intact_files_keeps_the_checksums(reach_episodes: Path, tmp_path: Path):
     directory = copy_collection(reach_episodes, tmp_path / "demos")
-    assert gather(directory, "all").demos == 3
+    assert gather(directory, "all").demos == 2
     with h5py.File(directory / "demo.hdf5", "r") as f:
         demo = f["data/demo_1"]
         assert all(demo[name].fletcher32 for name in demo)

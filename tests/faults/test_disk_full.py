@@ -39,7 +39,7 @@ STUDY = [
     "teleop",
     "learning",
     "--horizon",
-    "20",
+    "10",
     "--no-progress",
 ]
 

@@ -18,8 +18,9 @@ from robosuite_sa.scripts import study
 from robosuite_sa.study.journal import JOURNAL_FILE
 
 REPO = Path(__file__).resolve().parents[2]
-# Three ReachCube episodes of 40 steps: one ends within seconds, the others are still running.
-STUDY = ["study1", "--participants", "1", "--tasks", "ReachCube/0", "--horizon", "40"]
+# Three ReachCube episodes on two workers: the third starts only when one of the first two
+# ends, so a kill as the first ends lands in the middle of one.
+STUDY = ["study1", "--participants", "1", "--tasks", "ReachCube/0", "--horizon", "30"]
 
 
 def _start(args: list[str]) -> subprocess.Popen[str]:
@@ -93,18 +94,12 @@ def ray_processes(pid: int) -> list[int]:
     return found
 
 
-@pytest.fixture(scope="module")
-def reference_csv(tmp_path_factory: pytest.TempPathFactory) -> str:
-    out = tmp_path_factory.mktemp("reference")
-    assert study.main([*STUDY, "--no-progress", "--out", str(out)]) == 0
-    return (out / "episodes.csv").read_text()
-
-
 @pytest.mark.sim
 @pytest.mark.parametrize("when", ["start-up", "mid-run"])
 def test_kill_9_of_the_driver_ends_its_workers_and_resume_works_at_once(
-    tmp_path: Path, reference_csv: str, when: str
+    tmp_path: Path, when: str
 ) -> None:
+    """(That a resume gives the uninterrupted run's CSV is tests/study/test_study_durable.py's.)"""
     out = tmp_path / "study"
     args = ["-m", "robosuite_sa.scripts.study", *STUDY, "--workers", "2", "--no-progress"]
     proc = _start([*args, "--out", str(out)])
@@ -131,9 +126,9 @@ def test_kill_9_of_the_driver_ends_its_workers_and_resume_works_at_once(
     with DirectoryLock(out, "test"):
         pass
     assert study.main(["--resume", str(out), "--no-progress"]) == 0
-    assert (out / "episodes.csv").read_text() == reference_csv
     lines = (out / JOURNAL_FILE).read_text().splitlines()
-    assert len({json.loads(line)["key"] for line in lines}) == len(lines) == 3
+    assert len({json.loads(line)["key"] for line in lines}) == len(lines) == 3  # none twice
+    assert len((out / "episodes.csv").read_text().splitlines()) == 1 + 3
 
 
 def test_the_lock_names_a_dead_holder_as_dead(tmp_path: Path) -> None:

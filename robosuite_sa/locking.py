@@ -22,7 +22,7 @@ from types import TracebackType
 
 from robosuite_sa.errors import RobosuiteSAError, disk_full, is_no_space
 
-__all__ = ["LOCK_FILE", "DirectoryLock", "DirectoryLocked", "lock_holder"]
+__all__ = ["LOCK_FILE", "DirectoryLock", "DirectoryLocked", "lock_holder", "process_alive"]
 
 logger = logging.getLogger(__name__)
 
@@ -52,7 +52,7 @@ def lock_holder(directory: str | Path) -> str:
     if not pid.isdigit():
         return "another process"
     holder = f"pid {pid}" + (f" ({purpose})" if purpose else "")
-    if not _alive(int(pid)):
+    if not process_alive(int(pid)):
         return (
             f"another process: the lock file names {holder}, which no longer runs, so a "
             f"process it started holds the lock (`fuser {Path(directory) / LOCK_FILE}` names it)"
@@ -60,7 +60,8 @@ def lock_holder(directory: str | Path) -> str:
     return holder
 
 
-def _alive(pid: int) -> bool:
+def process_alive(pid: int) -> bool:
+    """Whether process ``pid`` exists (a zombie counts; another user's does too)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:

@@ -34,6 +34,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
 
 from robosuite_sa.errors import InvalidConfig, RobosuiteSAError, unknown_name
+from robosuite_sa.locking import process_alive
 from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace, run_episode
 
 __all__ = [
@@ -100,20 +101,22 @@ def cap_workers(workers: int, *, force: bool = False) -> int:
     return workers
 
 
-def _worker_init(parent: int) -> None:
+def _worker_init(driver: int) -> None:
     # The parent handles Ctrl-C and SIGTERM and then ends the workers itself: no traceback from
     # every worker, no wait for their episodes.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     threading.Thread(
-        target=_exit_with_parent, args=(parent,), name="exit-with-parent", daemon=True
+        target=_exit_with_parent, args=(driver,), name="exit-with-parent", daemon=True
     ).start()
 
 
-def _exit_with_parent(parent: int) -> None:
-    """End this worker once ``parent`` is no longer its parent (it died, even by kill -9):
-    a worker of a dead pool would wait on its pipe forever."""
-    while os.getppid() == parent:
+def _exit_with_parent(driver: int) -> None:
+    """End this worker once the process that started the pool (``driver``) is gone, even by
+    kill -9: a worker of a dead pool would wait on its pipe forever. Its parent is the driver
+    with the ``fork`` start method, a fork server with the others: either going is enough."""
+    parent = os.getppid()
+    while os.getppid() == parent and process_alive(driver):
         time.sleep(ORPHAN_POLL_S)
     os._exit(1)
 

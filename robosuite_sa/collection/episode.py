@@ -42,6 +42,7 @@ __all__ = [
     "interrupts_deferred",
     "list_episode_files",
     "read_session_attrs",
+    "session_attrs_of",
     "write_episode",
 ]
 
@@ -256,15 +257,26 @@ def read_session_attrs(path: Path) -> dict[str, str]:
     """
     try:
         with h5py.File(path, "r") as f:
-            missing = [k for k in ("env", "env_info") if k not in f.attrs]
-            if EPISODE_GROUP not in f:
-                missing.append(f"group `{EPISODE_GROUP}`")
-            if missing:
-                raise DemoFileError(f"episode file {path} is missing {', '.join(missing)}")
+            attrs = session_attrs_of(f, f"episode file {path}")
             check_demo_group(f[EPISODE_GROUP], f"episode file {path}")
-            return {k: str(v) for k, v in f.attrs.items()}
+            return attrs
     except OSError as exc:
         raise DemoFileError(f"episode file {path} is not a readable HDF5 file: {exc}") from exc
+
+
+def session_attrs_of(f: Any, where: str) -> dict[str, str]:
+    """The session attributes of an open episode file, after checking that it has ``env``,
+    ``env_info`` and the ``episode`` group.
+
+    Raises:
+        DemoFileError: naming ``where`` and what is missing.
+    """
+    missing = [k for k in ("env", "env_info") if k not in f.attrs]
+    if EPISODE_GROUP not in f:
+        missing.append(f"group `{EPISODE_GROUP}`")
+    if missing:
+        raise DemoFileError(f"{where} is missing {', '.join(missing)}")
+    return {k: str(v) for k, v in f.attrs.items()}
 
 
 class EpisodeBuffer:

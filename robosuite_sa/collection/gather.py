@@ -28,6 +28,7 @@ from robosuite_sa.collection.episode import (
     EPISODE_GROUP,
     atomic_write_hdf5,
     list_episode_files,
+    session_attrs_of,
 )
 from robosuite_sa.collection.layout import (
     DEMO_FILE,
@@ -230,12 +231,7 @@ def check_episode_file(path: Path) -> tuple[dict[str, str], bool]:
     where = f"episode file {path}"
     try:
         with h5py.File(path, "r") as f:
-            missing = [k for k in ("env", "env_info") if k not in f.attrs]
-            if EPISODE_GROUP not in f:
-                missing.append(f"group `{EPISODE_GROUP}`")
-            if missing:
-                raise DemoFileError(f"{where} is missing {', '.join(missing)}")
-            attrs = {k: str(v) for k, v in f.attrs.items()}
+            attrs = session_attrs_of(f, where)
             _check_session_json(attrs, where)
             group = f[EPISODE_GROUP]
             check_demo(group, where)

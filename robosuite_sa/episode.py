@@ -22,6 +22,13 @@ Seeding and reset: with ``reset=True`` (the default) the loop reseeds the env wi
 ``env.reseed(seed)`` when a seed is given, resets the wrapper, then starts the source. With
 ``reset=False`` the caller has reset the wrapper itself (to look at the first state: the
 demo's first frame, the study's first position); the loop only starts the source.
+
+Pacing (``rate_hz``, the interactive apps): every step has a deadline, one period after the
+one before, and starts there; the time until it is the loop's own, and ``idle(deadline)`` is
+called in it when given (the live window, :class:`~robosuite_sa.render.live.LiveView`, shows
+frames there) instead of a sleep. A step that starts more than a period late does not make
+the next ones hurry: the schedule restarts from it. While steps start late the loop logs a
+warning, at most every few seconds.
 """
 
 from __future__ import annotations
@@ -39,9 +46,14 @@ from robosuite_sa.checks import check_number
 from robosuite_sa.errors import InvalidConfig
 from robosuite_sa.sources import ActionSource
 
-__all__ = ["Ended", "EpisodeResult", "StepRecord", "run"]
+__all__ = ["ON_TIME_S", "Ended", "EpisodeResult", "StepRecord", "run"]
 
 logger = logging.getLogger(__name__)
+
+ON_TIME_S = 0.005
+"""A paced step is on time when it starts at most this many seconds after its deadline."""
+WARN_EVERY_S = 5.0
+"""Seconds between two warnings that the paced loop is falling behind."""
 
 Ended = Literal["success", "done", "horizon", "save", "discard", "quit"]
 """Why an episode ended: the first three by the loop, the others by the source."""
@@ -76,6 +88,15 @@ class EpisodeResult:
     step_busy_s: tuple[float, ...] = ()
     """Per step, the seconds spent asking the source, stepping and in ``on_step``, without
     the wait of the pacing (teleop reports what rate the loop could keep)."""
+    step_late_s: tuple[float, ...] = ()
+    """Per step, how many seconds after its deadline it started (0 unpaced)."""
+    elapsed_s: float = 0.0
+    """Seconds from the first step's start to the last step's end."""
+
+    @property
+    def on_time_steps(self) -> int:
+        """Steps that started at most :data:`ON_TIME_S` after their deadline."""
+        return sum(late <= ON_TIME_S for late in self.step_late_s)
 
 
 def run(
@@ -88,6 +109,7 @@ def run(
     success_hold: int | None = 0,
     rate_hz: float | None = None,
     on_step: Callable[[StepRecord], None] | None = None,
+    idle: Callable[[float], None] | None = None,
 ) -> EpisodeResult:
     """Run one episode; see the module docstring for when it ends.
 
@@ -104,6 +126,9 @@ def run(
             does not end the episode.
         rate_hz: pace the loop to this many steps per second (None: as fast as it goes).
         on_step: called after every step with its :class:`StepRecord`.
+        idle: called before every step with its deadline (a ``time.perf_counter()`` time;
+            now when unpaced), in place of the pacing's sleep; it returns by the deadline
+            (the live window publishes the state and shows frames there).
 
     Raises:
         InvalidConfig: for a horizon below 1, a negative ``success_hold``, a rate not above 0,
@@ -116,13 +141,15 @@ def run(
         wrapper.reset()
     source.start()
     shows_belief = bool(wrapper.config.shows_belief)
-    period = 1.0 / rate_hz if rate_hz else 0.0
+    pacer = _Pacer(rate_hz, idle)
     success, busy = _Success(success_hold), list[float]()
     ended: Ended = "horizon"
+    first = time.perf_counter()
     while horizon is None or len(busy) < horizon:
-        started = time.perf_counter()
+        started = pacer.wait()
         action = source.action(wrapper.hud_state() if shows_belief else None)
         if action is None:
+            pacer.late.pop()  # no step started
             ended = source.end_reason()
             break
         phase, intended = wrapper.task_phase, wrapper.intended_goal
@@ -134,9 +161,63 @@ def run(
         if held or done:
             ended = "success" if held else "done"
             break
-        if period > busy[-1]:
-            time.sleep(period - busy[-1])
-    return EpisodeResult(len(busy), success.seen, ended, tuple(busy))
+    elapsed = time.perf_counter() - first
+    return EpisodeResult(
+        len(busy), success.seen, ended, tuple(busy), tuple(pacer.late), elapsed if busy else 0.0
+    )
+
+
+class _Pacer:
+    """Starts each step at its deadline (the first at once, then one period after the one
+    before), spending the time until it in ``idle``; warns while steps start late."""
+
+    def __init__(self, rate_hz: float | None, idle: Callable[[float], None] | None) -> None:
+        self.period = 1.0 / rate_hz if rate_hz else 0.0
+        self.idle = idle
+        self.late: list[float] = []
+        self._deadline: float | None = None
+        self._window_start = 1  # index of the first step the next warning counts
+        self._warned_at = 0.0  # the start of the step before that one
+
+    def wait(self) -> float:
+        """Wait for the next step's deadline; returns the time the step starts."""
+        now = time.perf_counter()
+        if self._deadline is None or not self.period:
+            self._deadline = now
+        deadline = self._deadline
+        if self.idle is not None:
+            self.idle(deadline)
+        else:
+            left = deadline - time.perf_counter()
+            if left > 0:
+                time.sleep(left)
+        started = time.perf_counter()
+        late = max(started - deadline, 0.0)
+        self.late.append(late)
+        # Late by more than a period: restart the schedule here rather than hurry.
+        self._deadline = (started if late > self.period else deadline) + self.period
+        if len(self.late) == 1:
+            self._warned_at = started
+        elif self.period:
+            self._warn_if_behind(started)
+        return started
+
+    def _warn_if_behind(self, now: float) -> None:
+        if now - self._warned_at < WARN_EVERY_S:
+            return
+        window = self.late[self._window_start :]
+        behind = sum(late > ON_TIME_S for late in window)
+        if behind:
+            logger.warning(
+                "the control loop is falling behind: %d of the last %d steps started more "
+                "than %.0f ms late (%.1f steps/s of %.0f)",
+                behind,
+                len(window),
+                ON_TIME_S * 1e3,
+                len(window) / (now - self._warned_at),
+                1.0 / self.period,
+            )
+        self._warned_at, self._window_start = now, len(self.late)
 
 
 class _Success:

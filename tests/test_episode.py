@@ -151,14 +151,96 @@ def test_reseed_reset_and_start_happen_as_asked() -> None:
     assert wrapper.seeds == [11] and wrapper.resets == 2 and source.starts == 3
 
 
-def test_pacing_waits_out_the_period(monkeypatch: pytest.MonkeyPatch) -> None:
-    waits: list[float] = []
-    monkeypatch.setattr(episode.time, "sleep", waits.append)
-    episode.run(FakeWrapper(), Scripted(), horizon=3, rate_hz=20.0)
-    assert len(waits) == 3 and all(0.0 < w <= 0.05 for w in waits)
-    waits.clear()
-    episode.run(FakeWrapper(), Scripted(), horizon=3)  # unpaced
-    assert waits == []
+class FakeClock:
+    """``time.perf_counter`` and ``time.sleep`` of the episode module, on a clock that moves
+    only when the loop sleeps or a step spends time (``busy``: seconds per step, in order)."""
+
+    def __init__(self, monkeypatch: pytest.MonkeyPatch, busy: Sequence[float] = ()) -> None:
+        self.now = 100.0
+        self.busy = list(busy)
+        self.sleeps: list[float] = []
+        monkeypatch.setattr(episode.time, "perf_counter", lambda: self.now)
+        monkeypatch.setattr(episode.time, "sleep", self.sleep)
+
+    def sleep(self, seconds: float) -> None:
+        self.sleeps.append(seconds)
+        self.now += seconds
+
+    def wrapper(self) -> FakeWrapper:
+        clock = self
+
+        class Busy(FakeWrapper):
+            def step(self, action: Any) -> tuple[None, float, bool, dict[str, Any]]:
+                clock.now += clock.busy.pop(0) if clock.busy else 0.0
+                return super().step(action)
+
+        return Busy()
+
+
+def test_paced_steps_start_at_their_deadlines(monkeypatch: pytest.MonkeyPatch) -> None:
+    clock = FakeClock(monkeypatch, busy=[0.01, 0.02, 0.01])
+    starts: list[float] = []
+    episode.run(
+        clock.wrapper(),
+        Scripted(),
+        horizon=3,
+        rate_hz=20.0,
+        on_step=lambda _: starts.append(clock.now),
+    )
+    # Step k ends at its deadline 100 + 0.05 k plus its busy time: the wait fills the period.
+    np.testing.assert_allclose(starts, [100.01, 100.07, 100.11])
+    np.testing.assert_allclose(clock.sleeps, [0.04, 0.03])
+    clock.sleeps.clear()
+    episode.run(clock.wrapper(), Scripted(), horizon=3)  # unpaced
+    assert clock.sleeps == []
+
+
+def test_a_late_step_neither_delays_nor_hurries_the_schedule(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # Step 1 overruns by 20 ms: step 2 starts at once, 20 ms late, and step 3 on its deadline.
+    clock = FakeClock(monkeypatch, busy=[0.07, 0.01, 0.01, 0.01])
+    result = episode.run(clock.wrapper(), Scripted(), horizon=4, rate_hz=20.0)
+    np.testing.assert_allclose(result.step_late_s, [0.0, 0.02, 0.0, 0.0], atol=1e-12)
+    assert result.on_time_steps == 3
+    np.testing.assert_allclose(result.elapsed_s, 0.16)  # 3 periods and the last step's busy
+    # Overrunning by more than a period (130 ms): the schedule restarts from the late step.
+    clock = FakeClock(monkeypatch, busy=[0.18, 0.01, 0.01])
+    result = episode.run(clock.wrapper(), Scripted(), horizon=3, rate_hz=20.0)
+    np.testing.assert_allclose(result.step_late_s, [0.0, 0.13, 0.0], atol=1e-12)
+
+
+def test_idle_gets_each_deadline_in_place_of_the_sleep(monkeypatch: pytest.MonkeyPatch) -> None:
+    clock = FakeClock(monkeypatch, busy=[0.01, 0.01, 0.01])
+    deadlines: list[float] = []
+
+    def idle(until: float) -> None:
+        deadlines.append(until)
+        clock.now = max(clock.now, until - 0.002)  # returns a little early: the loop waits
+
+    episode.run(clock.wrapper(), Scripted(), horizon=3, rate_hz=20.0, idle=idle)
+    np.testing.assert_allclose(deadlines, [100.0, 100.05, 100.1])
+    np.testing.assert_allclose(clock.sleeps, [])  # the idle hook spent the time, not sleep
+    deadlines.clear()
+    episode.run(clock.wrapper(), Scripted(n=2), horizon=None, idle=idle)  # unpaced: now
+    assert len(deadlines) == 3  # before each of the two steps and before the source's end
+
+
+def test_falling_behind_is_warned_about(
+    monkeypatch: pytest.MonkeyPatch, caplog: pytest.LogCaptureFixture
+) -> None:
+    clock = FakeClock(monkeypatch, busy=[0.06] * 200)  # every step over the 50 ms period
+    with caplog.at_level("WARNING", logger="robosuite_sa.episode"):
+        result = episode.run(clock.wrapper(), Scripted(), horizon=200, rate_hz=20.0)
+    assert result.on_time_steps == 1
+    warnings = [r.getMessage() for r in caplog.records]
+    assert len(warnings) == 2  # every 5 s of the 12 s run
+    assert "falling behind" in warnings[0] and "16.7 steps/s of 20" in warnings[0]
+    caplog.clear()
+    clock = FakeClock(monkeypatch, busy=[0.01] * 200)
+    with caplog.at_level("WARNING", logger="robosuite_sa.episode"):
+        episode.run(clock.wrapper(), Scripted(), horizon=200, rate_hz=20.0)
+    assert not caplog.records
 
 
 @pytest.mark.parametrize(

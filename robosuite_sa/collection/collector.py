@@ -66,6 +66,7 @@ from robosuite_sa.collection.settings import (
     write_json_durably,
 )
 from robosuite_sa.errors import InvalidConfig
+from robosuite_sa.render.live import live_view
 from robosuite_sa.render.window import Window
 from robosuite_sa.sources import (
     ActionSource,
@@ -205,8 +206,9 @@ class Collector:
         self.wrapper = SharedAutonomyWrapper(
             self.recorder, self.assist_config, belief_listeners=listeners
         )
-        if want_window:
-            self._display = Window(settings.size, f"robosuite-sa collect: {settings.task}")
+        if want_window:  # the window shows the latest state, drawn off the control loop
+            window = Window(settings.size, f"robosuite-sa collect: {settings.task}")
+            self._display = live_view(self.wrapper, window, camera=settings.camera)
         self._write_manifest()
         existing = list_episode_files(self.episodes_dir)
         self.next_index = (existing[-1][0] + 1) if existing else 1
@@ -282,8 +284,6 @@ class Collector:
 
         def record(step: episode_loop.StepRecord) -> None:
             buffer.record(step.action, step.phase, step.intended_goal, step.reward, step.info)
-            if self._display is not None:
-                self._display.show(self.wrapper.render_frame(self.settings.camera, *self._size))
 
         result = episode_loop.run(
             self.wrapper,
@@ -293,7 +293,10 @@ class Collector:
             success_hold=self.settings.success_hold,
             rate_hz=self.max_fr,
             on_step=record,
+            idle=self._display.idle if self._display is not None else None,
         )
+        if self._display is not None:
+            self._display.flush()  # the episode's last state stays on screen
         reason: EndReason = result.ended if result.ended in ("discard", "quit") else "save"
         if reason != "save" or result.steps == 0:
             return EpisodeOutcome(
@@ -315,10 +318,6 @@ class Collector:
             operator=self.source.operator,
             seed=seed,
         )
-
-    @property
-    def _size(self) -> tuple[int, int]:
-        return self.settings.size, self.settings.size
 
     def save(self, episode: Episode) -> Path:
         """Write ``episode`` durably as the next episode file."""
@@ -415,6 +414,7 @@ class Collector:
         try:
             if self._display is not None:
                 self._display.close()
+                self._display.window.close()
             if self.env is not None:
                 self.env.close()
         finally:

@@ -33,10 +33,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 __all__ = [
+    "adopt_render_context",
     "cheap_model_settings",
     "cheap_scene_settings",
     "offscreen_context",
     "rebuild_context",
+    "release_current",
     "release_offscreen_context",
     "render",
     "render_in_own_context",
@@ -95,6 +97,44 @@ def use_cheap_settings(sim: Any) -> Any:
         logger.debug("offscreen render context rebuilt with offsamples=0")
     cheap_scene_settings(sim)
     return ctx
+
+
+def release_current(gl_ctx: Any) -> None:
+    """Leave ``gl_ctx`` current nowhere on the calling thread, so another can make it current.
+
+    EGL refuses a context current on another thread (``EGL_BAD_ACCESS``); GLFW's contexts
+    are made on the main thread and may be used on another once released there. OSMesa has
+    no such rule: nothing to do.
+    """
+    module = type(gl_ctx).__module__
+    if "egl" in module:
+        from robosuite.renderers.context import egl_context
+
+        egl = egl_context.EGL
+        egl.eglMakeCurrent(
+            egl_context.EGL_DISPLAY, egl.EGL_NO_SURFACE, egl.EGL_NO_SURFACE, egl.EGL_NO_CONTEXT
+        )
+    elif "glfw" in module:
+        import glfw
+
+        glfw.make_context_current(None)
+
+
+def adopt_render_context(ctx: Any, sim: Any) -> None:
+    """Move the offscreen render context ``ctx`` onto ``sim`` (another model), keeping its GL
+    context: the old model's ``MjrContext`` is freed and one for ``sim``'s model made.
+
+    On the thread ``ctx``'s GL context may be current on.
+    """
+    ctx.gl_ctx.make_current()
+    ctx.con.free()
+    old = ctx.sim
+    ctx.sim, ctx.model, ctx.data = sim, sim.model, sim.data
+    ctx.scn = mujoco.MjvScene(sim.model._model, maxgeom=ctx.scn.maxgeom)
+    ctx._set_mujoco_context_and_buffers()
+    sim._render_context_offscreen = ctx
+    if old is not sim and getattr(old, "_render_context_offscreen", None) is ctx:
+        old._render_context_offscreen = None
 
 
 def release_offscreen_context(sim: Any) -> None:

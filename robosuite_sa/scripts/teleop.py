@@ -4,6 +4,10 @@ A pygame window shows the offscreen camera with the belief overlay (in the modes
 it) while the pad drives the robot in real time at the control rate. Start resets the
 episode, Back quits. Keyboard fallback (``--device keyboard``): arrows move in x/y, W/S up and
 down, Q/E turn yaw, Space toggles the gripper, R resets, Esc quits.
+
+The control loop keeps the control rate whatever drawing costs: the window is a
+:class:`~robosuite_sa.render.live.LiveView`, drawn in a thread of its own from snapshots of
+the state and shown between steps, dropping frames when the machine is short of time.
 """
 
 from __future__ import annotations
@@ -18,7 +22,8 @@ from typing import Any, Protocol, runtime_checkable
 from robosuite_sa import AssistConfig, SharedAutonomyWrapper, episode
 from robosuite_sa.checks import has_display
 from robosuite_sa.devices import Gamepad, GamepadNotFound, KeyboardInput
-from robosuite_sa.render.window import Window, show_frame
+from robosuite_sa.render.live import LiveStats, LiveView, live_view
+from robosuite_sa.render.window import Window
 from robosuite_sa.scripts._common import (
     SessionConfig,
     add_session_arguments,
@@ -60,14 +65,46 @@ class LoopStats:
     resets: int
     control_freq: float
     mean_busy_s: float
-    """Mean time per step spent stepping, rendering and drawing (without the wait)."""
+    """Mean time per step spent stepping and recording (without the pacing's wait)."""
     late_steps: int
     """Steps whose busy time exceeded the control period."""
+    elapsed_s: float = 0.0
+    """Seconds the steps took, pacing included (resets excluded)."""
+    on_time_steps: int = 0
+    """Steps that started within :data:`robosuite_sa.episode.ON_TIME_S` of their deadline."""
+    display: LiveStats | None = None
+    """What the window did (None without one)."""
 
     @property
     def max_rate_hz(self) -> float:
         """The control rate the loop could sustain."""
         return 1.0 / self.mean_busy_s if self.mean_busy_s > 0 else float("inf")
+
+    @property
+    def achieved_hz(self) -> float:
+        """Steps per second the loop ran at."""
+        return self.steps / self.elapsed_s if self.elapsed_s > 0 else 0.0
+
+    @property
+    def on_time_share(self) -> float:
+        """The share of steps that started on time (1 with no steps)."""
+        return self.on_time_steps / self.steps if self.steps else 1.0
+
+    def summary(self) -> str:
+        """One line for the log: the rate achieved, steps on time, the display's rate."""
+        line = (
+            f"{self.steps} steps, {self.resets} resets: {self.achieved_hz:.1f} steps/s of "
+            f"{self.control_freq:.0f} Hz, {100 * self.on_time_share:.1f} % on time; the loop "
+            f"is busy {1e3 * self.mean_busy_s:.1f} ms per step (it could sustain "
+            f"{self.max_rate_hz:.0f} Hz)"
+        )
+        if self.display is not None:
+            shown = self.display
+            line += (
+                f"; window {shown.display_fps:.1f} frames/s ({shown.rendered} drawn of "
+                f"{shown.published} states, {1e3 * shown.render_s:.0f} ms each)"
+            )
+        return line
 
 
 @runtime_checkable
@@ -90,31 +127,29 @@ class GamepadInput(GamepadSource):
 def run_loop(
     wrapper: Any,
     source: InputSource,
-    surface: Any,
+    view: LiveView | None,
     *,
-    camera: str,
-    size: int,
     max_steps: int | None = None,
     realtime: bool = True,
 ) -> LoopStats:
-    """Step, render and show until the operator quits (or ``max_steps``), episode after
-    episode of :func:`robosuite_sa.episode.run`: a discard (Start, R) resets the episode.
+    """Step and show until the operator quits (or ``max_steps``), episode after episode of
+    :func:`robosuite_sa.episode.run`: a discard (Start, R) resets the episode.
+
+    The window shows the latest state between steps (``view.idle``) and the last one when
+    the loop ends (``view.flush``).
 
     Args:
         wrapper: a reset :class:`~robosuite_sa.wrappers.SharedAutonomyWrapper`.
         source: where the actions come from.
-        surface: the pygame display surface to draw on.
-        camera: camera to show.
-        size: frame width and height in pixels.
+        view: the window (:func:`~robosuite_sa.render.live.live_view` of ``wrapper``), or
+            None to show nothing.
         max_steps: stop after this many control steps (tests, benchmarks).
-        realtime: wait out each control period (off: run as fast as possible).
+        realtime: pace the steps at the env's control rate (off: as fast as possible).
     """
     control_freq = float(wrapper.env.control_freq)
     busy: list[float] = []
-    resets = 0
-
-    def show(step: episode.StepRecord) -> None:
-        show_frame(surface, wrapper.render_frame(camera, size, size))
+    elapsed, on_time, resets = 0.0, 0, 0
+    idle = view.idle if view is not None else None
 
     reset = False  # the caller reset the wrapper; later episodes follow a discard
     while not source.quit_requested and (max_steps is None or len(busy) < max_steps):
@@ -125,13 +160,17 @@ def run_loop(
             reset=reset,
             success_hold=None,  # teleop goes on after success until the operator resets
             rate_hz=control_freq if realtime else None,
-            on_step=show,
+            idle=idle,
         )
         busy.extend(result.step_busy_s)
+        elapsed += result.elapsed_s
+        on_time += result.on_time_steps
         if result.ended != "discard":
             break
         resets += 1
         reset = True
+    if view is not None:
+        view.flush()
     period = 1.0 / control_freq
     return LoopStats(
         steps=len(busy),
@@ -139,6 +178,9 @@ def run_loop(
         control_freq=control_freq,
         mean_busy_s=sum(busy) / max(len(busy), 1),
         late_steps=sum(b > period for b in busy),
+        elapsed_s=elapsed,
+        on_time_steps=on_time,
+        display=view.stats() if view is not None else None,
     )
 
 
@@ -173,15 +215,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         env, AssistConfig.preset(cfg.preset, cfg.mode), belief_listeners=listeners
     )
     wrapper.reset()
-    stats = run_loop(wrapper, source, window.surface, camera=cfg.camera, size=cfg.size)
-    logger.info(
-        "%d steps, %d resets; the loop could sustain %.0f Hz (control rate %.0f Hz)",
-        stats.steps,
-        stats.resets,
-        stats.max_rate_hz,
-        stats.control_freq,
-    )
-    window.close()
+    view = live_view(wrapper, window, camera=cfg.camera)
+    try:
+        stats = run_loop(wrapper, source, view)
+    finally:
+        view.close()
+        window.close()
+    logger.info("%s", stats.summary())
     env.close()
     return 0
 

@@ -1,4 +1,5 @@
-"""robosuite-sa-teleop: the display check, and its loop run headless."""
+"""robosuite-sa-teleop: the display check, and its loop run headless (SDL's dummy driver; the
+window on a real X server: tests/test_window.py)."""
 
 from __future__ import annotations
 
@@ -9,6 +10,8 @@ from helpers import make_env
 
 import robosuite_sa  # noqa: F401
 from robosuite_sa import AssistConfig, SharedAutonomyWrapper
+from robosuite_sa.render.live import live_view
+from robosuite_sa.render.window import Window
 from robosuite_sa.scripts import teleop
 
 pytestmark = pytest.mark.usefixtures("quit_pygame")
@@ -36,16 +39,15 @@ def wrapper():
 @pytest.mark.sim
 @pytest.mark.render
 def test_keyboard_loop_moves_the_robot_and_resets(wrapper) -> None:
-    pygame.display.init()
-    surface = pygame.display.set_mode((64, 64))
+    window = Window(64, "test")
+    surface = window.surface
     wrapper.reset()
+    view = live_view(wrapper, window, camera="frontview")
     keys = teleop.KeyboardInput(wrapper.env.action_dim)
     keys.process_event(pygame.event.Event(pygame.KEYDOWN, key=pygame.K_UP))
     start = wrapper.env.eef_pos()
     first = wrapper.render_frame("frontview", 64, 64)
-    stats = teleop.run_loop(
-        wrapper, keys, surface, camera="frontview", size=64, max_steps=10, realtime=False
-    )
+    stats = teleop.run_loop(wrapper, keys, view, max_steps=10, realtime=False)
     assert stats.steps == 10
     assert wrapper.env.eef_pos()[0] - start[0] > 0.02  # Up moves +x
     # The window shows the camera at the last step: the same frame a render of that state
@@ -57,12 +59,11 @@ def test_keyboard_loop_moves_the_robot_and_resets(wrapper) -> None:
     # Through SDL's queue, as in the app: the loop reads it after start().
     pygame.event.post(pygame.event.Event(pygame.KEYUP, key=pygame.K_UP))
     pygame.event.post(pygame.event.Event(pygame.KEYDOWN, key=pygame.K_r))
-    stats = teleop.run_loop(
-        wrapper, keys, surface, camera="frontview", size=64, max_steps=2, realtime=False
-    )
+    stats = teleop.run_loop(wrapper, keys, view, max_steps=2, realtime=False)
     assert stats.resets == 1
     keys.process_event(pygame.event.Event(pygame.KEYDOWN, key=pygame.K_ESCAPE))
     assert keys.action() is None and keys.quit_requested
+    view.close()
 
 
 @pytest.mark.sim
@@ -70,16 +71,12 @@ def test_keyboard_loop_moves_the_robot_and_resets(wrapper) -> None:
 def test_gamepad_loop_through_the_sdl_virtual_pad(wrapper) -> None:
     from robosuite_sa.devices import Gamepad, VirtualPad
 
-    pygame.display.init()
-    surface = pygame.display.set_mode((64, 64))
     wrapper.reset()
-    with VirtualPad() as pad:
+    with VirtualPad() as pad, live_view(wrapper, Window(64, "test"), camera="frontview") as view:
         source = teleop.GamepadInput(wrapper.env, Gamepad(wrapper.env))
         pad.set_stick("left", 0.0, 1.0)
         start = wrapper.env.eef_pos()
-        stats = teleop.run_loop(
-            wrapper, source, surface, camera="frontview", size=64, max_steps=8, realtime=False
-        )
+        stats = teleop.run_loop(wrapper, source, view, max_steps=8, realtime=False)
         assert stats.steps == 8
         moved = wrapper.env.eef_pos() - start
         assert np.linalg.norm(moved) > 0.02
@@ -94,8 +91,6 @@ def test_gamepad_loop_through_the_sdl_virtual_pad(wrapper) -> None:
             return read(hud)
 
         source.action = press_back_after_three
-        stats = teleop.run_loop(
-            wrapper, source, surface, camera="frontview", size=64, max_steps=50, realtime=False
-        )
+        stats = teleop.run_loop(wrapper, source, view, max_steps=50, realtime=False)
         assert source.quit_requested
         assert stats.steps == 2 and stats.resets == 0

@@ -4,7 +4,8 @@ Run: ``python benchmarks/bench_wrapper.py [--steps 400] [--compare DIR] [--only-
 (prints figures; asserts nothing). ``--compare DIR`` also times ``render_frame`` of another
 checkout (e.g. main), in alternating fresh processes of the same run.
 Targets (issue #5): wrapped/raw step time <= 1.03 without rendering; overlay draw <= 1 ms
-at 512x512; ``render_frame`` >= 30 frames/s at 256x256; the teleop loop keeps 20 Hz at 256.
+at 512x512; ``render_frame`` >= 30 frames/s at 256x256; the teleop loop keeps 20 Hz at 256
+(issue #21: >= 99 % of its steps on time, the window drawn off the loop).
 """
 
 from __future__ import annotations
@@ -193,28 +194,29 @@ def bench_render(compare: str | None, rounds: int = 2) -> None:
             print(f"render_frame 256 {key:5s} fps, this / [{other}]: {this / that:6.2f}")
 
 
-def bench_teleop_loop(steps: int = 60) -> None:
-    import pygame
-
+def bench_teleop_loop(steps: int = 100) -> None:
+    """Teleop's own loop at 256x256 with its live window (SDL's dummy driver), paced at the
+    control rate: the rate it keeps, its steps on time, the window's frame rate
+    (``bench_realtime.py`` measures it at 512 and 256, idle and loaded, with latency)."""
     from robosuite_sa.devices import Gamepad, VirtualPad
+    from robosuite_sa.render.live import live_view
+    from robosuite_sa.render.window import Window
     from robosuite_sa.scripts.teleop import GamepadInput, run_loop
 
     wrapper = SharedAutonomyWrapper(make(offscreen=True), AssistConfig.paper("aligned"))
     wrapper.reset()
-    pygame.display.init()
-    surface = pygame.display.set_mode((256, 256))
-    with VirtualPad() as pad:
+    window = Window(256, "bench_wrapper")
+    with VirtualPad() as pad, live_view(wrapper, window, camera="frontview") as view:
         source = GamepadInput(wrapper.env, Gamepad(wrapper.env))
         pad.set_stick("left", 0.3, 0.5)
-        stats = run_loop(
-            wrapper, source, surface, camera="frontview", size=256, max_steps=steps, realtime=False
-        )
-    pygame.quit()
-    keeps = "yes" if stats.max_rate_hz >= stats.control_freq else "NO"
+        stats = run_loop(wrapper, source, view, max_steps=steps, realtime=True)
+    window.close()
+    keeps = "yes" if stats.on_time_share >= 0.99 else "NO"
     print(
-        f"teleop loop at 256x256     {stats.mean_busy_s * 1e3:7.1f} ms busy per step -> "
-        f"{stats.max_rate_hz:.0f} Hz possible; keeps {stats.control_freq:.0f} Hz: {keeps} "
-        f"({stats.late_steps}/{stats.steps} steps over the period)"
+        f"teleop loop at 256x256     {stats.achieved_hz:5.1f} steps/s of "
+        f"{stats.control_freq:.0f} Hz, {100 * stats.on_time_share:.1f} % on time (keeps "
+        f"{stats.control_freq:.0f} Hz: {keeps}); busy {stats.mean_busy_s * 1e3:.1f} ms per step; "
+        f"window {stats.display.display_fps:.1f} frames/s"
     )
 
 

@@ -280,6 +280,8 @@ def main() -> None:
                     if spinner is not None:
                         spinner.terminate()
                         spinner.wait()
+                if Path(raw["tree"]) != args.code.resolve():
+                    raise RuntimeError(f"measured {raw['tree']}, not {args.code.resolve()}")
                 fig = figures(raw)
                 results.setdefault(str(size), {})[load] = fig
                 print(

@@ -38,8 +38,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import select
-import shutil
 import subprocess
 import sys
 import threading
@@ -199,28 +197,6 @@ def figures(raw: dict[str, Any]) -> dict[str, float]:
 
 
 # ------------------------------------------------------------------ the parent
-def start_xvfb() -> tuple[subprocess.Popen[bytes] | None, str | None]:
-    """An Xvfb of the script's own when no display is set (None, None without Xvfb)."""
-    xvfb = shutil.which("Xvfb")
-    if xvfb is None:
-        return None, None
-    read, write = os.pipe()
-    server = subprocess.Popen(
-        [xvfb, "-displayfd", str(write), "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
-        pass_fds=(write,),
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
-    os.close(write)
-    ready, _, _ = select.select([read], [], [], 20.0)
-    number = os.read(read, 32).decode().strip() if ready else ""
-    os.close(read)
-    if not number:
-        server.terminate()
-        return None, None
-    return server, f":{number}"
-
-
 def case_in_process(code: Path, size: int, args: argparse.Namespace, env: dict[str, str]) -> Any:
     cmd = [sys.executable, __file__, "--case", str(size), "--seconds", str(args.seconds)]
     cmd += ["--mode", args.mode, "--task", args.task]
@@ -256,11 +232,13 @@ def main() -> None:
     env["SDL_FRAMEBUFFER_ACCELERATION"] = "0"
     server = None
     if not env.get("DISPLAY"):
-        server, display = start_xvfb()
-        if display is None:
+        from robosuite_sa.render.xvfb import VirtualDisplay, XvfbError
+
+        server = VirtualDisplay()
+        try:
+            env["DISPLAY"] = server.start()
+        except XvfbError:
             env["SDL_VIDEODRIVER"] = "dummy"
-        else:
-            env["DISPLAY"] = display
     window = f"X display {env['DISPLAY']}" if env.get("DISPLAY") else "SDL's dummy driver"
     print(
         f"cpus {os.cpu_count()}, load average {os.getloadavg()[0]:.2f}; code {args.code.resolve()};"
@@ -295,8 +273,7 @@ def main() -> None:
                 )
     finally:
         if server is not None:
-            server.terminate()
-            server.wait()
+            server.stop()
     keys = ("on_time_share", "period_p50_ms", "period_p99_ms", "display_fps")
     keys += ("latency_p50_ms", "latency_p95_ms")
     print(

@@ -6,10 +6,6 @@ was without one.
 
 from __future__ import annotations
 
-import os
-import select
-import shutil
-import subprocess
 import threading
 import time
 from collections.abc import Callable, Iterator
@@ -55,27 +51,15 @@ def test_a_frame_of_another_size_is_refused() -> None:
 @pytest.fixture(scope="module")
 def x_server() -> Iterator[str]:
     """An Xvfb of its own (24-bit colour: pixels compare exactly); its display name."""
-    xvfb = shutil.which("Xvfb")
-    if xvfb is None:
-        pytest.fail("the window tests need Xvfb (Debian: apt-get install xvfb; .ci/run does)")
-    read, write = os.pipe()
-    server = subprocess.Popen(
-        [xvfb, "-displayfd", str(write), "-screen", "0", "640x480x24", "-nolisten", "tcp"],
-        pass_fds=(write,),
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
-    os.close(write)
+    from robosuite_sa.render.xvfb import VirtualDisplay, XvfbError
+
+    server = VirtualDisplay(640, 480)
     try:
-        ready, _, _ = select.select([read], [], [], 20.0)
-        number = os.read(read, 32).decode().strip() if ready else ""
-        if not number:
-            pytest.fail("Xvfb did not start within 20 s")
-        yield f":{number}"
-    finally:
-        os.close(read)
-        server.terminate()
-        server.wait(10)
+        display = server.start()
+    except XvfbError as exc:
+        pytest.fail(f"the window tests need Xvfb ({exc}; .ci/run installs it)")
+    yield display
+    server.stop()
 
 
 @pytest.fixture

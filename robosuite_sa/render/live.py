@@ -484,7 +484,10 @@ class LiveView:
             self._error = exc
             self._frames.wake()
         finally:
-            renderer.free_gl()
+            try:
+                renderer.free_gl()
+            except Exception as exc:  # a broken GL context: the first error is the one to see
+                logger.debug("live view: freeing the render context failed: %r", exc)
 
 
 def _lower_priority() -> None:

@@ -93,6 +93,7 @@ def run_case(size: int, seconds: float, mode: str, task: str) -> dict[str, Any]:
 
     wrapper.step = timed_step  # type: ignore[method-assign]
     window = Window(size, f"bench_realtime {size}")
+    driver = pygame.display.get_driver()
     try:
         from robosuite_sa.render.live import live_view
     except ImportError:  # a checkout whose loop renders and shows in every step
@@ -156,6 +157,7 @@ def run_case(size: int, seconds: float, mode: str, task: str) -> dict[str, Any]:
         "changes": changes,
         "eef_at": {str(k): list(map(float, v)) for k, v in eef_at.items()},
         "tree": str(Path(robosuite_sa.__file__).resolve().parent.parent),
+        "driver": driver,
     }
 
 
@@ -239,6 +241,8 @@ def main() -> None:
             env["DISPLAY"] = server.start()
         except XvfbError:
             env["SDL_VIDEODRIVER"] = "dummy"
+    if env.get("DISPLAY"):  # SDL would fall back to its offscreen driver without a word
+        env["SDL_VIDEODRIVER"] = "x11"
     window = f"X display {env['DISPLAY']}" if env.get("DISPLAY") else "SDL's dummy driver"
     print(
         f"cpus {os.cpu_count()}, load average {os.getloadavg()[0]:.2f}; code {args.code.resolve()};"
@@ -268,7 +272,7 @@ def main() -> None:
                     f"display {fig['display_fps']:5.1f} frames/s  latency p50 "
                     f"{fig['latency_p50_ms']:5.0f} p95 {fig['latency_p95_ms']:5.0f} ms "
                     f"({fig['latency_samples']}/{fig['pushes']} pushes)  load average "
-                    f"{os.getloadavg()[0]:.2f}",
+                    f"{os.getloadavg()[0]:.2f}  SDL {raw['driver']}",
                     flush=True,
                 )
     finally:

@@ -40,6 +40,7 @@ class VirtualDisplay:
         self.width, self.height, self.timeout = int(width), int(height), float(timeout)
         self.display: str | None = None
         self._server: subprocess.Popen[bytes] | None = None
+        self._pipe: int | None = None
 
     def start(self) -> str:
         """Start the server (24-bit colour, no TCP); returns the display's name.
@@ -59,11 +60,11 @@ class VirtualDisplay:
             stderr=subprocess.DEVNULL,
         )
         os.close(write)
-        try:  # Xvfb writes the display number it chose once it accepts clients
-            ready, _, _ = select.select([read], [], [], self.timeout)
-            number = os.read(read, 32).decode().strip() if ready else ""
-        finally:
-            os.close(read)
+        # Xvfb writes the display number it chose once it accepts clients. The pipe stays
+        # open while it runs: with its read end closed, Xvfb accepts no client (measured).
+        self._pipe = read
+        ready, _, _ = select.select([read], [], [], self.timeout)
+        number = os.read(read, 32).decode().strip() if ready else ""
         if not number:
             self.stop()
             raise XvfbError(f"Xvfb did not start within {self.timeout:.0f} s")
@@ -76,6 +77,9 @@ class VirtualDisplay:
             self._server.terminate()
             self._server.wait(10)
             self._server = None
+        if self._pipe is not None:
+            os.close(self._pipe)
+            self._pipe = None
         self.display = None
 
     def __enter__(self) -> str:

@@ -7,9 +7,10 @@ import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
+from robosuite_sa.study.provenance import environment
+
 if TYPE_CHECKING:
-    from robosuite_sa.study.provenance import environment
-from robosuite_sa.study.runner import StudyResult
+    from robosuite_sa.study.runner import StudyResult
 
 __all__ = ["PAPER", "agreement", "render_report"]
 

@@ -13,13 +13,21 @@ import os
 from collections.abc import Sequence
 from pathlib import Path
 
-from robosuite_sa.errors import InvalidConfig, RobosuiteSAError, unknown_name
+from robosuite_sa.errors import (
+    InvalidConfig,
+    RobosuiteSAError,
+    disk_full,
+    is_no_space,
+    unknown_name,
+)
 
 __all__ = [
+    "SEED_LIMIT",
     "check_choice",
     "check_color",
     "check_number",
     "check_output_dir",
+    "check_seed",
     "has_display",
     "is_number",
 ]
@@ -65,6 +73,27 @@ def check_number(
     return x
 
 
+SEED_LIMIT = 2**63
+"""Seeds are integers in ``[0, 2**63)``: what NumPy's generators and an HDF5 int64 hold."""
+
+
+def check_seed(value: object, label: str = "`seed`") -> int:
+    """``value`` as an int if it is an integer in ``[0, 2**63)``, else InvalidConfig.
+
+    The one seed check of every app and config (a seed that passed and then failed writing
+    the episode lost it). ``label`` names it: ``--seed`` on a command line, a field name in
+    backticks in a file or a config.
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise InvalidConfig(
+            f"{label} must be an integer in the range [0, 2**63), got {value!r} "
+            f"({type(value).__name__})"
+        )
+    if not 0 <= int(value) < SEED_LIMIT:
+        raise InvalidConfig(f"{label} must be in the range [0, 2**63), got {value!r}")
+    return int(value)
+
+
 def check_choice(kind: str, value: object, allowed: Sequence[str]) -> str:
     """``value`` if it is one of ``allowed``, else :class:`~robosuite_sa.errors.UnknownName`
     listing them."""
@@ -90,12 +119,15 @@ def check_output_dir(directory: Path, flag: str = "--out") -> Path:
     Raises:
         InvalidConfig: if it is a file, cannot be created or is not writable; the message
             names ``flag``.
+        DiskFull: if the disk is too full to create it.
     """
     if directory.exists() and not directory.is_dir():
         raise InvalidConfig(f"{flag} {directory} is a file; give a directory")
     try:
         directory.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
+        if is_no_space(exc):
+            raise disk_full(directory.parent, f"cannot create {flag} {directory}") from None
         raise InvalidConfig(f"{flag} {directory}: cannot create it ({exc.strerror})") from exc
     if not os.access(directory, os.W_OK | os.X_OK):
         raise InvalidConfig(f"{flag} {directory} is not writable")

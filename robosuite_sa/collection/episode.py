@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from robosuite_sa.collection.layout import DemoFileError, check_demo_group
+from robosuite_sa.errors import disk_full, is_no_space
 
 __all__ = [
     "EPISODE_GROUP",
@@ -41,6 +42,7 @@ __all__ = [
     "interrupts_deferred",
     "list_episode_files",
     "read_session_attrs",
+    "session_attrs_of",
     "write_episode",
 ]
 
@@ -106,6 +108,10 @@ def atomic_write_hdf5(path: Path, fill: Callable[[Any], None]) -> Path:
 
     Returns:
         ``path``.
+
+    Raises:
+        DiskFull: if the disk filled (``no space left on DIR``); the old file, if any, stays
+            and the temporary one is removed.
     """
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp")
@@ -119,8 +125,11 @@ def atomic_write_hdf5(path: Path, fill: Callable[[Any], None]) -> Path:
         finally:
             os.close(fd)
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         tmp.unlink(missing_ok=True)  # an exception (or Ctrl-C) mid-write leaves no debris
+        if isinstance(exc, (OSError, RuntimeError)) and is_no_space(exc):
+            # h5py chains the failed close's errors to the write's: one clear message instead
+            raise disk_full(path.parent, f"cannot write {path.name}") from None
         raise
     fsync_directory(path.parent)
     return path
@@ -181,8 +190,8 @@ class Episode:
         return len(self.actions)
 
     def write_group(self, group: Any) -> None:
-        """Write the attributes and datasets into an open (empty) h5py group."""
-        text = h5py.string_dtype()
+        """Write the attributes and datasets into an open (empty) h5py group; every dataset
+        with the Fletcher-32 checksum filter (a damaged byte fails the read)."""
         group.attrs["model_file"] = self.model_file
         group.attrs["ep_meta"] = json.dumps(self.ep_meta)
         group.attrs["num_samples"] = self.num_samples
@@ -192,13 +201,27 @@ class Episode:
         group.attrs["operator"] = self.operator
         group.attrs["seed"] = int(self.seed)
         for name in ("states", "actions", "human_actions", "robot_actions", "alpha", "rewards"):
-            group.create_dataset(name, data=np.asarray(getattr(self, name), dtype=np.float64))
-        group.create_dataset("dones", data=np.asarray(self.dones, dtype=np.int64))
-        belief = group.create_dataset("belief", data=self.belief)
+            _checked_dataset(group, name, np.asarray(getattr(self, name), dtype=np.float64))
+        _checked_dataset(group, "dones", np.asarray(self.dones, dtype=np.int64))
+        belief = _checked_dataset(group, "belief", np.asarray(self.belief, dtype=np.float64))
         belief.attrs["goal_names_by_phase"] = json.dumps(self.goal_names_by_phase)
         belief.attrs["padding"] = "NaN beyond the step's number of goals"
         for name in ("goal_names", "phase", "intended_goal"):
-            group.create_dataset(name, data=getattr(self, name), dtype=text)
+            _checked_dataset(group, name, np.asarray(getattr(self, name), dtype=object))
+
+
+def _checked_dataset(group: Any, name: str, data: NDArray[Any]) -> Any:
+    """``group[name] = data`` with the Fletcher-32 checksum filter.
+
+    Strings are stored as fixed-length UTF-8 (HDF5 filters no variable-length data; readers
+    get bytes, as from h5py's variable-length strings, and ``.asstr()`` works alike). HDF5
+    filters no empty dataset either: one without a goal column is written plain.
+    """
+    if data.dtype == object:
+        encoded = np.array([str(v).encode("utf-8") for v in data.ravel()]).reshape(data.shape)
+        width = max(encoded.dtype.itemsize if encoded.size else 1, 1)
+        data = encoded.astype(h5py.string_dtype("utf-8", width))
+    return group.create_dataset(name, data=data, fletcher32=data.size > 0)
 
 
 def write_episode(path: Path, episode: Episode, session_attrs: Mapping[str, str]) -> Path:
@@ -234,15 +257,26 @@ def read_session_attrs(path: Path) -> dict[str, str]:
     """
     try:
         with h5py.File(path, "r") as f:
-            missing = [k for k in ("env", "env_info") if k not in f.attrs]
-            if EPISODE_GROUP not in f:
-                missing.append(f"group `{EPISODE_GROUP}`")
-            if missing:
-                raise DemoFileError(f"episode file {path} is missing {', '.join(missing)}")
+            attrs = session_attrs_of(f, f"episode file {path}")
             check_demo_group(f[EPISODE_GROUP], f"episode file {path}")
-            return {k: str(v) for k, v in f.attrs.items()}
+            return attrs
     except OSError as exc:
         raise DemoFileError(f"episode file {path} is not a readable HDF5 file: {exc}") from exc
+
+
+def session_attrs_of(f: Any, where: str) -> dict[str, str]:
+    """The session attributes of an open episode file, after checking that it has ``env``,
+    ``env_info`` and the ``episode`` group.
+
+    Raises:
+        DemoFileError: naming ``where`` and what is missing.
+    """
+    missing = [k for k in ("env", "env_info") if k not in f.attrs]
+    if EPISODE_GROUP not in f:
+        missing.append(f"group `{EPISODE_GROUP}`")
+    if missing:
+        raise DemoFileError(f"{where} is missing {', '.join(missing)}")
+    return {k: str(v) for k, v in f.attrs.items()}
 
 
 class EpisodeBuffer:

@@ -11,6 +11,7 @@ import time
 from pathlib import Path
 
 import pytest
+from helpers import journal_entry
 
 from robosuite_sa.locking import DirectoryLock, DirectoryLocked
 from robosuite_sa.scripts import study
@@ -19,14 +20,15 @@ from robosuite_sa.study.journal import JOURNAL_FILE, StudyJournal
 from robosuite_sa.study.report import write_csv
 from robosuite_sa.study.runner import build_episodes, run_study, study_preset
 
-# One participant, every default mode (teleop included): episodes long enough to kill a worker
-# in the middle.
-RUN = ["study2", "--participants", "1", "--tasks", "Utensil", "--horizon", "80"]
+# One participant, study1's three modes (teleop included) on one ReachCube layout: cheap
+# episodes, yet the third starts only when one of the first two ends, so a kill as the first
+# finishes lands in the middle of one.
+RUN = ["study1", "--participants", "1", "--tasks", "ReachCube/0", "--horizon", "60"]
 REPO = Path(__file__).resolve().parents[2]
 
 
 def _spec():
-    return study_preset("study2", participants=1, tasks=["Utensil"], horizon=80)
+    return study_preset("study1", participants=1, tasks=["ReachCube/0"], horizon=60)
 
 
 @pytest.fixture(scope="module")
@@ -123,7 +125,7 @@ def test_ctrl_c_or_sigterm_stops_at_once_keeps_the_finished_episodes_and_says_ho
     assert f"robosuite-sa-study --resume {out}" in err and "Traceback" not in err
     lines = (out / JOURNAL_FILE).read_text().splitlines()
     assert 1 <= len(lines) < len(build_episodes(_spec()))
-    assert all(json.loads(line)["row"]["task"] == "Utensil" for line in lines)
+    assert all(json.loads(line)["row"]["task"] == "ReachCube" for line in lines)
     _assert_no_worker_left(proc.pid)
 
 
@@ -141,19 +143,45 @@ def test_ray_on_two_local_cpus_gives_the_pool_csv_even_when_a_worker_is_killed(
 
     try:
         result = run_study(_spec(), progress=False, executor=executor, on_episode=kill_one)
+        ray_started = _ray_processes()
     finally:
         executor.close()
     assert killed and result.executor == "ray"
     assert write_csv(result.rows, tmp_path / "ray.csv").read_text() == reference_csv
+    # the local instance it started ends with it, the raylet's agents included
+    deadline = time.monotonic() + 20
+    while any(map(_running, ray_started)) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert ray_started and not [p for p in ray_started if _running(p)]
+
+
+def _running(pid: int) -> bool:
+    """Alive and no zombie (an orphan's zombie waits for init, holding nothing)."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] not in "ZX"
+    except (OSError, IndexError):
+        return False
+
+
+def _ray_processes() -> list[int]:
+    """Ray's processes below this one (found through /proc)."""
+    found, todo = [], [os.getpid()]
+    while todo:
+        for child in _children(todo.pop()):
+            todo.append(child)
+            command = Path(f"/proc/{child}/cmdline").read_bytes()
+            if b"/ray/" in command or command.startswith(b"ray::"):
+                found.append(child)
+    return found
 
 
 def test_resume_of_a_torn_last_line_drops_it(tmp_path: Path) -> None:
-    good = {"key": "k", "seeds": [1, 2], "row": {"a": 1}, "magnitude": []}
+    good = journal_entry()
     (tmp_path / "run.json").write_text(json.dumps({"study": "x"}))
     (tmp_path / JOURNAL_FILE).write_text(json.dumps(good) + "\n" + '{"key": "k2", "se')
     journal = StudyJournal(tmp_path, {"study": "x"}, resume=True)
     try:
-        assert list(journal.done) == ["k"]
+        assert list(journal.done) == [good["key"]]
     finally:
         journal.close()
     assert (tmp_path / JOURNAL_FILE).read_text() == json.dumps(good) + "\n"

@@ -1,0 +1,182 @@
+"""The two human models fitted per participant and mode, compared, and the paper's hypothesis.
+
+For every participant and mode: ``beta`` (and the release measure ``V``) by maximum likelihood
+under ``effort`` (``+|u|``) and ``belief`` (``+b(theta)|u|``) with profile-likelihood
+intervals (:mod:`~robosuite_sa.fit.beta`), the same pooled over participants, and the
+held-out log-likelihood of each episode under both (each fitted on the participant's other
+episodes of the mode).
+
+The paper's hypothesis, as a test on held-out data: ``b(theta)|u|`` explains the episodes *with*
+the interface (``communication``, ``aligned``) better than ``|u|``, and the episodes *without*
+it (``teleop``, ``learning``) worse. Per participant, ``d_with`` and ``d_without`` are the
+held-out log-likelihood differences (``belief`` minus ``effort``, nats per step, step-weighted
+over the held-out episodes); across participants: ``d_with > 0`` and ``d_without < 0`` (one-
+sample t-test and Wilcoxon against 0) and ``d_with > d_without`` (paired).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+
+from robosuite_sa.assist.config import INTERFACE_MODES, MODES
+from robosuite_sa.fit.beta import BetaFit, HeldOut, fit_beta, held_out
+from robosuite_sa.fit.data import EpisodeData
+from robosuite_sa.fit.likelihood import HUMAN_MODELS, StepTable, concat, step_table
+from robosuite_sa.study.stats import paired_ttest, wilcoxon_signed_rank
+
+__all__ = [
+    "ModelFit",
+    "episode_table",
+    "fit_human_models",
+    "hypothesis_test",
+]
+
+POOLED = "pooled"
+"""The participant label of a fit over every participant's steps."""
+
+
+def episode_table(episode: EpisodeData, index: int) -> tuple[StepTable, int]:
+    """The episode's steps for the likelihood, and how many were left out (own goal unknown
+    or not among the shown goals)."""
+    own_shown, _, _ = episode.shown_own()
+    keep = (episode.own >= 0) & np.isfinite(own_shown)
+    t = np.flatnonzero(keep)
+    target = episode.targets[t, episode.own[t]]
+    table = step_table(
+        episode.eef[t],
+        target,
+        episode.human_world[t],
+        own_shown[t],
+        k=float(episode.config["k"]),
+        input_threshold=float(episode.config["input_threshold"]),
+        episode=index,
+    )
+    return table, int((~keep).sum())
+
+
+@dataclass
+class ModelFit:
+    """The fits of one participant (or the pool) in one mode.
+
+    Attributes:
+        participant: the participant, or ``pooled``.
+        mode: the mode.
+        fits: per human model, the maximum-likelihood fit on every episode.
+        held_out: the held-out episodes' log-likelihoods per step (both models).
+        left_out: steps left out of the likelihood (own goal not known or not shown).
+    """
+
+    participant: str
+    mode: str
+    fits: dict[str, BetaFit]
+    held_out: list[HeldOut] = field(default_factory=list)
+    left_out: int = 0
+
+    def held_out_difference(self) -> float:
+        """``belief`` minus ``effort``, nats per step over the held-out episodes (NaN if none)."""
+        if not self.held_out:
+            return math.nan
+        steps = np.array([h.steps for h in self.held_out], dtype=float)
+        diffs = np.array([h.difference for h in self.held_out])
+        return float((diffs * steps).sum() / steps.sum())
+
+    def row(self) -> dict[str, Any]:
+        """A flat row for the CSV and the report."""
+        out: dict[str, Any] = {"participant": self.participant, "mode": self.mode}
+        for name, fit in self.fits.items():
+            for key, value in asdict(fit).items():
+                if key != "human_model":
+                    out[f"{name}_{key}"] = value
+        out["held_out_episodes"] = len(self.held_out)
+        out["held_out_difference"] = self.held_out_difference()
+        out["left_out_steps"] = self.left_out
+        return out
+
+
+def fit_human_models(
+    episodes: Sequence[EpisodeData], *, interval: bool = True, pooled: bool = True
+) -> list[ModelFit]:
+    """Both human models per participant and mode (and pooled over participants)."""
+    tables: dict[tuple[str, str], list[StepTable]] = {}
+    left: dict[tuple[str, str], int] = {}
+    for i, e in enumerate(episodes):
+        table, dropped = episode_table(e, i)
+        key = (e.participant, e.mode)
+        tables.setdefault(key, []).append(table)
+        left[key] = left.get(key, 0) + dropped
+    participants = list(dict.fromkeys(e.participant for e in episodes))
+    out = []
+    for mode in MODES:
+        keys = [(p, mode) for p in participants if (p, mode) in tables]
+        for key in keys:
+            out.append(_fit(key[0], mode, concat(tables[key]), left[key], interval))
+        if pooled and len(keys) > 1:
+            every = concat([t for k in keys for t in tables[k]])
+            out.append(_fit(POOLED, mode, every, sum(left[k] for k in keys), interval))
+    return out
+
+
+def _fit(participant: str, mode: str, table: StepTable, left: int, interval: bool) -> ModelFit:
+    fits = {m: fit_beta(table, m, interval=interval) for m in HUMAN_MODELS}
+    return ModelFit(participant, mode, fits, held_out(table), left)
+
+
+def hypothesis_test(fits: Sequence[ModelFit]) -> dict[str, Any]:
+    """The paper's hypothesis on held-out data (module docstring), per participant and pooled.
+
+    Returns:
+        ``participants``: per participant ``d_with``, ``d_without`` (nats per step) and the
+        held-out episodes they rest on; ``with``, ``without``: t-test and Wilcoxon of the
+        differences against 0; ``paired``: ``d_with`` against ``d_without``; ``supported``:
+        whether ``d_with > 0`` and ``d_without < 0`` (each p < 0.05) and ``d_with > d_without``.
+    """
+    per: dict[str, dict[str, list[HeldOut]]] = {}
+    for f in fits:
+        if f.participant == POOLED:
+            continue
+        side = "with" if f.mode in INTERFACE_MODES else "without"
+        per.setdefault(f.participant, {"with": [], "without": []})[side].extend(f.held_out)
+    rows = []
+    for p, sides in per.items():
+        row: dict[str, Any] = {"participant": p}
+        for side, held in sides.items():
+            steps = np.array([h.steps for h in held], dtype=float)
+            diffs = np.array([h.difference for h in held])
+            row[f"d_{side}"] = float((diffs * steps).sum() / steps.sum()) if held else math.nan
+            row[f"episodes_{side}"] = len(held)
+            row[f"episodes_{side}_belief_better"] = int((diffs > 0).sum())
+        rows.append(row)
+    both = [r for r in rows if np.isfinite(r["d_with"]) and np.isfinite(r["d_without"])]
+    out: dict[str, Any] = {"participants": rows}
+    for side in ("with", "without"):
+        d = np.array([r[f"d_{side}"] for r in rows if np.isfinite(r[f"d_{side}"])])
+        out[side] = {
+            "n": int(d.size),
+            "mean": float(d.mean()) if d.size else math.nan,
+            "positive": int((d > 0).sum()),
+            "t_test": paired_ttest(d, np.zeros_like(d)),
+            "wilcoxon": wilcoxon_signed_rank(d, np.zeros_like(d)),
+        }
+    dw = np.array([r["d_with"] for r in both])
+    dn = np.array([r["d_without"] for r in both])
+    out["paired"] = {
+        "n": len(both),
+        "t_test": paired_ttest(dw, dn),
+        "wilcoxon": wilcoxon_signed_rank(dw, dn),
+    }
+    w, n, pr = out["with"], out["without"], out["paired"]["t_test"]
+    out["supported"] = bool(
+        w["n"] > 1
+        and n["n"] > 1
+        and w["mean"] > 0
+        and w["t_test"]["p"] < 0.05
+        and n["mean"] < 0
+        and n["t_test"]["p"] < 0.05
+        and pr["mean_diff"] > 0
+    )
+    return out

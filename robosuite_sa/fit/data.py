@@ -381,6 +381,8 @@ def read_episode(ref: EpisodeRef, envs: _EnvCache | None = None) -> EpisodeData:
                 check_demo_values(group, ref.where)
             except DemoFileError as exc:
                 raise FitDataError(str(exc)) from exc
+            _check_mode(group, ref.where)  # before the env is built: a bad file fails at once
+            _config(group, ref.where)
             attrs = {k: _text(v) for k, v in root_attrs.items() if k in ("env", "env_info")}
             if "env_info" not in attrs:
                 raise FitDataError(f"{ref.where}: the file has no attribute `env_info`")

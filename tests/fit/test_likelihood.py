@@ -1,0 +1,103 @@
+"""The human models' likelihood: a proper distribution, sampled exactly, fitted back."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from robosuite_sa.assist import AssistConfig, model
+from robosuite_sa.fit.beta import fit_beta
+from robosuite_sa.fit.likelihood import (
+    ball_volume,
+    concat,
+    log_likelihood_steps,
+    sample_input,
+    step_table,
+)
+from robosuite_sa.fit.simulate import BoltzmannParticipant, simulate_boltzmann
+
+K = AssistConfig.paper("teleop").k
+EEF = np.array([0.0, 0.0, 0.9])
+GOAL = np.array([0.02, -0.01, 0.88])  # within two steps: the normaliser's hard case
+BETA = 200.0
+LOG_V = math.log(ball_volume(K)) - 1.0
+
+
+def _uniform_ball(rng: np.random.Generator, n: int) -> np.ndarray:
+    v = rng.normal(size=(n, 3))
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    return v * (K * rng.uniform(size=n) ** (1 / 3))[:, None]
+
+
+@pytest.mark.parametrize(("model_name", "belief"), [("effort", 0.3), ("belief", 0.8)])
+def test_letting_go_and_the_pushes_sum_to_one(model_name, belief) -> None:
+    """P(let go) plus the pushes' density integrated over the ball (Monte Carlo, independent
+    of assist.model's quadrature) is 1."""
+    rng = np.random.default_rng(1)
+    u = _uniform_ball(rng, 6000)
+    n = len(u) + 1
+    a = np.vstack([np.zeros(3), u / K])  # the first step lets go
+    table = step_table(
+        np.repeat(EEF[None], n, 0),
+        np.repeat(GOAL[None], n, 0),
+        a,
+        np.full(n, belief),
+        k=K,
+        input_threshold=1e-9,
+    )
+    ll = log_likelihood_steps(table, model_name, BETA, LOG_V)
+    total = math.exp(ll[0]) + ball_volume(K) * np.exp(ll[1:]).mean()
+    assert total == pytest.approx(1.0, abs=0.03)
+
+
+def test_the_sampler_draws_the_models_distribution() -> None:
+    """Release frequency and the mean cosine toward the goal of sample_input's draws against
+    the same expectations computed from the density by importance weighting."""
+    rng = np.random.default_rng(2)
+    w = 0.4
+    draws = np.array([sample_input(rng, EEF, GOAL, w, BETA, LOG_V, K) for _ in range(1500)])
+    released = np.linalg.norm(draws, axis=1) == 0
+    offsets = model.goal_offsets(EEF, GOAL[None])
+    log_z = float(model.log_normalizer(offsets.distance, np.array([w]), BETA, K)[0])
+    p_release = 1.0 / (1.0 + math.exp(log_z - LOG_V))
+    assert released.mean() == pytest.approx(p_release, abs=0.04)
+    to_goal = (GOAL - EEF) / np.linalg.norm(GOAL - EEF)
+    pushes = draws[~released]
+    cos = pushes @ to_goal / np.linalg.norm(pushes, axis=1)
+    u = _uniform_ball(np.random.default_rng(3), 8000)
+    weight = np.exp([-BETA * model.cost(offsets, x, w)[0] for x in u])
+    expected = float((weight * (u @ to_goal) / np.linalg.norm(u, axis=1)).sum() / weight.sum())
+    assert 0.2 < expected < 0.9  # the draws lean toward the goal, not all the way
+    assert cos.mean() == pytest.approx(expected, abs=0.04)
+
+
+@pytest.mark.parametrize("human_model", ["effort", "belief"])
+def test_beta_is_recovered_from_data_the_model_generated(human_model) -> None:
+    """Within 20 % (the issue's target), and inside its profile interval."""
+    rng = np.random.default_rng(4)
+    truth = BoltzmannParticipant(beta=120.0, log_volume=LOG_V, human_model=human_model)
+    table = simulate_boltzmann(rng, truth, "aligned", episodes=5, horizon=150)
+    fit = fit_beta(table, human_model)
+    assert abs(fit.beta / truth.beta - 1) < 0.2
+    assert fit.beta_low < truth.beta < fit.beta_high
+    assert abs(fit.log_volume - truth.log_volume) < 0.5
+
+
+@pytest.mark.parametrize("truth_model", ["effort", "belief"])
+def test_the_generating_model_explains_new_episodes_better(truth_model) -> None:
+    """Fitted on some episodes, each model scores episodes it was not fitted on: the model
+    that generated them scores higher."""
+    rng = np.random.default_rng(5)
+    truth = BoltzmannParticipant(beta=250.0, log_volume=LOG_V, human_model=truth_model)
+    train = concat(
+        [simulate_boltzmann(rng, truth, m, episodes=3, horizon=150) for m in ("teleop", "aligned")]
+    )
+    test = simulate_boltzmann(rng, truth, "aligned", episodes=4, horizon=150)
+    scores = {}
+    for name in ("effort", "belief"):
+        fit = fit_beta(train, name, interval=False)
+        scores[name] = float(log_likelihood_steps(test, name, fit.beta, fit.log_volume).sum())
+    other = "belief" if truth_model == "effort" else "effort"
+    assert scores[truth_model] > scores[other]

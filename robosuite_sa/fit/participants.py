@@ -121,7 +121,9 @@ def load_participants(path: str | Path) -> list[FittedParticipant]:
             "robosuite-sa-fit writes one as OUT/participants.json)"
         )
     if doc.get("version") != _VERSION:
-        raise InvalidConfig(f"{path}: version {doc.get('version')!r}, this package reads {_VERSION}")
+        raise InvalidConfig(
+            f"{path}: version {doc.get('version')!r}, this package reads {_VERSION}"
+        )
     entries = doc.get("participants")
     if not isinstance(entries, list) or not entries:
         raise InvalidConfig(f"{path}: `participants` must be a non-empty list")
@@ -151,7 +153,11 @@ def _check_fitted(fitted: dict[str, Any], where: str) -> None:
             f"allowed: {', '.join(_FIELDS)}"
         )
     for name, value in fitted.items():
-        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, int | float)
+            or not math.isfinite(value)
+        ):
             raise InvalidConfig(f"{where}: `{name}` must be a finite number, got {value!r}")
         try:
             OperatorParams().replace(**{name: float(value)})

@@ -16,6 +16,7 @@ class Recorded:
     root: Path
     episodes: list[Any]  # the EpisodeSpecs run
     traces: dict[str, Any]  # per mode, the study's own trace of the episode
+    rows: dict[str, Any]  # per mode, the study's CSV row of the episode
 
 
 @pytest.fixture(scope="session")
@@ -29,8 +30,7 @@ def recorded(tmp_path_factory: pytest.TempPathFactory) -> Recorded:
     spec = study_preset("study1", participants=1, tasks=["ReachCube/0"], horizon=30)
     spec = dataclasses.replace(spec, modes=("teleop", "communication"), record_dir=str(root))
     episodes = build_episodes(spec)
-    traces = {}
+    traces, rows = {}, {}
     for ep in episodes:
-        _, trace = run_episode(ep)
-        traces[ep.mode] = trace
-    return Recorded(root, episodes, traces)
+        rows[ep.mode], traces[ep.mode] = run_episode(ep)
+    return Recorded(root, episodes, traces, rows)

@@ -35,6 +35,18 @@ def test_the_reader_restores_what_the_study_ran(recorded, read) -> None:
         assert (e.own >= 0).all()  # the intended goal is always among the step's goals
 
 
+def test_recording_leaves_the_episode_unchanged(recorded) -> None:
+    """The same episode without --record gives the same CSV row (the study's results do not
+    depend on whether it records)."""
+    import dataclasses
+
+    from robosuite_sa.study.episode import run_episode
+
+    spec = next(s for s in recorded.episodes if s.mode == "communication")
+    row, _ = run_episode(dataclasses.replace(spec, record_to=None))
+    assert row == recorded.rows["communication"]
+
+
 def test_the_shown_belief_is_the_belief_after_the_step_before(read) -> None:
     e = next(x for x in read.episodes if x.mode == "communication")
     own, top, lead = e.shown_own()

@@ -20,8 +20,9 @@ release_threshold                                                  let go iff th
 take_over_distance                                                 ``d`` steps ago puts one's
                                                                    goal first with at least the
                                                                    threshold, beyond the
-                                                                   take-over distance (with two
-                                                                   lapse rates)
+                                                                   take-over distance, the arm
+                                                                   not stalled short of it
+                                                                   (with two lapse rates)
 intervene_margin            interface modes (strong pushes)        maximum likelihood: push past
                                                                    the steady push iff another
                                                                    goal led by the margin
@@ -84,6 +85,9 @@ SETTLE_STEPS = 15
 #: Steps of a steady push within this relative width of one another count as one size.
 STEADY_WIDTH = 0.004
 _SATURATED = 0.999
+#: The window (control steps) of the stall test before motion_window_s is fitted: 0.35 s, the
+#: middle of its distribution; the release fit is repeated with the fitted window.
+STALL_WINDOW = 7
 
 
 @dataclass
@@ -273,6 +277,7 @@ class _Lagged:
     strong: NDArray[np.bool_]
     onset: NDArray[np.bool_]  # the step before was not strong (a strong push may start here)
     settling: NDArray[np.bool_]  # the gripper button changed within SETTLE_STEPS
+    stalled: NDArray[np.bool_]  # the arm, as seen, made no headway toward one's goal
 
 
 def _low_near(eef: FloatArray, goal: FloatArray) -> NDArray[np.bool_]:
@@ -288,7 +293,25 @@ def _own_goal(e: EpisodeData) -> FloatArray:
     return pos
 
 
-def _lagged(episodes: Sequence[EpisodeData], d: int, steady: float) -> _Lagged:
+def _stalled(e: EpisodeData, goal: FloatArray, d: int, w: int) -> NDArray[np.bool_]:
+    """Per step, the operator model's stall test (:func:`~robosuite_sa.operators.model.stalled`)
+    on what it saw ``d`` steps ago: the arm's velocity over the ``w`` steps before that, toward
+    one's own goal, below MIN_ROBOT_SPEED (False until a whole window of the phase was seen)."""
+    n = e.steps
+    t = np.arange(n)
+    seen, past = t - d, t - d - w
+    ok = (past >= 0) & (t > d + w)
+    s, p = np.where(ok, seen, 0), np.where(ok, past, 0)
+    ok &= e.phase[s] == e.phase[p]
+    velocity = (e.eef[s] - e.eef[p]) * float(e.control_freq) / w
+    to_goal = goal[s] - e.eef[s]
+    dist = np.linalg.norm(to_goal, axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        toward = np.einsum("ij,ij->i", velocity, to_goal) / dist
+    return ok & (dist >= 1e-9) & (toward < MIN_ROBOT_SPEED)
+
+
+def _lagged(episodes: Sequence[EpisodeData], d: int, steady: float, window: int = 7) -> _Lagged:
     parts: dict[str, list[Any]] = {k: [] for k in _Lagged.__dataclass_fields__}
     for e in episodes:
         own, top, lead = e.shown_own()
@@ -312,6 +335,7 @@ def _lagged(episodes: Sequence[EpisodeData], d: int, steady: float) -> _Lagged:
         parts["strong"].append(strong)
         parts["onset"].append(np.concatenate([[True], ~strong[:-1]]))
         parts["settling"].append(_settling(e.gripper))
+        parts["stalled"].append(_stalled(e, goal, d, window))
     return _Lagged(**{k: np.concatenate(v) for k, v in parts.items()})
 
 
@@ -371,14 +395,17 @@ def _plateau(values: FloatArray, grid: FloatArray) -> float:
     return float(grid[run].mean())
 
 
-def fit_release(episodes: Sequence[EpisodeData], steady: float) -> dict[str, float]:
+def fit_release(
+    episodes: Sequence[EpisodeData], steady: float, window: int = STALL_WINDOW
+) -> dict[str, float]:
     """Delay, release threshold and take-over distance by maximum likelihood (module
-    docstring), on the interface modes' episodes."""
+    docstring), on the interface modes' episodes; steps where the arm, as seen, had stalled
+    short of one's goal over ``window`` steps are not eligible (the operator pushes then)."""
     best: tuple[float, int, int, int] | None = None
     table = {}
     for d in range(MAX_DELAY + 1):
-        lag = _lagged(episodes, d, steady)
-        base = lag.top & ~lag.low_near
+        lag = _lagged(episodes, d, steady, window)
+        base = lag.top & ~lag.low_near & ~lag.stalled
         for j, tod in enumerate(_TAKE_OVER):
             ll, _ = _threshold_ll(
                 lag.belief, base & (lag.distance > tod), lag.released, _THRESHOLDS, lag.settling
@@ -397,10 +424,11 @@ def fit_release(episodes: Sequence[EpisodeData], steady: float) -> dict[str, flo
         [max(table[(dd, jj)].max() for jj in range(len(_TAKE_OVER))) for dd in range(MAX_DELAY + 1)]
     )
     dt = 1.0 / float(episodes[0].control_freq)
-    lag = _lagged(episodes, d, steady)
-    predicted = lag.top & ~lag.low_near & (lag.distance > tod) & (lag.belief >= thr)
+    lag = _lagged(episodes, d, steady, window)
+    predicted = lag.top & ~lag.low_near & ~lag.stalled & (lag.distance > tod) & (lag.belief >= thr)
     return {
         "delay_steps": float(d),
+        "stall_window_steps": float(window),
         "reaction_delay_s": d * dt,
         "release_threshold": thr,
         "take_over_distance": tod,
@@ -626,6 +654,12 @@ def _decisions(
         for name in ("motion_trust", "motion_margin", "motion_window_s", "motion_attribution"):
             fit.fitted[name] = motion[name]
             fit.notes[name] = f"from {motion['releases']:.0f} steps let go in learning"
+        window = round(motion["motion_window_s"] * float(learning[0].control_freq))
+        if window != STALL_WINDOW:  # the release fit again, with the fitted stall window
+            rel = fit_release(shown, steady, window)
+            fit.details["release"] = rel
+            for name in ("reaction_delay_s", "release_threshold", "take_over_distance"):
+                fit.fitted[name] = rel[name]
     else:
         for name in ("motion_trust", "motion_margin", "motion_window_s", "motion_attribution"):
             fit.notes[name] = (

@@ -11,10 +11,10 @@ line names:
   ``demo.hdf5`` is assembled from episode files (each demo's ``episode`` attribute names its
   source): a demo whose source file is read too is skipped as a copy, and counted so.
 
-:func:`read_episode` checks each demo with the collection's own checks
-(:func:`~robosuite_sa.collection.layout.check_demo_group` and
-:func:`~robosuite_sa.collection.layout.check_demo_values`: every stream present, one row per
-action, no NaN), then restores every recorded state in the env rebuilt from the file
+:func:`read_episode` checks each demo with the collection's own check
+(:func:`~robosuite_sa.collection.layout.check_demo`, as playback, gather and the exports do:
+every stream present, one row per action, no NaN, the checksums, states that fit the model),
+then restores every recorded state in the env rebuilt from the file
 (:func:`~robosuite_sa.collection.playback.make_playback_env`,
 :func:`~robosuite_sa.collection.playback.reset_to_model`) to read what the file does not hold:
 the end effector, the goals and the approach targets the assistance inferred over. What the
@@ -366,7 +366,7 @@ def read_episode(ref: EpisodeRef, envs: _EnvCache | None = None) -> EpisodeData:
     Raises:
         FitDataError: naming the file, demo and dataset or attribute that is wrong.
     """
-    from robosuite_sa.collection.layout import DemoFileError, check_demo_group, check_demo_values
+    from robosuite_sa.collection.layout import DemoFileError, check_demo
 
     own_cache = envs is None
     envs = envs if envs is not None else _EnvCache()
@@ -377,8 +377,7 @@ def read_episode(ref: EpisodeRef, envs: _EnvCache | None = None) -> EpisodeData:
             group = f[ref.group]
             root_attrs = f["data"].attrs if ref.group.startswith("data/") else f.attrs
             try:
-                check_demo_group(group, ref.where)
-                check_demo_values(group, ref.where)
+                check_demo(group, ref.where)  # what playback, gather and export check
             except DemoFileError as exc:
                 raise FitDataError(str(exc)) from exc
             _check_mode(group, ref.where)  # before the env is built: a bad file fails at once

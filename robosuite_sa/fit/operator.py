@@ -85,6 +85,8 @@ SETTLE_STEPS = 15
 #: Steps of a steady push within this relative width of one another count as one size.
 STEADY_WIDTH = 0.004
 _SATURATED = 0.999
+#: Fewer events than this (strong pushes) leave a decision parameter unfitted.
+MIN_EVENTS = 5
 #: The window (control steps) of the stall test before motion_window_s is fitted: 0.35 s, the
 #: middle of its distribution; the release fit is repeated with the fitted window.
 STALL_WINDOW = 7
@@ -621,10 +623,16 @@ def _decisions(
         if np.isfinite(effort):
             inter = fit_intervene(shown, d, tod, steady, effort, lam)
             fit.details["intervene"] = inter
-            fit.fitted["intervene_margin"] = inter["intervene_margin"]
-            fit.notes["intervene_margin"] = (
-                f"from {inter['strong_steps']:.0f} strong pushes (past the steady push)"
-            )
+            if inter["strong_steps"] >= MIN_EVENTS:
+                fit.fitted["intervene_margin"] = inter["intervene_margin"]
+                fit.notes["intervene_margin"] = (
+                    f"from {inter['strong_steps']:.0f} strong pushes (past the steady push)"
+                )
+            else:  # a flat likelihood: its middle would be a number the data never said
+                fit.notes["intervene_margin"] = (
+                    f"not fitted: {inter['strong_steps']:.0f} strong pushes (fewer than "
+                    f"{MIN_EVENTS}) with the interface shown"
+                )
             if "intervene_gain" in inter:
                 fit.fitted["intervene_gain"] = inter["intervene_gain"]
                 fit.notes["intervene_gain"] = (

@@ -2,7 +2,8 @@
 
 Run: ``python benchmarks/bench_fit_recovery.py [--recorded OUT/recorded] [--rerun-tasks Utensil]``
 (prints figures; no assertions). The last lines are one JSON object per parameter:
-``{"parameter", "median_error", "worst_error", "unit", "target", "met", "participants"}``.
+``{"parameter", "median_error", "worst_error", "unit", "target", "met", "n", "of"}`` (``n``
+fits of what ``of`` says: participants, or participant x mode fits for beta).
 
 1. **beta, Boltzmann data.** ``--boltzmann N`` participants per human model (default 8), each
    with a known ``beta`` (log-uniform in 60-400 1/m) and release measure ``V``, act exactly by
@@ -58,7 +59,7 @@ TARGETS = {
 }
 
 
-def _summary(name: str, errors: list[float], unit: str) -> dict:
+def _summary(name: str, errors: list[float], unit: str, of: str = "participants") -> dict:
     target = TARGETS.get(name, (unit, None))[1]
     errs = np.abs(np.asarray(errors, dtype=float))
     worst = float(errs.max()) if errs.size else math.nan
@@ -69,7 +70,8 @@ def _summary(name: str, errors: list[float], unit: str) -> dict:
         "unit": unit,
         "target": target,
         "met": None if target is None else bool(worst <= target),
-        "participants": int(errs.size),
+        "n": int(errs.size),
+        "of": of,
     }
 
 
@@ -104,7 +106,7 @@ def boltzmann_recovery(n: int, episodes: int, horizon: int, seed: int) -> tuple[
                 f"held-out belief-effort {d:+.4f} nats/step -> {chosen}",
                 flush=True,
             )
-        rows.append(_summary(f"beta_{truth_model}", errors, "relative"))
+        rows.append(_summary(f"beta_{truth_model}", errors, "relative", "participant x mode fits"))
         picks[truth_model] = (picked, n)
     return rows, picks
 
@@ -213,7 +215,9 @@ def rerun(recorded: Path, fits: list, tasks: list[str], workers: int) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--boltzmann", type=int, default=8, help="participants per human model")
+    parser.add_argument(
+        "--boltzmann", type=int, default=8, help="participants per human model (0: none)"
+    )
     parser.add_argument("--episodes", type=int, default=10, help="Boltzmann episodes per mode")
     parser.add_argument("--horizon", type=int, default=150, help="Boltzmann steps per episode")
     parser.add_argument("--seed", type=int, default=0)
@@ -227,9 +231,11 @@ def main() -> None:
         f"episodes of at most {args.horizon} steps per mode",
         flush=True,
     )
-    rows, picks = boltzmann_recovery(args.boltzmann, args.episodes, args.horizon, args.seed)
-    for model, (picked, n) in picks.items():
-        print(f"  data from {model}: the held-out comparison picked {model} for {picked}/{n}")
+    rows: list = []
+    if args.boltzmann > 0:  # 0: parts 3 and 4 only
+        rows, picks = boltzmann_recovery(args.boltzmann, args.episodes, args.horizon, args.seed)
+        for model, (picked, n) in picks.items():
+            print(f"  data from {model}: the held-out comparison picked {model} for {picked}/{n}")
     if args.recorded is not None:
         print(f"3. Simulated operators recorded in {args.recorded}", flush=True)
         more, fits = operator_recovery(args.recorded)
@@ -243,7 +249,7 @@ def main() -> None:
         met = "-" if r["met"] is None else ("yes" if r["met"] else "NO")
         print(
             f"{r['parameter']:>22} {r['median_error']:9.4g} {r['worst_error']:9.4g} "
-            f"{r['unit']:>14} {target:>7}  {met:>3}  {r['participants']}"
+            f"{r['unit']:>14} {target:>7}  {met:>3}  {r['n']} {r['of']}"
         )
     print(f"wall time {time.perf_counter() - started:.0f} s; load {os.getloadavg()[0]:.2f}")
     for r in rows:

@@ -106,3 +106,15 @@ def test_the_study_refuses_a_bad_file_and_the_sweep(file, tmp_path, capsys) -> N
     with pytest.raises(SystemExit):
         study.parse_args(["study2", "--participants-from", str(tmp_path / "bad.json")])
     assert "bad.json is not a participants file" in capsys.readouterr().err
+
+
+def test_record_asks_every_episode_for_its_file(tmp_path) -> None:
+    out = tmp_path / "out"
+    args = study.parse_args(["study1", "--participants", "2", "--record", "--out", str(out)])
+    (spec,) = args.specs
+    assert spec.record_dir == str(out / "recorded") and args.run["record"] is True
+    files = [e.record_to for e in build_episodes(spec)]
+    assert len(set(files)) == len(files) == 2 * 3 * 3  # participants x layouts x modes
+    assert all(f.startswith(str(out / "recorded" / "study1" / "p00")) for f in files)
+    plain = study.parse_args(["study1", "--participants", "2", "--out", str(out)])
+    assert plain.specs[0].record_dir is None and "record" not in plain.run

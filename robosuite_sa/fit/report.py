@@ -32,18 +32,30 @@ def _pyplot() -> Any:
 
 def plot_beta(fits: Sequence[ModelFit], path: Path) -> Path:
     """``beta`` per participant (and pooled) and mode under both models, 95 % profile
-    intervals as bars, on a log scale."""
+    intervals as bars (on a log scale where the values span more than a factor 4)."""
     plt = _pyplot()
     modes = [m for m in MODES if any(f.mode == m for f in fits)]
     people = list(dict.fromkeys(f.participant for f in fits))
     fig, axes = plt.subplots(
         1,
         len(modes),
-        figsize=(2.2 + 2.4 * len(modes), 0.9 + 0.32 * len(people)),
+        figsize=(2.2 + 2.4 * len(modes), 1.6 + 0.32 * len(people)),
         dpi=120,
+        sharex=True,
         sharey=True,
         squeeze=False,
     )
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    shown = [
+        x
+        for f in fits
+        for b in f.fits.values()
+        for x in (b.beta, b.beta_low, b.beta_high)
+        if math.isfinite(x) and x > 0
+    ]
+    wide = bool(shown) and max(shown) / min(shown) > 4.0  # log scale only where it helps
+
     for ax, mode in zip(axes[0], modes, strict=True):
         for k, name in enumerate(("effort", "belief")):
             color, marker, label = _MODEL_STYLE[name]
@@ -57,16 +69,21 @@ def plot_beta(fits: Sequence[ModelFit], path: Path) -> Path:
                 hi = b.beta_high if math.isfinite(b.beta_high) else b.beta * 100.0
                 ax.plot([lo, hi], [y, y], color=color, lw=1.2)
                 ax.plot([b.beta], [y], marker, color=color, ms=4, label=label if i == 0 else None)
-        ax.set_xscale("log")
+        if wide:
+            ax.set_xscale("log")
+            ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+            ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+            ax.xaxis.set_minor_formatter(NullFormatter())  # log minor labels overlap
         ax.set_title(mode, fontsize=9)
         ax.set_xlabel("β (1/m)")
         ax.grid(alpha=0.3, axis="x")
     axes[0, 0].set_yticks(range(len(people)))
     axes[0, 0].set_yticklabels([p.split("/")[-1] for p in people], fontsize=7)
     axes[0, 0].invert_yaxis()
-    axes[0, -1].legend(fontsize=7, loc="lower right")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=7, frameon=False)
     fig.suptitle("β by maximum likelihood, 95 % profile-likelihood intervals", fontsize=9)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
     fig.savefig(path)
     plt.close(fig)
     return Path(path)

@@ -31,12 +31,16 @@ core-demo: $(VENV)/.installed
 lint: $(VENV)/.installed
 	$(VENV)/bin/ruff check .
 
+# The suite on every core (pytest-xdist; TEST_WORKERS=0 runs it in this one process). Each
+# worker takes whole modules, the slow ones first (tests/conftest.py).
+TEST_WORKERS ?= auto
+
 test: lint
-	$(PY) -m pytest
+	$(PY) -m pytest -n $(TEST_WORKERS) --durations=30
 
 # The fast subset: no MuJoCo model is built (the markers are enforced, see tests/sim_guard.py).
 test-fast: $(VENV)/.installed
-	$(PY) -m pytest -m "not sim"
+	$(PY) -m pytest -m "not sim" -n $(TEST_WORKERS)
 
 bench: $(VENV)/.installed
 	for b in benchmarks/bench_*.py; do echo "== $$b"; $(PY) $$b || exit 1; done

@@ -53,6 +53,8 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     for item in items:
         if SIM_FIXTURES & set(getattr(item, "fixturenames", ())):
             item.add_marker(pytest.mark.sim)
+    rank = {m: i for i, m in enumerate(SLOW_FIRST)}  # a stable sort: modules stay whole
+    items.sort(key=lambda item: rank.get(item.nodeid.split("::", 1)[0], len(rank)))
 
 
 @pytest.hookimpl(hookwrapper=True)
@@ -83,3 +85,31 @@ def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None) -> 
                 os.environ.pop(k, None)
             else:
                 os.environ[k] = v
+
+
+
+#: The modules that take longest (``--durations``): collected first, so that under
+#: pytest-xdist they go to the workers first and no worker is left with one of them at the end
+#: while the other idles. Order only; a module not listed runs after these.
+SLOW_FIRST = (
+    "tests/study/test_assistance_helps.py",
+    "tests/operators/test_simulated.py",
+    "tests/collection/test_export_faults.py",
+    "tests/wrappers/test_render_frames.py",
+    "tests/study/test_study_durable.py",
+    "tests/scripts/test_demo.py",
+    "tests/collection/test_lerobot_export.py",
+    "tests/faults/test_killed_study.py",
+    "tests/collection/test_recovery.py",
+    "tests/collection/test_collect_sim.py",
+    "tests/study/test_study_e2e.py",
+)
+
+
+def pytest_xdist_make_scheduler(config: pytest.Config, log: object) -> object:
+    """Under pytest-xdist (``make test``) each worker runs whole modules, so their module- and
+    session-scoped envs are built once per worker, not once per test; in collection order."""
+    from xdist.scheduler import LoadScopeScheduling
+
+    config.option.loadscopereorder = False
+    return LoadScopeScheduling(config, log)

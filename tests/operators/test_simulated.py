@@ -117,11 +117,13 @@ TASKS = [
 
 @pytest.mark.parametrize(("task", "options"), TASKS)
 def test_the_operator_completes_the_task_in_teleop_in_most_episodes(task, options) -> None:
-    # Five participants from the default distribution (about a minute for all tasks); a run
-    # over 10 per task is in docs/study.md.
+    # Three participants from the default distribution, most of whom must succeed (five, at
+    # least four, before issue 21: this was the suite's second-longest module). The committed
+    # studies' teleop episodes, 12 participants per kitchen task and 10 per ReachCube layout,
+    # all succeed (docs/study.md, checked in tests/study/test_committed_results.py).
     dist = ParticipantDistribution()
     successes = 0
-    for p in range(5):
+    for p in range(3):
         spec = EpisodeSpec(
             participant=p,
             task=task,
@@ -134,7 +136,7 @@ def test_the_operator_completes_the_task_in_teleop_in_most_episodes(task, option
         )
         row, _ = run_episode(spec)
         successes += bool(row["success"])
-    assert successes >= 4, f"{successes}/5 teleop successes on {task}"
+    assert successes >= 2, f"{successes}/3 teleop successes on {task}"
 
 
 @pytest.mark.parametrize(

@@ -96,7 +96,8 @@ def test_the_demo_video_shows_the_arm_where_the_recorded_states_put_it(
         return frame
 
     monkeypatch.setattr(SharedAutonomyWrapper, "render_frame", recording_render_frame)
-    result = demo.run_demo(demo.DemoConfig(horizon=40, size=256, out=tmp_path))
+    # 25 steps (40 before issue 21): the arm is over 5 cm away and the belief settled by then.
+    result = demo.run_demo(demo.DemoConfig(horizon=25, size=256, out=tmp_path))
     video = iio.imread(result.video)
     assert len(video) == len(snaps) == result.steps + 1
     travel = np.linalg.norm(np.array(eef) - eef[0], axis=1)

@@ -1,10 +1,12 @@
 """Assistance helps: on the same seeds and participants, no assisted mode succeeds less often
 than plain teleoperation (issue 11), on Seasoning and Utensil.
 
-A short, seeded version of Study 2 (the default study's first participants, its seeds, a
-shortened horizon): it fails if any assisted mode completes fewer of these episodes than
-``teleop`` does, and it requires teleop itself to complete some (so that the comparison
-means something).
+A short, seeded version of Study 2 (the default study's first participant, its seeds, a
+shortened horizon) run on the code as it is: it fails if any assisted mode completes fewer of
+these episodes than ``teleop`` does, and it requires teleop itself to complete some (so that
+the comparison means something). One participant (8 episodes, about 2,300 control steps), not
+two as before issue 21: the suite's longest module by far. The same two properties over all
+12 participants and 3 tasks of the committed Study 2 are checked in test_committed_results.py.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from robosuite_sa.study.runner import run_study, study_preset
 
 pytestmark = pytest.mark.sim
 
-PARTICIPANTS = 2
+PARTICIPANTS = 1
 HORIZON = 600  # 30 s; the full study allows 50 s
 
 

@@ -18,6 +18,7 @@ from scipy import stats
 ROOT = Path(__file__).resolve().parents[2]
 RESULTS = ROOT / "docs" / "results"
 STUDY_MD = (ROOT / "docs" / "study.md").read_text()
+MODES = ("teleop", "learning", "communication", "aligned")
 
 
 def _rows(study: str) -> list[dict[str, str]]:
@@ -79,6 +80,8 @@ def test_study_md_and_readme_state_study_2_as_the_csv_has_it() -> None:
 
 def test_study_md_states_study_1_as_the_csv_has_it() -> None:
     rows = _rows("study1")
+    assert all(r["success"] == "True" for r in rows)  # teleop too: "90 of 90" in the docs
+    assert f"({len(rows)} of {len(rows)})" in STUDY_MD
     mean = {
         m: np.mean([float(r["total_inputs"]) for r in rows if r["mode"] == m])
         for m in ("communication", "learning", "teleop")
@@ -101,3 +104,23 @@ def test_study_md_states_each_sweep_cell_as_its_csv_has_it(sweep: str) -> None:
             for m in ("learning", "communication", "aligned")
         )
         assert f"| {per_mode} |" in STUDY_MD, (sweep, c)
+
+
+@pytest.mark.parametrize("task", ["Seasoning", "Drink", "Utensil"])
+def test_in_the_committed_study_2_assistance_helps_against_teleop(task: str) -> None:
+    """test_assistance_helps.py's two properties, on every participant of the committed run:
+    no assisted mode completes fewer episodes than teleop, and each needs fewer inputs than
+    teleop in total over the pairs both completed."""
+    rows = [r for r in _rows("study2") if r["task"] == task]
+    done = {m: sum(r["success"] == "True" for r in rows if r["mode"] == m) for m in MODES}
+    by = {(r["participant"], r["condition"], r["mode"]): r for r in rows}
+    assert done["teleop"] >= 1, done
+    for mode in MODES[1:]:
+        assert done[mode] >= done["teleop"], (mode, done)
+        pairs = [
+            (float(r["total_inputs"]), float(by[(p, c, "teleop")]["total_inputs"]))
+            for (p, c, m), r in by.items()
+            if m == mode and r["success"] == "True" and by[(p, c, "teleop")]["success"] == "True"
+        ]
+        assert len(pairs) >= 6, (mode, len(pairs))
+        assert sum(a for a, _ in pairs) < sum(t for _, t in pairs), mode

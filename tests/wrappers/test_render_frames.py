@@ -129,7 +129,8 @@ def test_every_frame_agrees_with_a_reference_render_of_its_state(
     from robosuite_sa.render.overlay import Rect
 
     before, after, late = ORDERS[order]
-    size, n_states, n_frames = 256, 5, 250
+    # 60 frames (250 before issue 21), each after a full collection: 12 rounds of the 5 states.
+    size, n_states, n_frames = 256, 5, 60
     code = STRESS_FLOW.format(
         before=before,
         after=after,

@@ -20,7 +20,7 @@ import json
 import logging
 import math
 import os
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
@@ -37,10 +37,12 @@ __all__ = [
     "JOURNAL_FILE",
     "ROW_FIELDS",
     "RUN_FILE",
+    "DurableLines",
     "StudyJournal",
     "check_entry",
     "check_output_dir",
     "episode_key",
+    "read_lines",
     "read_run",
     "trace_from_entry",
 ]
@@ -173,6 +175,102 @@ def check_output_dir(directory: Path, names: Iterable[str] = ()) -> None:
             raise InvalidConfig(f"--out {directory}: {name} is a directory; move it away")
 
 
+def read_lines(
+    path: Path, check: Callable[[dict[str, Any]], Any] | None = None
+) -> list[tuple[int, dict[str, Any]]]:
+    """The records of a file of JSON lines, as ``(line number, record)``, repaired after a kill.
+
+    A last line torn by a kill (no newline, not a whole record, or one ``check`` refuses) is
+    cut off the file: that record was not finished. A whole last record whose newline was lost
+    gets it back. ``check`` (:func:`check_entry`, say) raises ValueError for a bad record.
+
+    Raises:
+        InvalidConfig: naming the file, the line and what is wrong, for a bad line before the
+            last.
+    """
+    path = Path(path)
+    if not path.exists():
+        return []
+    raw = path.read_bytes()
+    records: list[tuple[int, dict[str, Any]]] = []
+    good = 0
+    lines = raw.split(b"\n")
+    for number, line in enumerate(lines, start=1):
+        last = number == len(lines)  # no newline after it: a kill may have torn it
+        if not line.strip():
+            good += len(line) + (0 if last else 1)
+            continue
+        try:
+            entry = json.loads(line)
+            if not isinstance(entry, dict):
+                raise ValueError(f"the line must be a JSON object, got {_short(entry)}")
+            if check is not None:
+                check(entry)
+        except ValueError as exc:
+            if last:
+                logger.warning("%s: dropping an incomplete last line", path)
+                with path.open("r+b") as fh:
+                    fh.truncate(good)
+                break
+            raise InvalidConfig(f"{path}, line {number}: {exc}") from None
+        records.append((number, entry))
+        good += len(line) + 1
+        if last:  # a whole record whose newline was lost: give it back
+            with path.open("ab") as fh:
+                fh.write(b"\n")
+    return records
+
+
+class DurableLines:
+    """An append-only file of JSON records, one per line, each written and fsync'd before
+    :meth:`append` returns: a kill leaves every appended record whole on disk (at most a torn
+    last line, which :func:`read_lines` cuts off). Read the file first (:func:`read_lines`):
+    this only appends.
+
+    Args:
+        path: the file (created if missing).
+    """
+
+    def __init__(self, path: Path) -> None:
+        self.path = Path(path)
+        self._fd: int | None = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+        self._size = os.fstat(self._fd).st_size
+
+    def append(self, entry: dict[str, Any], *, lost: str = "") -> dict[str, Any]:
+        """Write ``entry`` as one line, durably; returns it as a reader will read it back.
+
+        Args:
+            entry: a JSON-able dict (numpy scalars allowed).
+            lost: what the :class:`~robosuite_sa.errors.DiskFull` message says was lost.
+
+        Raises:
+            DiskFull: if the disk is full; the file is cut back to its records before.
+        """
+        if self._fd is None:
+            raise InvalidConfig(f"{self.path} is closed")
+        line = json.dumps(entry, default=_plain, separators=(",", ":"))
+        data = (line + "\n").encode("utf-8")
+        try:
+            written = 0
+            while written < len(data):
+                written += os.write(self._fd, data[written:])
+            os.fsync(self._fd)
+        except OSError as exc:
+            os.ftruncate(self._fd, self._size)  # no torn line: the record is whole or absent
+            if is_no_space(exc):
+                why = lost or f"cannot append to {self.path.name}"
+                raise disk_full(self.path.parent, why) from None
+            raise
+        self._size += len(data)
+        return json.loads(line)
+
+    def close(self) -> None:
+        """Close the file (idempotent)."""
+        fd, self._fd = self._fd, None
+        if fd is not None:
+            os.close(fd)
+
+
 class StudyJournal:
     """The durable episode record of one output directory, locked while open."""
 
@@ -226,8 +324,7 @@ class StudyJournal:
                 )
             self.run = run
             self._write_run(run_path, run)
-        self._fd: int | None = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
-        self._size = os.fstat(self._fd).st_size
+        self._file = DurableLines(self.path)
         _fsync_dir(self.directory)
 
     def _write_run(self, run_path: Path, run: dict[str, Any]) -> None:
@@ -252,34 +349,12 @@ class StudyJournal:
         Raises:
             InvalidConfig: naming the file, the line and the field of a bad record.
         """
-        if not self.path.exists():
-            return {}
-        raw = self.path.read_bytes()
         done: dict[str, dict[str, Any]] = {}
-        good = 0
-        lines = raw.split(b"\n")
-        for number, line in enumerate(lines, start=1):
-            last = number == len(lines)  # no newline after it: a kill may have torn it
-            if not line.strip():
-                good += len(line) + (0 if last else 1)
-                continue
-            try:
-                entry = json.loads(line)
-                key = check_entry(entry)
-            except ValueError as exc:
-                if last:
-                    logger.warning("%s: dropping an incomplete last line", self.path)
-                    with self.path.open("r+b") as fh:
-                        fh.truncate(good)
-                    break
-                raise InvalidConfig(f"{self.path}, line {number}: {exc}") from None
+        for number, entry in read_lines(self.path, check_entry):
+            key = entry["key"]
             if key in done:
                 raise InvalidConfig(f"{self.path}, line {number}: episode {key} is recorded twice")
             done[key] = entry
-            good += len(line) + 1
-            if last:  # a whole record whose newline was lost: give it back
-                with self.path.open("ab") as fh:
-                    fh.write(b"\n")
         return done
 
     def check(self, key: str, spec: EpisodeSpec) -> None:
@@ -308,34 +383,19 @@ class StudyJournal:
             "row": row,
             "magnitude": [round(float(m), 6) for m in input_magnitude_per_step(human)],
         }
-        line = json.dumps(entry, default=_plain, separators=(",", ":"))
-        data = (line + "\n").encode("utf-8")
-        if self._fd is None:
-            raise InvalidConfig(f"{self.path} is closed")
-        try:
-            written = 0
-            while written < len(data):
-                written += os.write(self._fd, data[written:])
-            os.fsync(self._fd)
-        except OSError as exc:
-            os.ftruncate(self._fd, self._size)  # no torn line: the record is whole or absent
-            if is_no_space(exc):
-                raise disk_full(
-                    self.directory,
-                    f"episode {key} could not be recorded; the {len(self.done)} episode(s) "
-                    f"before it are in {self.path}",
-                ) from None
-            raise
-        self._size += len(data)
-        entry = json.loads(line)  # what a resume would read: the same CSV either way
+        entry = self._file.append(
+            entry,
+            lost=f"episode {key} could not be recorded; the {len(self.done)} episode(s) "
+            f"before it are in {self.path}",
+        )  # what a resume would read: the same CSV either way
         self.done[key] = entry
         return entry
 
     def close(self) -> None:
         """Close the file and release the lock (idempotent)."""
-        fd, self._fd = getattr(self, "_fd", None), None
-        if fd is not None:
-            os.close(fd)
+        file = getattr(self, "_file", None)
+        if file is not None:
+            file.close()
         self._lock.release()
 
 

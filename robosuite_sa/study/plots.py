@@ -44,8 +44,11 @@ def plot_inputs(
     modes: Sequence[str],
     group: str = "task",
     metric: str = "total_inputs",
+    ylabel: str = "total user inputs (samples every 0.02 s)",
+    ylim: tuple[float, float] | None = None,
 ) -> Path:
-    """Bar chart of the mean ``metric`` per group and mode, error bars one SEM (Fig. 4 left)."""
+    """Bar chart of the mean ``metric`` per group and mode, error bars one SEM (Fig. 4 left;
+    with a questionnaire's answers per item, Fig. 5 right)."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(1.6 + 1.5 * len(groups), 3.4), dpi=120)
     width = 0.8 / max(1, len(modes))
@@ -66,7 +69,9 @@ def plot_inputs(
             label=_LABELS.get(mode, mode),
         )
     ax.set_xticks(np.arange(len(groups)), groups)
-    ax.set_ylabel("total user inputs (samples every 0.02 s)")
+    ax.set_ylabel(ylabel)
+    if ylim is not None:
+        ax.set_ylim(*ylim)
     # above the axes, in one row: inside them "best" still sat on a bar when every group is tall
     ax.legend(
         frameon=False, fontsize=8, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=len(modes)

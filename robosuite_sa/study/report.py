@@ -118,8 +118,23 @@ def _tests_for(
     return tests, group
 
 
-def write_outputs(result: StudyResult, out: Path) -> dict[str, Path]:
-    """Write the CSV, the JSON summary, both figures and the report into ``out``."""
+def write_outputs(
+    result: StudyResult,
+    out: Path,
+    *,
+    setup: Sequence[str] | None = None,
+    extra: Sequence[str] = (),
+    extra_summary: dict[str, Any] | None = None,
+) -> dict[str, Path]:
+    """Write the CSV, the JSON summary, both figures and the report into ``out``.
+
+    Args:
+        result: the study's rows and traces (a simulated study's, or people's sessions').
+        out: the report's directory.
+        setup: the report's title and setup paragraphs (default: a simulated study's).
+        extra: more markdown at the report's end (the questionnaire of people's sessions).
+        extra_summary: more keys of ``summary.json``.
+    """
     out.mkdir(parents=True, exist_ok=True)
     spec, rows = result.spec, result.rows
     modes = list(spec.modes)
@@ -155,11 +170,13 @@ def write_outputs(result: StudyResult, out: Path) -> dict[str, Path]:
         "claims": claims(summary_rows, tests_completed, group),
         "paper": PAPER.get(spec.name, []),
         "participant_params": [p.to_dict() for p in result.participants],
+        **(extra_summary or {}),
     }
     paths["json"] = out / "summary.json"
     paths["json"].write_text(json.dumps(summary, indent=1, default=float) + "\n")
     paths["report"] = out / "report.md"
-    paths["report"].write_text(render_report(result, tests, group, summary, tests_completed))
+    text = render_report(result, tests, group, summary, tests_completed, setup=setup)
+    paths["report"].write_text(text + "".join(f"{line}\n" for line in extra))
     return paths
 
 

@@ -12,7 +12,7 @@ from robosuite_sa.study.provenance import environment
 if TYPE_CHECKING:
     from robosuite_sa.study.runner import StudyResult
 
-__all__ = ["PAPER", "agreement", "render_report"]
+__all__ = ["PAPER", "agreement", "render_report", "tests_table"]
 
 #: The paper's headline tests on total inputs (fewer inputs with the first method).
 PAPER: dict[str, list[dict[str, Any]]] = {
@@ -52,7 +52,9 @@ def _yes(x: Any) -> str:
     return {True: "yes", False: "**no**", None: "n/a"}.get(x, str(x))
 
 
-def _tests_table(tests: Sequence[dict[str, Any]], group: str) -> list[str]:
+def tests_table(tests: Sequence[dict[str, Any]], group: str, decimals: int = 0) -> list[str]:
+    """The paired tests as a markdown table, one row per group and pair of modes (the means
+    with ``decimals`` decimals)."""
     lines = [
         f"| {group} | a vs b | n | mean a | mean b | t | df | p | Cohen's d_z | Wilcoxon W | p |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
@@ -60,8 +62,8 @@ def _tests_table(tests: Sequence[dict[str, Any]], group: str) -> list[str]:
     for t in tests:
         g = t.get(group, t.get("task"))
         lines.append(
-            f"| {g} | {t['a']} vs {t['b']} | {t['n']} | {_f(t['mean_a'], 0)} | "
-            f"{_f(t['mean_b'], 0)} | {_f(t['t'])} | {t['df']} | {_f(t['p'])} | "
+            f"| {g} | {t['a']} vs {t['b']} | {t['n']} | {_f(t['mean_a'], decimals)} | "
+            f"{_f(t['mean_b'], decimals)} | {_f(t['t'])} | {t['df']} | {_f(t['p'])} | "
             f"{_f(t['cohens_dz'], 2)} | {_f(t['w'], 1)} | {_f(t['p_wilcoxon'])} |"
         )
     return lines
@@ -73,9 +75,13 @@ def render_report(
     group: str,
     summary: dict[str, Any],
     tests_completed: list[dict[str, Any]] | None = None,
+    *,
+    setup: Sequence[str] | None = None,
 ) -> str:
-    """The markdown report: setup, success and effort against teleop, tests, the paper."""
-    lines = [*_setup_lines(result), *_summary_table(summary["summary"], group)]
+    """The markdown report: setup (``setup``, else a simulated study's), success and effort
+    against teleop, tests, the paper."""
+    head = list(setup) if setup is not None else _setup_lines(result)
+    lines = [*head, *_summary_table(summary["summary"], group)]
     if summary.get("claims"):
         lines += _claims_table(summary["claims"], group)
     lines += [
@@ -84,14 +90,14 @@ def render_report(
         "",
         "A failed episode runs to the horizon, so these mix effort and failure.",
         "",
-        *_tests_table(tests, group),
+        *tests_table(tests, group),
     ]
     if tests_completed is not None:
         lines += [
             "",
             "## Paired tests on total inputs, episodes completed by both modes",
             "",
-            *_tests_table(tests_completed, group),
+            *tests_table(tests_completed, group),
         ]
     lines += ["", "## Beside the paper", ""]
     lines += _paper_lines(result.spec.name, tests, group)

@@ -383,6 +383,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     directory or file to resume (nothing run); 74 no space left on the disk (finished episodes
     kept, no temporary file left); 130 interrupted (Ctrl-C or SIGTERM; finished episodes kept).
     """
+    if (sys.argv[1:] if argv is None else list(argv))[:1] == ["report"]:  # people's sessions
+        from robosuite_sa.session.report import main as report_main
+
+        return report_main((sys.argv[1:] if argv is None else list(argv))[1:])
     configure_logging(logging.WARNING)
     args = parse_args(argv)
     from robosuite_sa.study.runner import StudyInterrupted

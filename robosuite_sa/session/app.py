@@ -470,8 +470,8 @@ def open_session(
             if stored.get("design") != json.loads(json.dumps(design.to_dict())):
                 raise InvalidConfig(
                     f"--resume {out}: session.json's design differs from the one this package "
-                    f"makes of its options (another robosuite-sa version, {stored.get('robosuite_sa')}"
-                    f", wrote it?); finish it with that version"
+                    "makes of its options (another robosuite-sa version, "
+                    f"{stored.get('robosuite_sa')}, wrote it?); finish it with that version"
                 )
             questionnaire = Questionnaire.from_dict(stored["questionnaire"], f"{out}/session.json")
     except BaseException:

@@ -34,18 +34,27 @@ def test_participants_run_the_square_rows_with_the_simulated_study_episodes() ->
     assert [two.cells[i] for i in two.square[1]] == two.order
     assert one.order != two.order
     sim = build_episodes(
-        study_preset("study2", participants=2, tasks=["Seasoning", "Drink"],
-                     modes=["teleop", "aligned"])
+        study_preset(
+            "study2", participants=2, tasks=["Seasoning", "Drink"], modes=["teleop", "aligned"]
+        )
     )
     for design, index in ((one, 0), (two, 1)):
         trials = [t for t in design.trials if not t.practice]
         assert [(t.spec.condition, t.spec.mode) for t in trials] == design.order
         assert [t.spec.order for t in trials] == list(range(len(trials)))
         for t in trials:
-            same = next(e for e in sim if e.participant == index and e.condition ==
-                        t.spec.condition and e.mode == t.spec.mode)
+            same = next(
+                e
+                for e in sim
+                if e.participant == index
+                and e.condition == t.spec.condition
+                and e.mode == t.spec.mode
+            )
             assert (t.spec.env_seed, t.spec.operator_seed, t.spec.params) == (
-                same.env_seed, same.operator_seed, same.params)
+                same.env_seed,
+                same.operator_seed,
+                same.params,
+            )
             assert t.spec.participant == design.participant
 
 

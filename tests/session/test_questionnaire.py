@@ -52,7 +52,10 @@ def test_a_file_replaces_them(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("edit", "message"),
     [
-        (lambda t: t.replace('text = "It was easy."\n', ""), r"item 1 \('easy'\): `text` is missing"),
+        (
+            lambda t: t.replace('text = "It was easy."\n', ""),
+            r"item 1 \('easy'\): `text` is missing",
+        ),
         (lambda t: t.replace("points = 5", "points = 1"), "2 to 11"),
         (lambda t: t.replace("points = 5", "points = 12"), "2 to 11"),
         (lambda t: t.replace("points = 5\n", ""), "`points` is missing"),
@@ -78,7 +81,10 @@ def test_answers_by_item_and_mode_with_the_midpoint_default() -> None:
     assert sheet.answer("assistance", "aligned") == 7
     assert sheet.answer("assistance", "communication") == 4
     assert sheet.answer("adapted", "aligned") == 4
-    for bad, message in (({"nope": 3}, "no item 'nope'"), ({"control": 8}, "answer 1 to 7"),
-                         ({"control": {"fast": 3}}, "mode 'fast'")):
+    for bad, message in (
+        ({"nope": 3}, "no item 'nope'"),
+        ({"control": 8}, "answer 1 to 7"),
+        ({"control": {"fast": 3}}, "mode 'fast'"),
+    ):
         with pytest.raises(QuestionnaireError, match=message):
             AnswerSheet(q, bad)

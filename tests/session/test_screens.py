@@ -59,13 +59,33 @@ def test_move_confirm_and_go_back_record_the_answers_given() -> None:
     items = q.after_condition("aligned")
     # the intro: A; item 1: right twice (6), A; item 2: B (back to item 1, still 6), left
     # (5), A; item 2: down (3), A; item 3: A (4); item 4: right x3 (7), right (stays 7), A
-    script = ["a", "dpright", "dpright", "a", "b", "dpleft", "a", "dpdown", "a", "a",
-              "dpright", "dpright", "dpright", "dpright", "a"]
+    script = [
+        "a",
+        "dpright",
+        "dpright",
+        "a",
+        "b",
+        "dpleft",
+        "a",
+        "dpdown",
+        "a",
+        "a",
+        "dpright",
+        "dpright",
+        "dpright",
+        "dpright",
+        "a",
+    ]
     io, hand = _io(script)
     recorded: list[tuple[str, int]] = []
     io.questionnaire(q, items, lambda item, v: recorded.append((item.id, v)), want=lambda i: 1)
-    assert recorded == [("control", 6), ("control", 5), ("assistance", 3), ("predicted", 4),
-                        ("adapted", 7)]
+    assert recorded == [
+        ("control", 6),
+        ("control", 5),
+        ("assistance", 3),
+        ("predicted", 4),
+        ("adapted", 7),
+    ]
     assert not hand.script
     # every item was shown with its text, its mark starting at the midpoint
     for item in items:
@@ -80,16 +100,20 @@ def test_the_item_shows_its_text_and_the_marked_answer() -> None:
     item = q.item("predicted")
     frames = {}
     for marked in (2, 6):
-        frame, layout = painter.likert("Question 3 of 4", item.text, 7, q.scale.low,
-                                       q.scale.high, marked, hint="A: confirm")
+        frame, layout = painter.likert(
+            "Question 3 of 4", item.text, 7, q.scale.low, q.scale.high, marked, hint="A: confirm"
+        )
         frames[marked] = frame
         assert layout.marked == marked and len(layout.boxes) == 7
         # the text lines are where the layout says, drawn as the painter draws that string
         for line in layout.lines:
             crop = frame[line.rect.slices]
-            assert np.array_equal(crop, painter.text(line.text, line.px, line.color,
-                                                     line.background)[: crop.shape[0],
-                                                                      : crop.shape[1]])
+            assert np.array_equal(
+                crop,
+                painter.text(line.text, line.px, line.color, line.background)[
+                    : crop.shape[0], : crop.shape[1]
+                ],
+            )
         assert item.text.split()[0] in layout.text()
         assert " ".join(layout.text().split("\n")[1:3]).startswith("The robot correctly")
         # the marked box is filled yellow, the others grey (the number's pixels aside)

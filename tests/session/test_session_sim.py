@@ -1,0 +1,148 @@
+"""Whole sessions with --device sim: the rows, answers and demos, and the report on them."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+from scipy import stats
+from session_run import ANSWERS, read_jsonl
+
+from robosuite_sa.collection.playback import make_playback_env, playback_demo
+from robosuite_sa.session.design import build_design
+from robosuite_sa.study.journal import ROW_FIELDS
+
+pytestmark = [pytest.mark.sim]
+
+CELLS = [(t, m) for t in ("Seasoning", "Drink") for m in ("teleop", "learning", "aligned")]
+
+
+def test_rows_follow_the_latin_square_and_practice_is_flagged(
+    two_sessions: dict[int, Path],
+) -> None:
+    orders = {}
+    for p, out in two_sessions.items():
+        rows = [e["row"] for e in read_jsonl(out / "episodes.jsonl")]
+        assert len(rows) == 8 and [r["trial"] for r in rows] == list(range(1, 9))
+        for r in rows:
+            assert set(ROW_FIELDS) <= set(r) and r["participant"] == p
+            assert r["steps_recorded"] >= r["steps"] >= 1 and r["achieved_hz"] > 0
+            assert r["attempt"] == 1 and not r["repeated"] and r["device"] == "sim"
+        practice = [r for r in rows if r["practice"]]
+        assert [(r["task"], r["mode"]) for r in practice] == [
+            ("Seasoning", "teleop"),
+            ("Drink", "teleop"),
+        ] or sorted(r["task"] for r in practice) == ["Drink", "Seasoning"]
+        counted = [(r["condition"], r["mode"]) for r in rows if not r["practice"]]
+        session = json.loads((out / "session.json").read_text())
+        assert counted == [tuple(c) for c in session["design"]["order"]]
+        design = build_design(
+            "study2", p, tasks=["Seasoning", "Drink"], modes=["teleop", "learning", "aligned"]
+        )
+        assert counted == design.order and session["design"]["square_row"] == p - 1
+        orders[p] = counted
+        assert sorted(counted) == sorted(CELLS)
+    assert orders[1] != orders[2]
+
+
+def test_answers_are_the_files_and_each_demo_replays(two_sessions: dict[int, Path]) -> None:
+    for p, out in two_sessions.items():
+        answers = read_jsonl(out / "answers.jsonl")
+        # teleop: one item; learning and aligned: four each, per task
+        assert len(answers) == 2 * (1 + 4 + 4)
+        given = ANSWERS[p]
+        for a in answers:
+            want = given.get(a["item"], 4)
+            want = want.get(a["mode"], 4) if isinstance(want, dict) else want
+            assert a["answer"] == want and a["participant"] == p
+        rows = [e["row"] for e in read_jsonl(out / "episodes.jsonl")]
+        for task in ("Seasoning", "Drink"):
+            with h5py.File(out / "demos" / task / "demo.hdf5", "r") as f:
+                env = make_playback_env(f["data"].attrs)
+                try:
+                    demos = sorted(f["data"], key=lambda n: int(n.split("_")[1]))
+                    mine = [r for r in rows if r["task"] == task]
+                    assert len(demos) == len(mine)
+                    for name, row in zip(demos, mine, strict=True):
+                        group = f["data"][name]
+                        assert group.attrs["mode"] == row["mode"]
+                        result = playback_demo(env, group, name=name)
+                        assert result.steps == row["steps_recorded"]
+                        assert result.max_divergence <= 1e-6
+                        assert result.replayed_success == row["success"]
+                finally:
+                    env.close()
+
+
+def test_report_computes_the_tables_from_the_rows_and_answers(
+    two_sessions: dict[int, Path], tmp_path: Path
+) -> None:
+    from robosuite_sa.scripts.study import main
+
+    assert main(["report", str(two_sessions[2]), str(two_sessions[1]), "--out", str(tmp_path)]) == 0
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    rows = {
+        p: [e["row"] for e in read_jsonl(d / "episodes.jsonl") if not e["row"]["practice"]]
+        for p, d in two_sessions.items()
+    }
+
+    def inputs(p: int, task: str, mode: str) -> float:
+        return next(r["total_inputs"] for r in rows[p] if r["task"] == task and r["mode"] == mode)
+
+    test = next(
+        t
+        for t in summary["tests"]
+        if t["task"] == "Drink" and {t["a"], t["b"]} == {"aligned", "teleop"}
+    )
+    a = [inputs(p, "Drink", test["a"]) for p in (1, 2)]
+    b = [inputs(p, "Drink", test["b"]) for p in (1, 2)]
+    expected = stats.ttest_rel(a, b)
+    if np.isfinite(expected.statistic):
+        assert test["t"] == pytest.approx(expected.statistic)
+        assert test["p"] == pytest.approx(expected.pvalue)
+    assert test["mean_a"] == pytest.approx(np.mean(a)) and test["n"] == 2
+    assert summary["participants_analysed"] == [1, 2] and not summary["participants_dropped"]
+    # the questionnaire: per mode, the mean over participants of the answers
+    control = {e["mode"]: e for e in summary["likert"] if e["item"] == "control"}
+    assert control["aligned"]["mean"] == pytest.approx(6.5)
+    assert control["learning"]["mean"] == pytest.approx(3.5)
+    likert = next(
+        t
+        for t in summary["likert_tests"]
+        if t["item"] == "control" and {t["a"], t["b"]} == {"aligned", "teleop"}
+    )
+    ours = (
+        stats.ttest_rel([6, 7], [5, 4])
+        if likert["a"] == "aligned"
+        else stats.ttest_rel([5, 4], [6, 7])
+    )
+    assert likert["t"] == pytest.approx(ours.statistic)
+    report = (tmp_path / "report.md").read_text()
+    assert "No participant was dropped" in report and "## Questionnaire" in report
+    assert (tmp_path / "likert.png").stat().st_size > 0
+
+
+def test_report_drops_an_incomplete_participant_and_says_why(
+    two_sessions: dict[int, Path], tmp_path: Path
+) -> None:
+    import shutil
+
+    from robosuite_sa.session.report import write_report
+
+    partial = tmp_path / "p03"
+    shutil.copytree(two_sessions[2], partial)
+    session = json.loads((partial / "session.json").read_text())
+    session["design"]["participant"] = 3
+    (partial / "session.json").write_text(json.dumps(session))
+    lines = (partial / "episodes.jsonl").read_text().splitlines()
+    kept = [ln for ln in lines if json.loads(ln)["row"]["trial"] != 8]
+    (partial / "episodes.jsonl").write_text("\n".join(kept) + "\n")
+    write_report([two_sessions[1], two_sessions[2], partial], tmp_path / "report")
+    summary = json.loads((tmp_path / "report" / "summary.json").read_text())
+    assert summary["participants_analysed"] == [1, 2]
+    [dropped] = summary["participants_dropped"]
+    assert dropped["participant"] == 3 and "1 of 6 conditions not done" in dropped["why"]
+    assert "participant 3" in (tmp_path / "report" / "report.md").read_text()

@@ -9,7 +9,7 @@ import pytest
 from session_run import OPTIONS, answers_file
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def run_session() -> Callable[..., int]:
     """Run ``robosuite-sa-session`` in this process (pygame shut down after)."""
 
@@ -26,7 +26,7 @@ def run_session() -> Callable[..., int]:
     return run
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def two_sessions(
     tmp_path_factory: pytest.TempPathFactory, run_session: Callable[..., int]
 ) -> dict[int, Path]:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import pytest
@@ -126,3 +127,16 @@ def test_answers_are_for_sim_only_and_resume_needs_a_session(
     (tmp_path / "empty").mkdir()
     code, err = _run(["--resume", str(tmp_path / "empty")], capsys)
     assert code == 2 and "no run.json" in err
+
+
+def test_a_directory_in_use_is_refused_naming_its_holder(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from robosuite_sa.locking import DirectoryLock
+
+    out = tmp_path / "p01"
+    _session_dir(out, 1)
+    with DirectoryLock(out, "session"):
+        code, err = _run(["--resume", str(out)], capsys)
+    assert code == 2 and "another session, or a report, is using it" in err
+    assert f"pid {os.getpid()}" in err

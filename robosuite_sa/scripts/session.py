@@ -182,6 +182,16 @@ def _check_files(options: Any) -> None:
         AnswerSheet.from_file(questionnaire, options.answers)
 
 
+def _resumed_device(out: Path) -> str:
+    """The device of the session in ``out`` (``sim`` when it names none: open_session then
+    says what is wrong with the directory)."""
+    from robosuite_sa.session.record import read_run_file
+
+    run = read_run_file(out) or {}
+    options = run.get("options")
+    return str(options.get("device", "sim")) if isinstance(options, dict) else "sim"
+
+
 def _check_devices(device: str) -> str | None:
     """Why the device cannot be used here (None: it can)."""
     if device == "sim":
@@ -216,6 +226,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     from robosuite_sa.session.record import check_new_directory
 
     out: Path = args.resume if args.resume is not None else args.out
+    device = options.device if options is not None else _resumed_device(out)
+    problem = _check_devices(device)  # before the directory is touched
+    if problem is not None:
+        print(f"{PROG}: {problem}", file=sys.stderr)
+        return EXIT_NO_DISPLAY if problem.startswith(PROG) else EXIT_NO_GAMEPAD
     try:
         if options is not None:
             check_new_directory(out, options.participant)
@@ -231,10 +246,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     io = None
     previous = signal.signal(signal.SIGTERM, _as_interrupt)
     try:
-        problem = _check_devices(options.device)
-        if problem is not None:
-            print(f"{PROG}: {problem}", file=sys.stderr)
-            return EXIT_NO_DISPLAY if "display" in problem.split(":")[0] else EXIT_NO_GAMEPAD
         from robosuite_sa.session.io import SessionIO
 
         session = Session(record, options, design, questionnaire, None)

@@ -46,6 +46,7 @@ __all__ = [
     "SessionOptions",
     "SessionQuit",
     "attempt_index",
+    "instruction_text",
     "journal_key",
 ]
 
@@ -345,26 +346,9 @@ class Session:
     def _instruction(self, planned: PlannedTrial, trial: Trial) -> tuple[str, str]:
         from robosuite_sa.collection.lerobot_export import task_sentence
 
-        spec = planned.spec
-        conditions = [t for t in self.design.trials if not t.practice]
-        if planned.practice:
-            title = f"Practice: {spec.task}"
-            lead = "This round is for practice and does not count."
-        else:
-            title = f"Round {conditions.index(planned) + 1} of {len(conditions)}: {spec.task}"
-            lead = ""
-        sentence = task_sentence(trial.te.env)
-        body = "\n".join(
-            part
-            for part in (
-                lead,
-                f"Your task: {sentence[0].upper()}{sentence[1:]}.",
-                _MODE_WORDS.get(spec.mode, ""),
-                "Press Back if you want to give up.",
-            )
-            if part
-        )
-        return title, body
+        rounds = [t for t in self.design.trials if not t.practice]
+        number = rounds.index(planned) + 1 if not planned.practice else 0
+        return instruction_text(planned, task_sentence(trial.te.env), number, len(rounds))
 
     # ------------------------------------------------------------------ questionnaire
     def _ask(self, items: list[Item], trial_id: str, planned: PlannedTrial | None) -> None:
@@ -415,6 +399,25 @@ class Session:
                     exc,
                     folder,
                 )
+
+
+def instruction_text(
+    planned: PlannedTrial, sentence: str, number: int, rounds: int
+) -> tuple[str, str]:
+    """The instruction screen's title and text: the round (or practice), the task as a
+    sentence (which item to use), whether the robot helps and shows what it believes."""
+    spec = planned.spec
+    if planned.practice:
+        title, lead = f"Practice: {spec.task}", "This round is for practice and does not count."
+    else:
+        title, lead = f"Round {number} of {rounds}: {spec.task}", ""
+    parts = (
+        lead,
+        f"Your task: {sentence[0].upper()}{sentence[1:]}.",
+        _MODE_WORDS.get(spec.mode, ""),
+        "Press Back if you want to give up.",
+    )
+    return title, "\n".join(p for p in parts if p)
 
 
 def open_session(

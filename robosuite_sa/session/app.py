@@ -284,7 +284,7 @@ class Session:
             )
 
     def _trial(self, planned: PlannedTrial, attempt: int) -> TrialOutcome:
-        spec = self.design_spec(planned)
+        spec = planned.spec
         te = self.envs.get(spec)
         path = episode_path(te.demo_dir / "episodes", attempt_index(planned.trial, attempt))
         if path.exists():  # written, then killed before its row: that trial runs again
@@ -339,16 +339,13 @@ class Session:
         )
         return outcome
 
-    def design_spec(self, planned: PlannedTrial) -> Any:
-        """The trial's episode spec."""
-        return planned.spec
-
     def _instruction(self, planned: PlannedTrial, trial: Trial) -> tuple[str, str]:
         from robosuite_sa.collection.lerobot_export import task_sentence
 
         rounds = [t for t in self.design.trials if not t.practice]
         number = rounds.index(planned) + 1 if not planned.practice else 0
-        return instruction_text(planned, task_sentence(trial.te.env), number, len(rounds))
+        give_up = "Esc" if self.options.device == "keyboard" else "Back"
+        return instruction_text(planned, task_sentence(trial.te.env), number, len(rounds), give_up)
 
     # ------------------------------------------------------------------ questionnaire
     def _ask(self, items: list[Item], trial_id: str, planned: PlannedTrial | None) -> None:
@@ -402,10 +399,11 @@ class Session:
 
 
 def instruction_text(
-    planned: PlannedTrial, sentence: str, number: int, rounds: int
+    planned: PlannedTrial, sentence: str, number: int, rounds: int, give_up: str = "Back"
 ) -> tuple[str, str]:
     """The instruction screen's title and text: the round (or practice), the task as a
-    sentence (which item to use), whether the robot helps and shows what it believes."""
+    sentence (which item to use), whether the robot helps and shows what it believes, and
+    the key (``give_up``) that ends the round early."""
     spec = planned.spec
     if planned.practice:
         title, lead = f"Practice: {spec.task}", "This round is for practice and does not count."
@@ -415,7 +413,7 @@ def instruction_text(
         lead,
         f"Your task: {sentence[0].upper()}{sentence[1:]}.",
         _MODE_WORDS.get(spec.mode, ""),
-        "Press Back if you want to give up.",
+        f"Press {give_up} if you want to give up.",
     )
     return title, "\n".join(p for p in parts if p)
 

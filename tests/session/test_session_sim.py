@@ -26,11 +26,26 @@ def test_rows_follow_the_latin_square_and_practice_is_flagged(
     orders = {}
     for p, out in two_sessions.items():
         rows = [e["row"] for e in read_jsonl(out / "episodes.jsonl")]
-        assert len(rows) == 8 and [r["trial"] for r in rows] == list(range(1, 9))
+        trials = [1, 2, 3, 3, 4, 5, 6, 7, 8] if p == 2 else list(range(1, 9))
+        assert [r["trial"] for r in rows] == trials
         for r in rows:
             assert set(ROW_FIELDS) <= set(r) and r["participant"] == p
             assert r["steps_recorded"] >= r["steps"] >= 1 and r["achieved_hz"] > 0
-            assert r["attempt"] == 1 and not r["repeated"] and r["device"] == "sim"
+            assert r["device"] == "sim"
+            assert (
+                r["repeated"]
+                == (r["attempt"] == 2)
+                == (p == 2 and r["trial"] == 3 and r is rows[3])
+            )
+        invalid = read_jsonl(out / "invalid.jsonl")
+        assert [(m["trial_id"], m["attempt"]) for m in invalid] == ([("t03", 1)] if p == 2 else [])
+        ended = {r["trial"]: r["ended"] for r in rows}
+        assert (ended[4] == "gave_up") == (p == 2)
+        if p == 2:
+            gave_up = rows[4]
+            assert gave_up["steps_recorded"] == 4 and not gave_up["success"]
+            assert gave_up["paused_s"] > 0
+        rows = [r for r in rows if (r["trial_id"], r["attempt"]) != ("t03", 1) or p == 1]
         practice = [r for r in rows if r["practice"]]
         assert [(r["task"], r["mode"]) for r in practice] == [
             ("Seasoning", "teleop"),
@@ -51,8 +66,10 @@ def test_rows_follow_the_latin_square_and_practice_is_flagged(
 def test_answers_are_the_files_and_each_demo_replays(two_sessions: dict[int, Path]) -> None:
     for p, out in two_sessions.items():
         answers = read_jsonl(out / "answers.jsonl")
-        # teleop: one item; learning and aligned: four each, per task
+        # teleop: one item; learning and aligned: four each, per task; the repeated trial
+        # asked once, after its valid attempt
         assert len(answers) == 2 * (1 + 4 + 4)
+        assert len({(a["trial_id"], a["item"]) for a in answers}) == len(answers)
         given = ANSWERS[p]
         for a in answers:
             want = given.get(a["item"], 4)
@@ -64,7 +81,7 @@ def test_answers_are_the_files_and_each_demo_replays(two_sessions: dict[int, Pat
                 env = make_playback_env(f["data"].attrs)
                 try:
                     demos = sorted(f["data"], key=lambda n: int(n.split("_")[1]))
-                    mine = [r for r in rows if r["task"] == task]
+                    mine = [r for r in rows if r["task"] == task]  # every attempt's demo
                     assert len(demos) == len(mine)
                     for name, row in zip(demos, mine, strict=True):
                         group = f["data"][name]
@@ -105,6 +122,13 @@ def test_report_computes_the_tables_from_the_rows_and_answers(
         assert test["p"] == pytest.approx(expected.pvalue)
     assert test["mean_a"] == pytest.approx(np.mean(a)) and test["n"] == 2
     assert summary["participants_analysed"] == [1, 2] and not summary["participants_dropped"]
+    csv_rows = (tmp_path / "episodes.csv").read_text().splitlines()
+    assert len(csv_rows) == 1 + 2 * len(CELLS)  # no practice, not the invalid attempt
+    header = csv_rows[0].split(",")
+    trial, attempt = header.index("trial_id"), header.index("attempt")
+    p2 = [ln.split(",") for ln in csv_rows[1:] if ln.split(",")[0] == "2"]
+    assert ["t03", "2"] in [[c[trial], c[attempt]] for c in p2]
+    assert "gave_up" in {c[header.index("ended")] for c in p2}
     # the questionnaire: per mode, the mean over participants of the answers
     control = {e["mode"]: e for e in summary["likert"] if e["item"] == "control"}
     assert control["aligned"]["mean"] == pytest.approx(6.5)

@@ -179,12 +179,15 @@ def likert_summary(
         for a in s.answers:
             mode = a["mode"] if a["mode"] is not None else "session"
             cell.setdefault((s.participant, a["item"], mode), []).append(float(a["answer"]))
+    items = [i["id"] for i in questionnaire["items"]]
+    order = [*modes, "session"]
     rows = [
         {"participant": p, "item": item, "mode": mode, "answer": float(np.mean(v))}
-        for (p, item, mode), v in sorted(cell.items())
+        for (p, item, mode), v in sorted(  # in the questionnaire's order of items and modes
+            cell.items(), key=lambda kv: (items.index(kv[0][1]), order.index(kv[0][2]), kv[0][0])
+        )
     ]
-    items = [i["id"] for i in questionnaire["items"]]
-    order = [m for m in (*modes, "session") if any(r["mode"] == m for r in rows)]
+    order = [m for m in order if any(r["mode"] == m for r in rows)]
     summary = []
     for item in items:
         for mode in order:

@@ -161,8 +161,9 @@ def parse_args(argv: Sequence[str] | None = None) -> tuple[argparse.Namespace, A
             seed=args.seed,
             size=args.size,
             camera=resolve_name(parser, "camera", args.camera, CAMERAS),
-            questionnaire=str(args.questionnaire) if args.questionnaire else None,
-            answers=str(args.answers) if args.answers else None,
+            # absolute: a resume may start in another directory
+            questionnaire=str(args.questionnaire.resolve()) if args.questionnaire else None,
+            answers=str(args.answers.resolve()) if args.answers else None,
             max_fr=args.max_fr,
             scene=not args.no_scene,
         )

@@ -246,6 +246,9 @@ class Session:
     def run(self) -> None:
         """Run every unfinished trial and unanswered item, in the design's order."""
         try:
+            # the input device first: a session resumed after its last trial still asks
+            # its questions on the pad
+            self.io.prepare_env(self.envs.get(self.design.trials[0].spec).env)
             for planned in self.design.trials:
                 if not self.progress.done(planned.trial_id):
                     self._run_until_valid(planned)

@@ -103,7 +103,15 @@ SLOW_FIRST = (
     "tests/collection/test_recovery.py",
     "tests/collection/test_collect_sim.py",
     "tests/study/test_study_e2e.py",
+    "tests/session/test_session_sim.py",
+    "tests/session/test_resume.py",
 )
+
+#: Modules that share an expensive session-scoped fixture run on one worker, as one unit.
+SAME_WORKER = {
+    "tests/session/test_session_sim.py": "two_sessions",
+    "tests/session/test_resume.py": "two_sessions",
+}
 
 
 def pytest_xdist_make_scheduler(config: pytest.Config, log: object) -> object:
@@ -111,5 +119,10 @@ def pytest_xdist_make_scheduler(config: pytest.Config, log: object) -> object:
     session-scoped envs are built once per worker, not once per test; in collection order."""
     from xdist.scheduler import LoadScopeScheduling
 
+    class ByModule(LoadScopeScheduling):
+        def _split_scope(self, nodeid: str) -> str:
+            module = nodeid.split("::", 1)[0]
+            return SAME_WORKER.get(module, module)
+
     config.option.loadscopereorder = False
-    return LoadScopeScheduling(config, log)
+    return ByModule(config, log)

@@ -111,6 +111,7 @@ SLOW_FIRST = (
 SAME_WORKER = {
     "tests/session/test_session_sim.py": "two_sessions",
     "tests/session/test_resume.py": "two_sessions",
+    "tests/session/test_fit_sessions.py": "two_sessions",
 }
 
 

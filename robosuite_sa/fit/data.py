@@ -9,7 +9,10 @@ line names:
 - a file: every demo of a ``demo.hdf5``, or the episode of an episode file;
 - a directory (a collection, a session, a recorded study): every ``.hdf5`` file under it. A
   ``demo.hdf5`` is assembled from episode files (each demo's ``episode`` attribute names its
-  source): a demo whose source file is read too is skipped as a copy, and counted so.
+  source): a demo whose source file is under the same directories is skipped as a copy, and
+  counted so. In a session directory (``robosuite-sa-session --out``) the episodes the
+  session's own report leaves out are skipped with their reason: practice trials, and
+  attempts the researcher marked invalid.
 
 :func:`read_episode` checks each demo with the collection's own check
 (:func:`~robosuite_sa.collection.layout.check_demo`, as playback, gather and the exports do:
@@ -24,8 +27,8 @@ operator saw is the collection's own definition too
 
 Who the participant is: the ``participant`` attribute of the demo or of the episode file's
 root (prefixed with the ``study`` attribute when there is one; ``--record`` writes both), else
-the directory named on the command line (a collection or session directory is one person's),
-else the file's stem.
+a session's participant (``session/pNNN``, from its ``session.json``), else the directory named
+on the command line (a collection directory is one person's), else the file's stem.
 
 Bad input is an error naming the file, the demo and the dataset (:class:`FitDataError`); with
 ``skip_bad`` the episode is skipped instead, and every skipped episode is listed with its
@@ -75,11 +78,13 @@ class EpisodeRef:
         path: the HDF5 file.
         group: the demo group in it (``data/demo_3``, or ``episode`` in an episode file).
         root: the directory or file named on the command line that led to it.
+        participant: who operated, where the directory says (a session's participant).
     """
 
     path: Path
     group: str
     root: Path
+    participant: str | None = None  # a session's participant, from its session.json
 
     @property
     def where(self) -> str:
@@ -260,7 +265,14 @@ def find_episodes(paths: Sequence[str | Path]) -> tuple[list[EpisodeRef], list[S
         else:
             raise FitDataError(f"{root}: no such file or directory")
         found = {p.resolve() for p in files}
+        session = _session_trials(root) if root.is_dir() else None
         for path in files:
+            who = None
+            if session is not None:
+                who, skip = session.get(path.resolve(), (session[None][0], None))
+                if skip is not None:
+                    skipped.append(Skipped(f"{path}: episode", skip))
+                    continue
             groups, sources = _groups_of(path)
             for group in groups:
                 source = sources.get(group)
@@ -268,10 +280,10 @@ def find_episodes(paths: Sequence[str | Path]) -> tuple[list[EpisodeRef], list[S
                     copy = (path.parent / "episodes" / source).resolve()
                     if copy in found:
                         skipped.append(
-                            Skipped(f"{path}: {group}", f"a copy of {copy}, which is read")
+                            Skipped(f"{path}: {group}", f"a copy of {copy}, taken on its own")
                         )
                         continue
-                refs.append(EpisodeRef(path, group, root))
+                refs.append(EpisodeRef(path, group, root, who))
     seen: set[tuple[Path, str]] = set()
     unique = []
     for ref in refs:  # the same file named twice on the command line
@@ -282,6 +294,42 @@ def find_episodes(paths: Sequence[str | Path]) -> tuple[list[EpisodeRef], list[S
         seen.add(key)
         unique.append(ref)
     return unique, skipped
+
+
+def _session_trials(root: Path) -> dict[Any, tuple[str, str | None]] | None:
+    """For a session directory (``robosuite-sa-session --out``): per episode file, its
+    participant and why it is left out (None: it counts), by the session's own rule
+    (:attr:`robosuite_sa.session.report.SessionData.counted`: no practice trial, no attempt
+    the researcher marked invalid); key None holds the participant. None for any other
+    directory."""
+    from robosuite_sa.session.record import SESSION_KIND, read_run_file
+
+    try:
+        run = read_run_file(root)
+    except Exception:  # not JSON or unreadable: not a session's run.json
+        return None
+    if not isinstance(run, dict) or run.get("kind") != SESSION_KIND:
+        return None
+    from robosuite_sa.session.report import read_session
+
+    try:
+        session = read_session(root)
+    except RobosuiteSAError as exc:
+        raise FitDataError(f"{root}: {exc}") from exc
+    who = f"session/p{session.participant:03d}"
+    out: dict[Any, tuple[str, str | None]] = {None: (who, None)}
+    counted = {id(e) for e in session.counted}
+    for e in session.entries:
+        demo = e["row"].get("demo")
+        if not demo:
+            continue
+        reason = None
+        if e["row"].get("practice"):
+            reason = "a practice trial (the session's episodes.jsonl)"
+        elif id(e) not in counted:
+            reason = "an attempt the researcher marked invalid (the session's invalid.jsonl)"
+        out[(root / demo).resolve()] = (who, reason)
+    return out
 
 
 # ----------------------------------------------------------------------------- reading
@@ -318,6 +366,8 @@ def _text(value: Any) -> str:
 
 
 def _participant(ref: EpisodeRef, group_attrs: Any, root_attrs: Any) -> str:
+    if ref.participant is not None:
+        return ref.participant
     for attrs in (group_attrs, root_attrs):
         if "participant" in attrs:
             who = _text(attrs["participant"])

@@ -100,7 +100,27 @@ def _parser() -> argparse.ArgumentParser:
         metavar="FIELD=V1,V2,...",
         help="sweep: two operator parameters and their values",
     )
+    _add_fit_arguments(parser)
     return parser
+
+
+def _add_fit_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--record`` and ``--participants-from`` (issue 20: the fitting's data and its result)."""
+    parser.add_argument(
+        "--record",
+        action="store_true",
+        default=None,
+        help="write every episode in the collection format under OUT/recorded/ "
+        "(robosuite-sa-fit reads it)",
+    )
+    parser.add_argument(
+        "--participants-from",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="run the participants of FILE (robosuite-sa-fit's participants.json) instead of "
+        "drawing them",
+    )
 
 
 class _Where:
@@ -136,6 +156,7 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
     where = _Where(parser, None)
     if args.resume is not None:
         where = _take_run_options(parser, args)
+        _take_fit_options(where, args)
     elif args.study is None:
         parser.error("give the study (study1, study2 or sweep), or --resume OUT")
     _check_numbers(where, args)
@@ -152,6 +173,7 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
     if args.out is None:
         args.out = Path("out") / args.study
     args.run = {k: getattr(args, k) for k in _RUN_OPTIONS}
+    args.run.update(_fit_run_options(where, args))
     if args.study == "sweep" and args.modes is not None and len(args.modes) < 2:
         where.error(f"the sweep compares two modes: give {where('modes')} A B")
     try:
@@ -251,6 +273,74 @@ def _take_run_options(parser: argparse.ArgumentParser, args: argparse.Namespace)
     return where
 
 
+def _take_fit_options(where: _Where, args: argparse.Namespace) -> None:
+    """``--resume OUT``: ``--record`` and ``--participants-from`` from ``OUT/run.json``, checked
+    as the other options are (a hand-edited field fails naming it)."""
+    from robosuite_sa.study.journal import read_run
+
+    if args.record is not None or args.participants_from is not None:
+        where.parser.error(
+            f"--resume takes the study's options from {args.resume}/run.json; do not give "
+            "--record or --participants-from"
+        )
+    run = read_run(args.resume)
+    args.record = run.get("record")
+    if args.record is not None and not isinstance(args.record, bool):
+        where.error(f"`record` must be true or false, got {args.record!r}")
+    fitted = run.get("participants_from")
+    if fitted is None:
+        return
+    if not (
+        isinstance(fitted, dict)
+        and isinstance(fitted.get("path"), str)
+        and isinstance(fitted.get("sha256"), str)
+    ):
+        where.error(
+            "`participants_from` must be an object with the strings `path` and `sha256`, "
+            f"got {fitted!r}"
+        )
+    args.participants_from = Path(fitted["path"])
+    if _file_digest(args.participants_from) != fitted["sha256"]:
+        where.error(
+            f"{args.participants_from} changed or went since the run started (its participants "
+            "would differ); restore it or start a new --out"
+        )
+
+
+def _fit_run_options(where: _Where, args: argparse.Namespace) -> dict:
+    """The run options of ``--record`` and ``--participants-from``, when given (a run.json
+    without them is an older run's, which resumes as before)."""
+    extra: dict = {}
+    if (args.record or args.participants_from is not None) and args.study == "sweep":
+        where.error("--record and --participants-from are for study1 and study2")
+    if args.record:
+        extra["record"] = True
+    if args.participants_from is not None:
+        from robosuite_sa.fit.participants import load_participants
+
+        try:
+            args.fitted = load_participants(args.participants_from)
+        except RobosuiteSAError as exc:
+            where.error(f"--participants-from {args.participants_from}: {exc}")
+        if args.participants is None:
+            args.participants = len(args.fitted)
+            args.run["participants"] = args.participants
+        extra["participants_from"] = {
+            "path": str(args.participants_from.resolve()),
+            "sha256": _file_digest(args.participants_from),
+        }
+    return extra
+
+
+def _file_digest(path: Path) -> str:
+    import hashlib
+
+    try:
+        return hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError:
+        return ""
+
+
 def _of_kind(value: Any, kind: str) -> bool:
     if kind == "int":
         return isinstance(value, int) and not isinstance(value, bool)
@@ -323,6 +413,7 @@ def _specs(args: argparse.Namespace) -> list:
             seed=args.seed,
             horizon=args.horizon,
             preset=args.preset,
+            **_fit_spec_options(args),
         )
         build_episodes(spec)  # draws every participant: a bad parameter fails here
         return [spec]
@@ -350,6 +441,19 @@ def _specs(args: argparse.Namespace) -> list:
         build_episodes(spec)
         specs.append(spec)
     return specs
+
+
+def _fit_spec_options(args: argparse.Namespace) -> dict:
+    """StudySpec's ``record_dir`` and ``participants_fixed`` from ``--record`` and
+    ``--participants-from``."""
+    from robosuite_sa.study.record import RECORD_DIR
+
+    options: dict = {}
+    if args.record:
+        options["record_dir"] = str(args.out / RECORD_DIR)
+    if getattr(args, "fitted", None):
+        options["participants_fixed"] = tuple(p.pinned() for p in args.fitted)
+    return options
 
 
 def resolve_task(name: str, allowed: Sequence[str]) -> str:

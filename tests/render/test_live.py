@@ -76,9 +76,13 @@ def test_the_view_shows_the_newest_state_and_drops_what_it_cannot_draw(
     wrapper: Any, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     real_render = live.SnapshotRenderer.render
+    loop_done = threading.Event()
 
     def slow_render(self: Any, *args: Any) -> np.ndarray:
-        time.sleep(0.05)  # a renderer much slower than the loop
+        # A renderer far slower than the loop, on any machine and under any load: it cannot
+        # finish a frame until the loop has published all its states (a fixed sleep was not
+        # slower than a step on a loaded machine, where a step took 220 ms).
+        loop_done.wait(timeout=120)
         return real_render(self, *args)
 
     monkeypatch.setattr(live.SnapshotRenderer, "render", slow_render)
@@ -86,7 +90,8 @@ def test_the_view_shows_the_newest_state_and_drops_what_it_cannot_draw(
     with live_view(wrapper, window, camera="frontview", on_present=shown.append) as view:
         for _ in range(20):
             wrapper.step(PUSH)
-            view.idle(time.perf_counter() + 0.005)  # a loop far faster than drawing
+            view.idle(time.perf_counter() + 0.005)
+        loop_done.set()
         assert view.flush()
         stats = view.stats()
     assert stats.published == 21  # 20 idles and the flush

@@ -63,9 +63,12 @@ def run_case(size: int, seconds: float, mode: str, task: str) -> dict[str, Any]:
     import robosuite_sa  # registers the tasks
     from robosuite_sa import AssistConfig, SharedAutonomyWrapper
     from robosuite_sa.devices import Gamepad, VirtualPad
+    from robosuite_sa.render import live
     from robosuite_sa.render.window import Window
     from robosuite_sa.scripts import teleop
 
+    if hasattr(live, "leave_a_core_to_control"):  # as teleop's main does (a checkout since #21)
+        live.leave_a_core_to_control()
     env = suite.make(
         task,
         robots="Panda",

@@ -67,7 +67,7 @@ from robosuite_sa.collection.settings import (
     write_json_durably,
 )
 from robosuite_sa.errors import DiskFull, InvalidConfig, disk_full, is_no_space
-from robosuite_sa.render.live import live_view
+from robosuite_sa.render.live import leave_a_core_to_control, live_view
 from robosuite_sa.render.window import Window
 from robosuite_sa.sources import (
     ActionSource,
@@ -191,6 +191,8 @@ class Collector:
             logger.warning("no display (DISPLAY, WAYLAND_DISPLAY): collecting without a window")
         env_kwargs: dict[str, Any] | None = None
         if env is None:
+            if want_window:
+                leave_a_core_to_control()
             env, env_info = build_env(settings, offscreen=want_window)
             env_kwargs = env_make_kwargs(settings, offscreen=want_window)
         elif env_info is None:

@@ -54,6 +54,7 @@ __all__ = [
     "ShownFrame",
     "Snapshot",
     "SnapshotRenderer",
+    "leave_a_core_to_control",
     "live_view",
     "take_snapshot",
 ]
@@ -506,6 +507,23 @@ def _lower_priority() -> None:
 
 _RENDER_NICE = 5
 """How much nicer the render thread is than the control loop's."""
+
+
+#: Mesa's CPU renderer (llvmpipe) reads its thread count from this variable when it makes its
+#: first GL context; unset, it draws with as many threads as there are cores.
+RENDER_THREADS_VAR = "LP_NUM_THREADS"
+
+
+def leave_a_core_to_control() -> None:
+    """Call before a live app makes its first GL context (before its env): Mesa's CPU renderer
+    then draws with one thread fewer than there are cores, so that drawing the kitchen never
+    takes the core the control loop needs. On the 2-core machine this raised the control steps
+    on time at 512x512 from 59 % to 89 % (``benchmarks/bench_realtime.py``). A value the user
+    set is kept; a GPU driver ignores the variable.
+    """
+    threads = max(1, (os.cpu_count() or 2) - 1)
+    if os.environ.setdefault(RENDER_THREADS_VAR, str(threads)) == str(threads):
+        logger.debug("%s=%d: drawing leaves a core to control", RENDER_THREADS_VAR, threads)
 
 
 def live_view(

@@ -247,8 +247,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     io = None
     previous = signal.signal(signal.SIGTERM, _as_interrupt)
     try:
+        from robosuite_sa.render.live import leave_a_core_to_control
         from robosuite_sa.session.io import SessionIO
 
+        leave_a_core_to_control()  # before the first env of the session
         session = Session(record, options, design, questionnaire, None)
         print(f"{PROG}: {out}: {session.describe_start()}", file=sys.stderr)
         io = SessionIO.open(options)

@@ -22,7 +22,7 @@ from typing import Any, Protocol, runtime_checkable
 from robosuite_sa import AssistConfig, SharedAutonomyWrapper, episode
 from robosuite_sa.checks import has_display
 from robosuite_sa.devices import Gamepad, GamepadNotFound, KeyboardInput
-from robosuite_sa.render.live import LiveStats, LiveView, live_view
+from robosuite_sa.render.live import LiveStats, LiveView, leave_a_core_to_control, live_view
 from robosuite_sa.render.window import Window
 from robosuite_sa.scripts._common import (
     SessionConfig,
@@ -205,6 +205,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 3
+    leave_a_core_to_control()
     env = make_session_env(cfg, ignore_done=True)
     window = Window(cfg.size, f"robosuite-sa: {cfg.task}, {cfg.mode}")
     source = _make_source(cfg, env)

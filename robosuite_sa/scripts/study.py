@@ -488,7 +488,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     kept, no temporary file left); 130 interrupted (Ctrl-C or SIGTERM; finished episodes kept).
     """
     if (sys.argv[1:] if argv is None else list(argv))[:1] == ["report"]:  # people's sessions
-        from robosuite_sa.session.report import main as report_main
+        from robosuite_sa.scripts.study_report import main as report_main
 
         return report_main((sys.argv[1:] if argv is None else list(argv))[1:])
     configure_logging(logging.WARNING)

@@ -40,7 +40,6 @@ __all__ = [
     "SessionData",
     "analysed_rows",
     "likert_summary",
-    "main",
     "read_session",
     "write_report",
 ]
@@ -377,29 +376,3 @@ def _likert_lines(
         ]
     return lines
 
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """``robosuite-sa-study report DIR... --out REPORT_DIR`` (exit 2 on a bad directory)."""
-    import argparse
-    import sys
-
-    from robosuite_sa.errors import RobosuiteSAError
-    from robosuite_sa.scripts._common import configure_logging, path_argument
-
-    configure_logging(logging.WARNING)
-    parser = argparse.ArgumentParser(
-        prog="robosuite-sa-study report",
-        description="The study report of session directories (robosuite-sa-session --out), "
-        "merged: the tables, tests and figures of a simulated study, and the questionnaire.",
-    )
-    parser.add_argument("directories", nargs="+", type=path_argument, metavar="DIR")
-    parser.add_argument("--out", type=path_argument, required=True, metavar="REPORT_DIR")
-    args = parser.parse_args(argv)
-    try:
-        paths = write_report(args.directories, args.out)
-    except RobosuiteSAError as exc:
-        print(f"robosuite-sa-study report: error: {exc}", file=sys.stderr)
-        return 2
-    for name, path in paths.items():
-        print(f"{name:>14}: {path}")
-    return 0

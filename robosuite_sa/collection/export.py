@@ -52,6 +52,7 @@ import h5py
 import numpy as np
 import robosuite
 
+from robosuite_sa.checks import check_seed
 from robosuite_sa.collection.episode import fsync_directory
 from robosuite_sa.collection.layout import (
     STEP_DATASETS,
@@ -391,8 +392,7 @@ def export_robomimic(
     source = _check_path_text(source, "the demo file")
     if not 0.0 <= valid_fraction < 1.0:
         raise InvalidConfig(f"`valid_fraction` must be in [0, 1), got {valid_fraction}")
-    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**63:
-        raise InvalidConfig(f"`seed` must be an integer in [0, 2**63), got {seed!r}")
+    seed = check_seed(seed)
     out = check_output_file(out, source)
     src = open_source(source)
     if reward_shaping is None:

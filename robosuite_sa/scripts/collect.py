@@ -285,7 +285,9 @@ def parse_export_args(argv: Sequence[str]) -> argparse.Namespace:
     robomimic.add_argument(
         "--valid-fraction", type=float, default=0.1, help="share of demos in mask/valid"
     )
-    robomimic.add_argument("--seed", type=int, default=0, help="seed of the train/valid split")
+    robomimic.add_argument(
+        "--seed", type=seed_argument, default=0, help="seed of the train/valid split"
+    )
     robomimic.add_argument(
         "--sparse", action="store_true", help="sparse rewards (default: as collected)"
     )

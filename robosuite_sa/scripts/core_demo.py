@@ -18,7 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from robosuite_sa.assist import MODES, AssistConfig, GoalSet, SharedAutonomy
-from robosuite_sa.errors import unknown_name
+from robosuite_sa.checks import check_seed
+from robosuite_sa.errors import InvalidConfig, unknown_name
 
 GOALS = GoalSet(
     ["salt", "pepper", "mug"],
@@ -73,12 +74,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     parser.add_argument("--goal", default="salt", help=f"one of {', '.join(GOALS.names)}")
     parser.add_argument("--steps", type=int, default=80, help="control steps (20 Hz)")
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seed", type=int, default=0, help="the simulated operator's seed")
     args = parser.parse_args(argv)
     if args.goal not in GOALS.names:
         parser.error(str(unknown_name("goal", args.goal, GOALS.names)))
     if args.steps < 1:
         parser.error("--steps must be at least 1")
+    try:
+        check_seed(args.seed, "--seed")
+    except InvalidConfig as exc:
+        parser.error(str(exc))
 
     episodes = [run(mode, args.goal, args.steps, args.seed) for mode in MODES]
     print(f"Approach to {args.goal!r}; goals: {', '.join(GOALS.names)} (paper preset)")

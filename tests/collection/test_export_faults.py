@@ -310,8 +310,10 @@ def test_an_empty_demo_path_and_bad_options_exit_2(
             main(["export", *argv])
         assert exit_.value.code == 2
         assert message in capsys.readouterr().err, argv
-    assert main(["export", demo, "--robomimic", str(tmp_path / "o.hdf5"), "--seed", "-1"]) == 2
-    assert "`seed` must be an integer in [0, 2**63)" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exit_:
+        main(["export", demo, "--robomimic", str(tmp_path / "o.hdf5"), "--seed", "-1"])
+    assert exit_.value.code == 2
+    assert "--seed: the seed must be in the range [0, 2**63), got -1" in capsys.readouterr().err
     assert _leftovers(tmp_path) == []
 
 

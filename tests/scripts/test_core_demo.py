@@ -27,3 +27,11 @@ def test_core_demo_rejects_an_unknown_goal(capsys) -> None:
         core_demo.main(["--goal", "ketchup"])
     assert exit_info.value.code == 2
     assert "allowed: salt, pepper, mug" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("seed", ["-1", str(2**63)])
+def test_core_demo_rejects_a_seed_out_of_range(capsys, seed: str) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        core_demo.main(["--seed", seed])
+    assert exit_info.value.code == 2
+    assert f"--seed must be in the range [0, 2**63), got {seed}" in capsys.readouterr().err

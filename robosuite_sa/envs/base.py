@@ -37,6 +37,7 @@ from robosuite.utils.transform_utils import mat2quat
 from robosuite_sa.assist.goals import GoalSet
 from robosuite_sa.envs._registry import SAEnvMeta
 from robosuite_sa.envs.cameras import OPERATOR_VIEW, add_camera
+from robosuite_sa.envs.compiled import compiled_sim
 from robosuite_sa.envs.goal_markers import GoalMarkersMixin
 from robosuite_sa.envs.observables import task_observables
 from robosuite_sa.envs.robots import CONTACT_EXCLUDES, check_single_arm, default_gripper
@@ -274,7 +275,14 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
         # Free the old sim's render context now, in its own GL context (render/context.py),
         # and build the new model without multisampling before robosuite makes a context.
         release_offscreen_context(getattr(self, "sim", None))
-        super()._initialize_sim(xml_string)
+        # robosuite's MujocoEnv._initialize_sim (1.5.2), with the model compiled once per process
+        # and copied on every reset (envs/compiled.py): the XML is the same on every reset.
+        xml = xml_string if xml_string else self.model.get_xml()
+        for processor in self._xml_processors:
+            xml = processor(xml)
+        self.sim = compiled_sim(xml)
+        self.sim.forward()
+        self.initialize_time(self.control_freq)
         cheap_model_settings(self.sim.model)
         render_in_own_context(self.sim)  # camera observations too, with several envs
 

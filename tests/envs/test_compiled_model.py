@@ -1,0 +1,81 @@
+"""A task's model is compiled once per process; a reset's copy simulates as a fresh compile."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+from robosuite.utils.binding_utils import MjSim
+
+from robosuite_sa.envs import compiled
+from robosuite_sa.envs.oracle import Oracle
+from robosuite_sa.render.context import cheap_model_settings
+
+from ._helpers import make_env
+
+pytestmark = pytest.mark.sim
+
+
+def _processed_xml(env) -> str:
+    xml = env.model.get_xml()
+    for processor in env._xml_processors:
+        xml = processor(xml)
+    return xml
+
+
+def test_resets_reuse_the_compiled_model_and_each_env_has_its_own_copy() -> None:
+    compiled.clear_cache()
+    a = make_env("Seasoning", seed=1)
+    b = make_env("Seasoning", seed=2)
+    try:
+        info = compiled.cache_info()
+        assert info == {"hits": 1, "misses": 1, "size": 1}  # two envs built: one compile
+        a.reset()
+        assert compiled.cache_info()["hits"] == info["hits"] + 1
+        assert a.sim.model._model is not b.sim.model._model
+        before = b.sim.model._model.geom_rgba.copy()
+        a.sim.model._model.geom_rgba[:] = 0.5  # an edit of one env's model stays in that env
+        np.testing.assert_array_equal(b.sim.model._model.geom_rgba, before)
+    finally:
+        a.close()
+        b.close()
+
+
+def test_a_copied_model_steps_as_a_freshly_compiled_one(monkeypatch: pytest.MonkeyPatch) -> None:
+    size = compiled.CACHE_SIZE
+
+    def run(cache_size: int) -> tuple[np.ndarray, int]:
+        monkeypatch.setattr(compiled, "CACHE_SIZE", cache_size)
+        compiled.clear_cache()
+        env = make_env("Drink", seed=5)
+        try:
+            env.reset()
+            oracle = Oracle(env)
+            for _ in range(40):
+                env.step(oracle.act())
+            return env.sim.data.qpos.copy(), compiled.cache_info()["hits"]
+        finally:
+            env.close()
+
+    fresh, fresh_hits = run(0)  # every sim compiled from the XML, as robosuite does
+    cached, cached_hits = run(size)
+    assert fresh_hits == 0 and cached_hits == 1  # built (compiled), reset (copied)
+    np.testing.assert_array_equal(cached, fresh)  # the same physics to the last bit
+    assert np.linalg.norm(cached[:7] - make_env("Drink", seed=5).sim.data.qpos[:7]) > 0.01
+
+
+def test_get_xml_names_its_own_model_after_another_task_compiled() -> None:
+    reach = make_env("ReachCube", seed=0)
+    kitchen = make_env("Utensil", seed=0)  # compiled after ReachCube: MuJoCo's last XML
+    try:
+        xml = reach.sim.model.get_xml()
+        assert "fork" not in xml  # the kitchen's items are not in ReachCube's model
+        assert "fork" in kitchen.sim.model.get_xml()
+        # what robosuite's own path writes for this XML: a fresh compile, then mj_saveLastXML
+        fresh = MjSim.from_xml_string(_processed_xml(reach))
+        cheap_model_settings(fresh.model)  # what the env does to its model
+        assert fresh.model.get_xml() == xml
+        assert isinstance(reach.sim.model._model, mujoco.MjModel)
+    finally:
+        reach.close()
+        kitchen.close()

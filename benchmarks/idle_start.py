@@ -1,17 +1,18 @@
 """Nobody touches the stick: does the arm set off, does the belief move? (issue 25)
 
-Seasoning on Panda, ``AssistConfig.paper(mode)``, the wrapper stepped with a zero action for
-400 steps (20 s) from reset, as at the start of every trial while a person reads the screen.
+Each task on Panda (default Seasoning), ``AssistConfig.paper(mode)``, the wrapper stepped with
+a zero action for 400 steps (20 s) from reset, as at the start of every trial while a person
+reads the screen.
 Prints per mode the step at which the arm had moved 5 cm, alpha reached 0.9 and one goal 0.9,
 and the state after 400 steps; then, with the core alone, how much belief a zero input moves
 per step in `learning` and `communication` under the per-goal normaliser the model used
 before (``-log Z_i(w = 1, D_i)``), for the kitchen's goal geometries along the approach to
 each item, against what the model reads now.
 
-    python benchmarks/idle_start.py [--steps 400] [--literal]
+    python benchmarks/idle_start.py [--tasks Seasoning Drink Utensil] [--steps 400] [--literal]
 
 ``--literal`` runs the paper's literal arbitration rule (``wait_for_input=False``). It ends
-with one JSON line of the figures.
+with one JSON line of the figures, keyed by task.
 """
 
 from __future__ import annotations
@@ -94,11 +95,21 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--steps", type=int, default=400)
     parser.add_argument("--literal", action="store_true", help="wait_for_input=False")
+    parser.add_argument("--tasks", nargs="+", default=["Seasoning"], help="kitchen tasks")
     args = parser.parse_args()
-    env = make_session_env(SessionConfig(task="Seasoning", mode="aligned"), ignore_done=True)
-    rows = [idle_episode(env, mode, args.steps, args.literal) for mode in MODES]
-    print(f"Seasoning/Panda, zero action for {args.steps} steps from reset"
-          f"{' (literal rule)' if args.literal else ''}:")
+    figures = {}
+    for task in args.tasks:
+        figures[task] = idle_task(task, args.steps, args.literal)
+    print(json.dumps(figures))
+
+
+def idle_task(task: str, steps: int, literal: bool) -> dict:
+    env = make_session_env(SessionConfig(task=task, mode="aligned"), ignore_done=True)
+    rows = [idle_episode(env, mode, steps, literal) for mode in MODES]
+    print(
+        f"{task}/Panda, zero action for {steps} steps from reset"
+        f"{' (literal rule)' if literal else ''}:"
+    )
     print("| mode | arm moved 5 cm | alpha >= 0.9 | one goal >= 0.9 | after the last step |")
     print("|---|---|---|---|---|")
     for r in rows:
@@ -119,7 +130,7 @@ def main() -> None:
         f"in learning/communication; the model now: {drift['model_max_db_per_step']:.2g}"
     )
     env.close()
-    print(json.dumps({"idle": rows, "zero_input": drift}))
+    return {"idle": rows, "zero_input": drift}
 
 
 if __name__ == "__main__":

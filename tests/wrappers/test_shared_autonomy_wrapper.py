@@ -284,3 +284,29 @@ def test_reset_follows_robosuites_new_robot_objects() -> None:
     after = wrapper.env.robots[0].composite_controller.part_controllers["right"]
     assert after is not before
     assert wrapper._ctrl is after
+
+
+@pytest.mark.parametrize("mode", ["learning", "aligned"])
+def test_the_arm_stays_put_until_the_first_push_and_info_says_it_waits(mode: str) -> None:
+    wrapper = SharedAutonomyWrapper(make_env(seed=2), AssistConfig.paper(mode))
+    wrapper.reset()
+    env = wrapper.env
+    start, prior = env.eef_pos().copy(), wrapper.assist.belief.copy()
+    idle = np.zeros(7)
+    idle[-1] = -1.0  # gripper open, nothing pressed
+    for _ in range(60):  # 3 s of nobody at the stick
+        _, _, _, info = wrapper.step(idle)
+        assert info["assist"]["waiting"] is True
+        assert info["assist"]["alpha"] == 0.0
+        np.testing.assert_array_equal(info["assist"]["blended_action"], np.zeros(3))
+    assert np.linalg.norm(env.eef_pos() - start) < 1e-3
+    np.testing.assert_array_equal(wrapper.assist.belief, prior)
+    push = idle.copy()
+    push[0] = 0.6
+    _, _, _, info = wrapper.step(push)
+    assert info["assist"]["waiting"] is False
+    for _ in range(20):  # let go: the assistance now carries on from what it has heard
+        _, _, _, info = wrapper.step(idle)
+        assert info["assist"]["waiting"] is False
+    assert np.linalg.norm(env.eef_pos() - start) > 0.01
+    env.close()

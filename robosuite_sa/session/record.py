@@ -11,7 +11,7 @@
                          study's fields plus the session's (docs/sessions.md)
     OUT/answers.jsonl    one line per answer given
     OUT/invalid.jsonl    one line per trial the researcher marked invalid
-    OUT/demos/<condition>/episodes/ep_TTTAA.hdf5   the trial's demonstration (trial TTT,
+    OUT/demos/<condition>/episodes/ep_TTTTAA.hdf5  the trial's demonstration (trial TTTT,
                          attempt AA), collection's episode file; demos/<condition>/demo.hdf5
                          gathers them for playback and export
     OUT/.lock            held while a session writes the directory

@@ -8,8 +8,9 @@ their model, so no "true beta" exists for them. To check the maximum-likelihood 
 ``exp(-beta Q) / Z`` on the ball), with the belief the assistance shows evolving under those
 inputs: the assistance core (:class:`~robosuite_sa.assist.SharedAutonomy`, pure numpy) runs
 every step on a point end effector, ``s <- s + k a_B``, among three goals on a table-sized
-area. :class:`BoltzmannSource` does the same inside a robosuite env, so that its episodes go
-through the files and the reader like any other (the benchmark's check of the whole path).
+area. :class:`BoltzmannSource` is the same operator as an action source of a robosuite env,
+for episodes that go through the recorder, the files and the reader like any other (the
+recovery benchmark's figures come from :func:`simulate_boltzmann`, not from it).
 """
 
 from __future__ import annotations

@@ -93,12 +93,16 @@ def test_study_md_states_study_1_as_the_csv_has_it() -> None:
     assert expected in " ".join(STUDY_MD.split()), expected
 
 
-@pytest.mark.parametrize("sweep", ["sweep_motion", "sweep_intervene"])
+@pytest.mark.parametrize("sweep", ["sweep_motion", "sweep_intervene", "sweep_release"])
 def test_study_md_states_each_sweep_cell_as_its_csv_has_it(sweep: str) -> None:
     with (RESULTS / sweep / "sweep.csv").open() as fh:
         cells = list(csv.DictReader(fh))
     assert len(cells) == 4
     for c in cells:
+        if sweep == "sweep_release":  # one field: its table has the threshold and the means
+            means = " | ".join(f"{float(c[f'inputs_{m}']):.0f}" for m in MODES[1:])
+            assert f"| {float(c['release_threshold']):g} | {means} |" in STUDY_MD, c
+            continue
         per_mode = " | ".join(
             f"{float(c[f'success_{m}']):.0%}, {float(c[f'inputs_{m}']):.0f}".replace("%", " %")
             for m in ("learning", "communication", "aligned")

@@ -518,7 +518,7 @@ def leave_a_core_to_control() -> None:
     """Call before a live app makes its first GL context (before its env): Mesa's CPU renderer
     then draws with one thread fewer than there are cores, so that drawing the kitchen never
     takes the core the control loop needs. On the 2-core machine this raised the control steps
-    on time at 512x512 from 59 % to 89 % (``benchmarks/bench_realtime.py``). A value the user
+    on time at 512x512 from 59 % to 85 %, idle (``benchmarks/bench_realtime.py``). A value the user
     set is kept; a GPU driver ignores the variable.
     """
     threads = max(1, (os.cpu_count() or 2) - 1)

@@ -6,6 +6,7 @@ was without one.
 
 from __future__ import annotations
 
+import contextlib
 import threading
 import time
 from collections.abc import Callable, Iterator
@@ -223,3 +224,43 @@ def _datasets(path: Path) -> dict[str, np.ndarray]:
             else None
         )
     return out
+
+
+@pytest.mark.sim
+@pytest.mark.render
+def test_a_session_shows_its_screens_and_the_scene_on_an_x_display(
+    on_x: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A short session (--device sim) on the X server: every frame the app gives the window is
+    what the X server shows, the screens and, while the trial runs, the moving scene."""
+    from robosuite_sa.scripts import session
+    from robosuite_sa.session.io import SessionIO
+
+    size, shown = 256, []  # (in the trial, frame, what X shows)
+    in_trial = threading.Event()
+    real_show, real_view = Window.show, SessionIO.trial_view
+
+    def show(self: Window, frame: np.ndarray) -> None:
+        real_show(self, frame)
+        if len(shown) < 400:
+            shown.append((in_trial.is_set(), frame.copy(), x_screen(on_x, size)))
+
+    def trial_view(self: SessionIO, wrapper: Any) -> Any:
+        with real_view(self, wrapper) as idle:
+            in_trial.set()
+            yield idle
+            in_trial.clear()
+
+    monkeypatch.setattr(Window, "show", show)
+    monkeypatch.setattr(SessionIO, "trial_view", contextlib.contextmanager(trial_view))
+    argv = ["study2", "--participant", "1", "--out", str(tmp_path / "p01"), "--device", "sim"]
+    argv += ["--tasks", "Seasoning", "--modes", "aligned", "--practice", "0", "--horizon", "24"]
+    assert session.main([*argv, "--size", str(size), "--camera", "frontview"]) == 0
+    assert shown, "the session showed nothing"
+    for _, frame, screen in shown:
+        np.testing.assert_array_equal(screen, frame)  # X shows what the app drew
+    scene = [frame for trial, frame, _ in shown if trial]
+    screens = [frame for trial, frame, _ in shown if not trial]
+    assert len(scene) >= 2 and screens  # the trial's frames and the screens around it
+    assert changed_pixels(scene[-1], scene[0]) > 50  # the arm moved on screen
+    assert changed_pixels(scene[0], screens[0]) > 10_000  # a scene, not a text screen

@@ -44,6 +44,7 @@ from robosuite_sa.envs.robots import CONTACT_EXCLUDES, check_single_arm, default
 from robosuite_sa.envs.task_state import TaskStateMixin
 from robosuite_sa.errors import InvalidInput
 from robosuite_sa.render.context import (
+    carry_render_context,
     cheap_model_settings,
     cheap_scene_settings,
     release_offscreen_context,
@@ -272,15 +273,18 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
         self._add_task_state_joints(self.model.worldbody)
 
     def _initialize_sim(self, xml_string: str | None = None) -> None:
-        # Free the old sim's render context now, in its own GL context (render/context.py),
-        # and build the new model without multisampling before robosuite makes a context.
-        release_offscreen_context(getattr(self, "sim", None))
         # robosuite's MujocoEnv._initialize_sim (1.5.2), with the model compiled once per process
         # and copied on every reset (envs/compiled.py): the XML is the same on every reset.
+        old = getattr(self, "sim", None)
         xml = xml_string if xml_string else self.model.get_xml()
         for processor in self._xml_processors:
             xml = processor(xml)
         self.sim = compiled_sim(xml)
+        # A copy of the same model keeps the old sim's render context (render/context.py);
+        # another model's frees it now, in its own GL context, and robosuite makes a new one
+        # after the model below is set to render without multisampling.
+        if not carry_render_context(old, self.sim):
+            release_offscreen_context(old)
         self.sim.forward()
         self.initialize_time(self.control_freq)
         cheap_model_settings(self.sim.model)

@@ -39,9 +39,12 @@ class CompiledModel(MjModel):
     """robosuite's model binding whose :meth:`get_xml` names this model's XML, not the last one
     MuJoCo compiled."""
 
-    def __init__(self, model: mujoco.MjModel, xml: str) -> None:
+    def __init__(self, model: mujoco.MjModel, xml: str, key: bytes) -> None:
         super().__init__(model)
         self._xml = xml
+        self.xml_key = key
+        """The SHA-256 of the XML: two models with one key are copies of one compiled model
+        (the same meshes and textures)."""
 
     def get_xml(self) -> str:
         """The model as MJCF, as ``mj_saveLastXML`` writes it after compiling this XML."""
@@ -51,9 +54,9 @@ class CompiledModel(MjModel):
 
 
 class _CompiledSim(MjSim):
-    def __init__(self, model: mujoco.MjModel, xml: str) -> None:
+    def __init__(self, model: mujoco.MjModel, xml: str, key: bytes) -> None:
         # MjSim.__init__ with the binding above (robosuite 1.5.2 sets these three attributes).
-        self.model = CompiledModel(model, xml)
+        self.model = CompiledModel(model, xml, key)
         self.data = MjData(self.model)
         self._render_context_offscreen = None
 
@@ -73,7 +76,7 @@ def compiled_sim(xml: str) -> MjSim:
             _counts["hits"] += 1
             _cache.move_to_end(key)
         own = copy.copy(model)
-    return _CompiledSim(own, xml)
+    return _CompiledSim(own, xml, key)
 
 
 def cache_info() -> dict[str, int]:

@@ -34,6 +34,7 @@ from numpy.typing import NDArray
 
 __all__ = [
     "adopt_render_context",
+    "carry_render_context",
     "cheap_model_settings",
     "cheap_scene_settings",
     "offscreen_context",
@@ -135,6 +136,22 @@ def adopt_render_context(ctx: Any, sim: Any) -> None:
     sim._render_context_offscreen = ctx
     if old is not sim and getattr(old, "_render_context_offscreen", None) is ctx:
         old._render_context_offscreen = None
+
+
+def carry_render_context(old: Any, new: Any) -> bool:
+    """Move ``old``'s offscreen render context onto ``new`` if both are copies of one compiled
+    model (:mod:`robosuite_sa.envs.compiled`: the same meshes and textures), keeping its GL
+    context, its ``MjrContext`` (whose making uploads every mesh and texture, about 1 s of a
+    reset on llvmpipe), its scene and its options; True if it did. Otherwise nothing moves.
+    """
+    ctx = offscreen_context(old) if old is not None else None
+    key = getattr(getattr(old, "model", None), "xml_key", None)
+    if ctx is None or old is new or key is None or key != getattr(new.model, "xml_key", None):
+        return False
+    ctx.sim, ctx.model, ctx.data = new, new.model, new.data
+    new._render_context_offscreen = ctx
+    old._render_context_offscreen = None
+    return True
 
 
 def release_offscreen_context(sim: Any) -> None:

@@ -79,3 +79,43 @@ def test_get_xml_names_its_own_model_after_another_task_compiled() -> None:
     finally:
         reach.close()
         kitchen.close()
+
+
+@pytest.mark.render
+def test_a_reset_keeps_the_render_context_and_draws_what_a_fresh_env_draws() -> None:
+    from robosuite_sa.render.context import carry_render_context, offscreen_context, render
+
+    kept = make_env("Seasoning", seed=4, has_offscreen_renderer=True)
+    try:
+        kept.reset()
+        ctx = offscreen_context(kept.sim)
+        oracle = Oracle(kept)
+        for _ in range(15):
+            kept.step(oracle.act())
+        kept.reset()  # a new sim, a copy of the same model: the same context, carried over
+        assert offscreen_context(kept.sim) is ctx and ctx.sim is kept.sim
+        for _ in range(10):
+            kept.step(Oracle(kept).act())
+        state = kept.sim.get_state().flatten()
+        frame = render(kept.sim, "frontview", 96, 96)
+        fresh = make_env("Seasoning", seed=4, has_offscreen_renderer=True)
+        try:
+            fresh.reset()
+            fresh.sim.set_state_from_flattened(state)
+            fresh.sim.forward()
+            reference = render(fresh.sim, "frontview", 96, 96)
+        finally:
+            fresh.close()
+        diff = np.abs(frame.astype(int) - reference).mean()
+        assert diff < 1.0, diff  # the carried context draws the new sim, not the old one
+        assert np.abs(frame.astype(int) - render(kept.sim, "agentview", 96, 96)).mean() > 5
+        # Another model (ReachCube's) cannot use the kitchen's meshes: nothing moves.
+        reach = make_env("ReachCube", has_offscreen_renderer=True)
+        try:
+            assert not carry_render_context(kept.sim, reach.sim)
+            assert offscreen_context(kept.sim) is ctx
+            assert offscreen_context(reach.sim) is not ctx
+        finally:
+            reach.close()
+    finally:
+        kept.close()

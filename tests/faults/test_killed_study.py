@@ -174,6 +174,7 @@ def test_a_forked_child_does_not_hold_the_lock(tmp_path: Path) -> None:
         os.waitpid(pid, 0)
 
 
+@pytest.mark.slow
 def test_a_local_ray_instance_ends_with_a_killed_driver(tmp_path: Path) -> None:
     pytest.importorskip("ray")
     driver = _start(

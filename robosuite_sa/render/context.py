@@ -129,10 +129,15 @@ def adopt_render_context(ctx: Any, sim: Any) -> None:
     """
     ctx.gl_ctx.make_current()
     ctx.con.free()
-    old = ctx.sim
-    ctx.sim, ctx.model, ctx.data = sim, sim.model, sim.data
+    _move_context(ctx, sim)
     ctx.scn = mujoco.MjvScene(sim.model._model, maxgeom=ctx.scn.maxgeom)
     ctx._set_mujoco_context_and_buffers()
+
+
+def _move_context(ctx: Any, sim: Any) -> None:
+    """Point ``ctx`` at ``sim`` and ``sim`` at ``ctx``; the sim it served no longer has it."""
+    old = ctx.sim
+    ctx.sim, ctx.model, ctx.data = sim, sim.model, sim.data
     sim._render_context_offscreen = ctx
     if old is not sim and getattr(old, "_render_context_offscreen", None) is ctx:
         old._render_context_offscreen = None
@@ -148,9 +153,7 @@ def carry_render_context(old: Any, new: Any) -> bool:
     key = getattr(getattr(old, "model", None), "xml_key", None)
     if ctx is None or old is new or key is None or key != getattr(new.model, "xml_key", None):
         return False
-    ctx.sim, ctx.model, ctx.data = new, new.model, new.data
-    new._render_context_offscreen = ctx
-    old._render_context_offscreen = None
+    _move_context(ctx, new)
     return True
 
 

@@ -283,14 +283,14 @@ class _no_exit:
         return False
 
 
-@pytest.mark.parametrize("kind", KINDS)
 def test_a_missing_parent_is_created_as_the_other_apps_do(
-    sim_collection: tuple[Path, Any], tmp_path: Path, kind: str
+    sim_collection: tuple[Path, Any], tmp_path: Path
 ) -> None:
-    """Before (robomimic): FileNotFoundError after the env was built."""
+    """Before (robomimic): FileNotFoundError after the env was built. The LeRobot case is
+    checked on the LeRobot export of test_lerobot_export.py (made into missing parents)."""
     directory, _ = sim_collection
-    out = _out(kind, tmp_path / "new" / "deeper")
-    assert main(["export", str(directory / "demo.hdf5"), f"--{kind}", str(out)]) == 0
+    out = _out("robomimic", tmp_path / "new" / "deeper")
+    assert main(["export", str(directory / "demo.hdf5"), "--robomimic", str(out)]) == 0
     assert out.exists() and _leftovers(out.parent) == [out.name]
 
 

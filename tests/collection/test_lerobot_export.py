@@ -37,11 +37,19 @@ REPO_ID = "robosuite-sa/reach"
 def exported(
     sim_collection: tuple[Path, Any], tmp_path_factory: pytest.TempPathFactory
 ) -> tuple[Path, Path]:
-    """The sim collection's demo.hdf5 and its LeRobot export (the command line's defaults)."""
+    """The sim collection's demo.hdf5 and its LeRobot export (the command line's defaults),
+    into a directory whose parents do not exist yet (the export creates them)."""
     directory, _ = sim_collection
-    out = tmp_path_factory.mktemp("lerobot") / "reach"
+    out = tmp_path_factory.mktemp("lerobot") / "new" / "deeper" / "reach"
     assert main(["export", str(directory / "demo.hdf5"), "--lerobot", str(out)]) == 0
     return directory / "demo.hdf5", out
+
+
+def test_a_missing_parent_is_created_as_the_other_apps_do(exported: tuple[Path, Path]) -> None:
+    """The LeRobot case of test_export_faults.py's test of that name, on this module's export:
+    the parents are made, and only the dataset is left in them (no temporary directory)."""
+    _, out = exported
+    assert out.exists() and sorted(p.name for p in out.parent.iterdir()) == [out.name]
 
 
 def _recorded(path: Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:

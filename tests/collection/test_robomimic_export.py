@@ -57,6 +57,15 @@ def seasoning_demo(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return directory / "demo.hdf5"
 
 
+@pytest.fixture(scope="module")
+def seasoning_export(seasoning_demo: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The robomimic export of the Seasoning demo by the command line (its defaults are
+    export_robomimic's: valid fraction 0.1, seed 0, rewards as collected)."""
+    out = tmp_path_factory.mktemp("seasoning_export") / "robomimic.hdf5"
+    assert collect_main(["export", str(seasoning_demo), "--robomimic", str(out)]) == 0
+    return out
+
+
 def test_env_args_records_every_kwarg_and_rebuilds_the_env(seasoning_demo: Path) -> None:
     with h5py.File(seasoning_demo, "r") as f:
         env_args = json.loads(f["data"].attrs["env_args"])
@@ -110,11 +119,9 @@ def _robomimic_states_to_obs(path: Path) -> dict[str, dict[str, Any]]:
 
 
 def test_export_matches_robomimics_loop_and_the_recorded_streams(
-    seasoning_demo: Path, tmp_path: Path
+    seasoning_demo: Path, seasoning_export: Path
 ) -> None:
-    out = tmp_path / "robomimic.hdf5"
-    code = collect_main(["export", str(seasoning_demo), "--robomimic", str(out)])
-    assert code == 0
+    out = seasoning_export
     reference = _robomimic_states_to_obs(seasoning_demo)
     with h5py.File(seasoning_demo, "r") as src, h5py.File(out, "r") as f:
         demo, recorded = f["data/demo_1"], src["data/demo_1"]
@@ -241,7 +248,7 @@ class RobomimicEnvRobosuite:
 
 
 def test_every_exported_key_is_what_robomimics_wrapper_hands_a_policy_at_rollout(
-    seasoning_demo: Path, tmp_path: Path
+    seasoning_export: Path,
 ) -> None:
     """A policy trained on all the export's keys can be rolled out: robomimic's wrapper, run
     live from the demo's first state with its actions, gives each key at each step, with the
@@ -249,9 +256,7 @@ def test_every_exported_key_is_what_robomimics_wrapper_hands_a_policy_at_rollout
     says). Before, ``goal_pos``, ``phase_index`` and ``object_pos`` were keys of their own that
     the wrapper never hands over, and a step's observations were of one substep into the step
     (the end effector up to 1.2 cm, the phase one step behind the restored state's)."""
-    out = tmp_path / "robomimic.hdf5"
-    export_robomimic(seasoning_demo, out)
-    with h5py.File(out, "r") as f:
+    with h5py.File(seasoning_export, "r") as f:
         demo = f["data/demo_1"]
         keys = sorted(demo["obs"])
         exported = {k: demo[f"obs/{k}"][()] for k in keys}

@@ -174,27 +174,42 @@ def test_playback_cli_reports_the_divergence(
     assert "has no demo_7" in capsys.readouterr().err
 
 
-@pytest.mark.render
-def test_playback_writes_a_video_with_the_recorded_hud(
-    sim_collection: tuple[Path, Any], tmp_path: Path
-) -> None:
-    import imageio.v3 as iio
+#: The side of the playback video of demo_1, pixels: not the default (256), so that its shape
+#: shows that --size was applied.
+VIDEO_SIZE = 240
 
+
+@pytest.fixture(scope="module")
+def playback_video(
+    sim_collection: tuple[Path, Any], tmp_path_factory: pytest.TempPathFactory
+) -> Path:
+    """The playback command line's video of demo_1, at :data:`VIDEO_SIZE`."""
     from robosuite_sa.scripts.playback import main
 
     directory, _ = sim_collection
-    video = tmp_path / "demo.mp4"
-    assert main([str(directory), "--demo", "1", "--video", str(video), "--size", "96"]) == 0
-    frames = iio.imread(video)
+    video = tmp_path_factory.mktemp("playback") / "demo.mp4"
+    size = str(VIDEO_SIZE)
+    assert main([str(directory), "--demo", "1", "--video", str(video), "--size", size]) == 0
+    return video
+
+
+@pytest.mark.render
+def test_playback_writes_a_video_with_the_recorded_hud(
+    sim_collection: tuple[Path, Any], playback_video: Path
+) -> None:
+    import imageio.v3 as iio
+
+    directory, _ = sim_collection
+    frames = iio.imread(playback_video)
     with h5py.File(directory / "demo.hdf5", "r") as f:
         steps = len(f["data/demo_1/actions"])
-    assert frames.shape[0] == steps and frames.shape[1:] == (96, 96, 3)
+    assert frames.shape[0] == steps and frames.shape[1:] == (VIDEO_SIZE, VIDEO_SIZE, 3)
     assert frames[:, :20, :20].std() > 0  # the HUD's corner is drawn, not blank
 
 
 @pytest.mark.render
 def test_playback_video_frames_show_the_recorded_states(
-    sim_collection: tuple[Path, Any], playback_env: Any, tmp_path: Path
+    sim_collection: tuple[Path, Any], playback_env: Any, playback_video: Path, tmp_path: Path
 ) -> None:
     """Each frame agrees with a fresh render of the recorded state it shows (outside the
     HUD), and the arm's motion shows: a frozen or noisy video fails. Inside the HUD it shows
@@ -206,12 +221,10 @@ def test_playback_video_frames_show_the_recorded_states(
 
     from robosuite_sa.collection.playback import _reset_to_demo, hud_at, set_state
     from robosuite_sa.render import BeliefOverlay
-    from robosuite_sa.scripts.playback import main
 
     directory, _ = sim_collection
-    video_path, size = tmp_path / "demo.mp4", 256
-    assert main([str(directory), "--demo", "1", "--video", str(video_path), "--size", "256"]) == 0
-    video = iio.imread(video_path)
+    size = VIDEO_SIZE
+    video = iio.imread(playback_video)
     overlay = BeliefOverlay()
     with h5py.File(directory / "demo.hdf5", "r") as f:
         group = f["data/demo_1"]

@@ -59,7 +59,11 @@ def _sha(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def test_kill_9_during_the_third_episode_loses_only_that_one(tmp_path: Path) -> None:
+def test_kill_9_during_the_third_episode_loses_only_that_one(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from robosuite_sa.scripts.collect import main
+
     directory = tmp_path / "demos"
     proc = _start_collector(directory)
     _wait_for_episode(proc, directory, 2)
@@ -69,15 +73,12 @@ def test_kill_9_during_the_third_episode_loses_only_that_one(tmp_path: Path) -> 
     assert [i for i, _ in list_episode_files(directory / "episodes")] == [1, 2]
     assert not (directory / "demo.hdf5").exists()  # assembled only when a session ends
 
-    # The documented recovery command (docs/collection.md).
-    recovered = subprocess.run(
-        [sys.executable, "-m", "robosuite_sa.scripts.collect", "gather", str(directory)],
-        capture_output=True,
-        text=True,
-        env=dict(os.environ),
-    )
-    assert recovered.returncode == 0, recovered.stderr
-    assert "2 demo(s) from 2 episode(s)" in recovered.stdout
+    # The documented recovery command (docs/collection.md), in this process: the killed
+    # collector's lock file is left, naming a dead pid.
+    code = main(["gather", str(directory)])
+    recovered = capsys.readouterr()
+    assert code == 0, recovered.err
+    assert "2 demo(s) from 2 episode(s)" in recovered.out
     summary = check_hdf5(directory / "demo.hdf5")
     assert summary.demos == ("demo_1", "demo_2")
     with h5py.File(directory / "demo.hdf5", "r") as f:

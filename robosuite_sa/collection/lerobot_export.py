@@ -25,7 +25,8 @@ collection's control rate (20 frames per second). Each frame is one recorded ste
 Load it with ``LeRobotDataset(repo_id, root=OUT_DIR)`` (any ``repo_id``: the files are local).
 The dataset is written whole into a temporary directory beside ``OUT_DIR`` and renamed into
 place at the end: an interrupted or failed export leaves no ``OUT_DIR`` and no temporary one.
-The source is checked as for the robomimic export before any frame is rendered.
+The source is checked as for the robomimic export before any frame is rendered, and before
+lerobot is imported.
 """
 
 from __future__ import annotations
@@ -377,7 +378,6 @@ def export_lerobot(
     source = _check_path_text(source, "the demo file")
     out = check_output_dataset(out)
     src = open_source(source)
-    dataset_class = load_lerobot_dataset_class()
     repo_id = repo_id or f"robosuite-sa/{out.resolve().name}"
     # No render context yet: the checks reset the env to every demo's model, and each reset
     # would make one (see _reset_to_render); the frames' resets make them.
@@ -388,6 +388,8 @@ def export_lerobot(
         _check_frame_args(env, camera, size)
         goals = _goal_names(src.path, src.demos)
         plan = _Plan(env, _features(env, camera, size, goals), goals, camera, size)
+        # lerobot (torch with it, about 5 s to import) once the source is known to fit
+        dataset_class = load_lerobot_dataset_class()
         shutil.rmtree(tmp, ignore_errors=True)  # what an earlier, killed export left
         frames = _write(dataset_class, plan, src, tmp, repo_id)
         if out.exists():

@@ -1,8 +1,11 @@
-"""Fixtures for the collection tests: one ReachCube env, and two sim episodes collected once."""
+"""Fixtures for the collection tests: one ReachCube env, two sim episodes collected once, and
+small tmpfs file systems to fill (root only)."""
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+import os
+import subprocess
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -46,3 +49,24 @@ def playback_env(sim_collection: tuple[Path, Any]) -> Iterator[Any]:
         env = make_playback_env(f["data"].attrs)
     yield env
     env.close()
+
+
+@pytest.fixture
+def mount_tmpfs(tmp_path: Path) -> Iterator[Callable[..., Path]]:
+    """Mount small tmpfs file systems under ``tmp_path`` (root only); unmounted after."""
+    mounted: list[Path] = []
+    if os.geteuid() != 0:
+        pytest.skip("mounting a tmpfs needs root (CI runs as root)")
+
+    def mount(name: str, options: str) -> Path:
+        point = tmp_path / name
+        point.mkdir()
+        done = subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(point)])
+        if done.returncode:
+            pytest.skip(f"cannot mount a tmpfs here (mount exited {done.returncode})")
+        mounted.append(point)
+        return point
+
+    yield mount
+    for point in mounted:
+        subprocess.run(["umount", "-l", str(point)], check=False)

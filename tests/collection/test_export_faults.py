@@ -9,10 +9,9 @@ and read-only cases mount a small tmpfs (the tests run as root in CI).
 from __future__ import annotations
 
 import json
-import os
 import shutil
 import subprocess
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -170,35 +169,15 @@ def test_a_damaged_input_exits_2_naming_file_and_dataset_and_writes_nothing(
     assert _leftovers(outdir) == []
 
 
-@pytest.fixture
-def mount_tmpfs(tmp_path: Path) -> Iterator[Callable[..., Path]]:
-    """Mount small tmpfs file systems under ``tmp_path`` (root only); unmounted after."""
-    mounted: list[Path] = []
-    if os.geteuid() != 0:
-        pytest.skip("mounting a tmpfs needs root (CI runs as root)")
-
-    def mount(name: str, options: str) -> Path:
-        point = tmp_path / name
-        point.mkdir()
-        done = subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(point)])
-        if done.returncode:
-            pytest.skip(f"cannot mount a tmpfs here (mount exited {done.returncode})")
-        mounted.append(point)
-        return point
-
-    yield mount
-    for point in mounted:
-        subprocess.run(["umount", "-l", str(point)], check=False)
-
-
-@pytest.mark.parametrize("kind", KINDS)
 def test_a_full_disk_says_no_space_left_and_leaves_nothing(
     sim_collection: tuple[Path, Any],
     mount_tmpfs: Callable[..., Path],
     capsys: pytest.CaptureFixture[str],
-    kind: str,
 ) -> None:
-    """Before: a segmentation fault (rc 139) after 56 h5py tracebacks, and the .tmp file left."""
+    """Before: a segmentation fault (rc 139) after 56 h5py tracebacks, and the .tmp file left.
+    The LeRobot case is in test_lerobot_export.py (with the other tests that import lerobot:
+    no test here does, as none of the LeRobot cases here gets that far)."""
+    kind = "robomimic"
     directory, _ = sim_collection
     full = mount_tmpfs("full", "size=64k")
     code = main(["export", str(directory / "demo.hdf5"), f"--{kind}", str(_out(kind, full))])

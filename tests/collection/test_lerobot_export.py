@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import copy
 import json
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -50,6 +51,25 @@ def test_a_missing_parent_is_created_as_the_other_apps_do(exported: tuple[Path, 
     the parents are made, and only the dataset is left in them (no temporary directory)."""
     _, out = exported
     assert out.exists() and sorted(p.name for p in out.parent.iterdir()) == [out.name]
+
+
+def test_a_full_disk_says_no_space_left_and_leaves_nothing(
+    sim_collection: tuple[Path, Any],
+    mount_tmpfs: Callable[..., Path],
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """The LeRobot case of test_export_faults.py's test of that name (here, with the other
+    tests that import lerobot)."""
+    from robosuite_sa.errors import EXIT_NO_SPACE
+
+    directory, _ = sim_collection
+    full = mount_tmpfs("full", "size=64k")
+    code = main(["export", str(directory / "demo.hdf5"), "--lerobot", str(full / "dataset")])
+    err = capsys.readouterr().err
+    assert code == EXIT_NO_SPACE == 74, err
+    assert f"robosuite-sa-collect export: error: no space left on {full}" in err
+    assert "Traceback" not in err
+    assert sorted(p.name for p in full.iterdir()) == []
 
 
 def _recorded(path: Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:

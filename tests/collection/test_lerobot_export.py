@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import copy
 import json
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -89,10 +89,20 @@ def _text(value: Any) -> str:
     return value.decode() if isinstance(value, bytes) else str(value)
 
 
-def test_every_frame_holds_its_recorded_step(exported: tuple[Path, Path]) -> None:
+@pytest.fixture(scope="module")
+def replay_env(exported: tuple[Path, Path]) -> Iterator[Any]:
+    """An env of the file's ``env_args`` (robomimic's way) to restore its states in; each
+    test resets it to a demo's model before using it."""
+    env_args, _ = _recorded(exported[0])
+    env = make_env_from_env_args(env_args)
+    yield env
+    env.close()
+
+
+def test_every_frame_holds_its_recorded_step(exported: tuple[Path, Path], replay_env: Any) -> None:
     demo_path, root = exported
     dataset = load_lerobot_dataset_class()(REPO_ID, root=root)
-    env_args, demos = _recorded(demo_path)
+    _, demos = _recorded(demo_path)
     features = dataset.meta.features
     assert dataset.meta.fps == 20 and dataset.meta.total_episodes == len(demos) == 2
     assert len(dataset) == sum(len(d["actions"]) for d in demos)
@@ -100,60 +110,57 @@ def test_every_frame_holds_its_recorded_step(exported: tuple[Path, Path]) -> Non
     assert features["action"]["names"] == features["human_action"]["names"] == list(ACTION_NAMES)
     assert sorted(goals) == ["blue", "green", "red"]
     assert features[f"observation.images.{DEFAULT_CAMERA}"]["shape"] == (DEFAULT_SIZE,) * 2 + (3,)
-    env = make_env_from_env_args(env_args)
-    try:
-        objects = env._observed_objects()
-        columns = {
-            "eef": [names.index(f"robot0_eef_pos.{a}") for a in "xyz"],
-            **{o: [names.index(f"object_pos.{o}.{a}") for a in "xyz"] for o in objects},
-        }
-        phase_column = names.index("phase_index")
-        seen = set()
-        for i in range(len(dataset)):
-            item = dataset[i]
-            episode, t = int(item["episode_index"]), int(item["frame_index"])
-            seen.add((episode, t))
-            demo = demos[episode]
-            if t == 0:
-                reset_to_model(env, *demo["model"])
-            set_state(env, demo["states"][t])
-            state = item["observation.state"].numpy()
-            np.testing.assert_allclose(state[columns["eef"]], env.eef_pos(), rtol=0, atol=1e-6)
-            for name, obj in objects.items():
-                body = env.sim.model.body_name2id(obj.root_body)
-                np.testing.assert_allclose(
-                    state[columns[name]], env.sim.data.body_xpos[body], rtol=0, atol=1e-6
-                )
-            phase = _text(demo["phase"][t])
-            assert state[phase_column] == env.PHASES.index(phase) and item["phase"] == phase
-            assert item["intended_goal"] == _text(demo["intended_goal"][t]) == "green"
-            assert item["task"] == "reach the green cube"
-            for key, recorded in (
-                ("action", "actions"),
-                ("human_action", "human_actions"),
-                ("robot_action", "robot_actions"),
-            ):
-                np.testing.assert_array_equal(
-                    item[key].numpy(), demo[recorded][t].astype(np.float32), err_msg=key
-                )
-            assert float(item["alpha"]) == np.float32(demo["alpha"][t])
-            assert float(item["next.reward"]) == np.float32(demo["rewards"][t])
-            assert bool(item["next.done"]) == bool(demo["dones"][t])
-            belief = item["belief"].numpy()
-            step_goals = [_text(n) for n in demo["goal_names"][t]]
-            for name, value in zip(step_goals, demo["belief"][t], strict=True):
-                if name:
-                    assert belief[goals.index(name)] == np.float32(value), (i, name)
-            absent = [j for j, g in enumerate(goals) if g not in step_goals]
-            assert not belief[absent].any()
-            np.testing.assert_allclose(belief.sum(), 1.0, atol=1e-5)
-    finally:
-        env.close()
+    env = replay_env
+    objects = env._observed_objects()
+    columns = {
+        "eef": [names.index(f"robot0_eef_pos.{a}") for a in "xyz"],
+        **{o: [names.index(f"object_pos.{o}.{a}") for a in "xyz"] for o in objects},
+    }
+    phase_column = names.index("phase_index")
+    seen = set()
+    for i in range(len(dataset)):
+        item = dataset[i]
+        episode, t = int(item["episode_index"]), int(item["frame_index"])
+        seen.add((episode, t))
+        demo = demos[episode]
+        if t == 0:
+            reset_to_model(env, *demo["model"])
+        set_state(env, demo["states"][t])
+        state = item["observation.state"].numpy()
+        np.testing.assert_allclose(state[columns["eef"]], env.eef_pos(), rtol=0, atol=1e-6)
+        for name, obj in objects.items():
+            body = env.sim.model.body_name2id(obj.root_body)
+            np.testing.assert_allclose(
+                state[columns[name]], env.sim.data.body_xpos[body], rtol=0, atol=1e-6
+            )
+        phase = _text(demo["phase"][t])
+        assert state[phase_column] == env.PHASES.index(phase) and item["phase"] == phase
+        assert item["intended_goal"] == _text(demo["intended_goal"][t]) == "green"
+        assert item["task"] == "reach the green cube"
+        for key, recorded in (
+            ("action", "actions"),
+            ("human_action", "human_actions"),
+            ("robot_action", "robot_actions"),
+        ):
+            np.testing.assert_array_equal(
+                item[key].numpy(), demo[recorded][t].astype(np.float32), err_msg=key
+            )
+        assert float(item["alpha"]) == np.float32(demo["alpha"][t])
+        assert float(item["next.reward"]) == np.float32(demo["rewards"][t])
+        assert bool(item["next.done"]) == bool(demo["dones"][t])
+        belief = item["belief"].numpy()
+        step_goals = [_text(n) for n in demo["goal_names"][t]]
+        for name, value in zip(step_goals, demo["belief"][t], strict=True):
+            if name:
+                assert belief[goals.index(name)] == np.float32(value), (i, name)
+        absent = [j for j, g in enumerate(goals) if g not in step_goals]
+        assert not belief[absent].any()
+        np.testing.assert_allclose(belief.sum(), 1.0, atol=1e-5)
     assert seen == {(e, t) for e, d in enumerate(demos) for t in range(len(d["actions"]))}
 
 
 def test_a_video_frame_shows_the_scene_at_its_recorded_state(
-    exported: tuple[Path, Path], tmp_path: Path
+    exported: tuple[Path, Path], replay_env: Any, tmp_path: Path
 ) -> None:
     """Each frame of the first episode agrees with a render of its recorded state, and the
     arm's motion shows: a frozen, shifted or blank video fails."""
@@ -161,19 +168,16 @@ def test_a_video_frame_shows_the_scene_at_its_recorded_state(
 
     demo_path, root = exported
     dataset = load_lerobot_dataset_class()(REPO_ID, root=root)
-    env_args, demos = _recorded(demo_path)
+    _, demos = _recorded(demo_path)
     demo = demos[0]
-    env = make_env_from_env_args(env_args)
-    try:
-        reset_to_model(env, *demo["model"])
-        snaps, eef = [], []
-        for state in demo["states"]:
-            set_state(env, state)
-            snaps.append(snapshot(env.sim))
-            eef.append(env.eef_pos())
-        model = copy.copy(env.sim.model._model)
-    finally:
-        env.close()
+    env = replay_env
+    reset_to_model(env, *demo["model"])
+    snaps, eef = [], []
+    for state in demo["states"]:
+        set_state(env, state)
+        snaps.append(snapshot(env.sim))
+        eef.append(env.eef_pos())
+    model = copy.copy(env.sim.model._model)
     refs = reference_frames(model, snaps, DEFAULT_CAMERA, DEFAULT_SIZE, tmp_path)
     key = f"observation.images.{DEFAULT_CAMERA}"
     video = [

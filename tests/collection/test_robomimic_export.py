@@ -9,6 +9,7 @@ reads a file (``load_demo_info`` with a filter key, ``load_dataset_in_memory``).
 from __future__ import annotations
 
 import json
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -66,7 +67,20 @@ def seasoning_export(seasoning_demo: Path, tmp_path_factory: pytest.TempPathFact
     return out
 
 
-def test_env_args_records_every_kwarg_and_rebuilds_the_env(seasoning_demo: Path) -> None:
+@pytest.fixture(scope="module")
+def seasoning_env(seasoning_demo: Path) -> Iterator[Any]:
+    """The env of the demo's ``env_args``, made as robomimic's create_env_from_metadata makes
+    it (its robosuite.make call); the reference loop below resets it to each demo."""
+    with h5py.File(seasoning_demo, "r") as f:
+        env_args = json.loads(f["data"].attrs["env_args"])
+    env = make_env_from_env_args(env_args)
+    yield env
+    env.close()
+
+
+def test_env_args_records_every_kwarg_and_rebuilds_the_env(
+    seasoning_demo: Path, seasoning_env: Any
+) -> None:
     with h5py.File(seasoning_demo, "r") as f:
         env_args = json.loads(f["data"].attrs["env_args"])
         env_info = json.loads(f["data"].attrs["env_info"])
@@ -76,18 +90,17 @@ def test_env_args_records_every_kwarg_and_rebuilds_the_env(seasoning_demo: Path)
     assert kwargs["ignore_done"] is True and kwargs["seed"] == 0
     assert kwargs["robots"] == env_info["robots"] == ["Panda"]
     assert kwargs["controller_configs"] == env_info["controller_configs"]
-    env = make_env_from_env_args(env_args)  # create_env_from_metadata's robosuite.make call
+    env = seasoning_env  # make_env_from_env_args(env_args): create_env_from_metadata's call
     assert type(env).__name__ == "Seasoning" and env.reward_shaping and env.control_freq == 20
-    env.close()
 
 
-def _robomimic_states_to_obs(path: Path) -> dict[str, dict[str, Any]]:
+def _robomimic_states_to_obs(path: Path, env: Any) -> dict[str, dict[str, Any]]:
     """robomimic 0.5's dataset_states_to_obs (done_mode 2, shaped rewards as collected), with
-    its EnvRobosuite.reset_to and get_observation, on every demo of ``path``."""
+    its EnvRobosuite.reset_to and get_observation, on every demo of ``path``, in ``env`` (made
+    from the file's ``env_args``)."""
     from robosuite_sa.collection.export import robomimic_observation
 
     with h5py.File(path, "r") as f:
-        env = make_env_from_env_args(json.loads(f["data"].attrs["env_args"]))
         out = {}
         for ep in f["data"]:
             states, actions = f[f"data/{ep}/states"][()], f[f"data/{ep}/actions"][()]
@@ -114,15 +127,14 @@ def _robomimic_states_to_obs(path: Path) -> dict[str, dict[str, Any]]:
                 traj["next_obs"].append(next_obs)
                 obs = next_obs
             out[ep] = traj
-        env.close()
     return out
 
 
 def test_export_matches_robomimics_loop_and_the_recorded_streams(
-    seasoning_demo: Path, seasoning_export: Path
+    seasoning_demo: Path, seasoning_export: Path, seasoning_env: Any
 ) -> None:
     out = seasoning_export
-    reference = _robomimic_states_to_obs(seasoning_demo)
+    reference = _robomimic_states_to_obs(seasoning_demo, seasoning_env)
     with h5py.File(seasoning_demo, "r") as src, h5py.File(out, "r") as f:
         demo, recorded = f["data/demo_1"], src["data/demo_1"]
         steps = int(demo.attrs["num_samples"])

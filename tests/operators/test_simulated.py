@@ -121,9 +121,14 @@ def test_the_operator_completes_the_task_in_teleop_in_most_episodes(task, option
     # least four, before issue 21: this was the suite's second-longest module). The committed
     # studies' teleop episodes, 12 participants per kitchen task and 10 per ReachCube layout,
     # all succeed (docs/study.md, checked in tests/study/test_committed_results.py).
+    # Each episode depends on its spec alone (run_episode reseeds the env), so the loop stops
+    # as soon as the verdict on "at least 2 of 3" is settled: the same pass or fail as running
+    # all three. Participants 1 and 2 go first, the shortest episodes on every task.
     dist = ParticipantDistribution()
-    successes = 0
-    for p in range(3):
+    successes = failures = 0
+    for p in (1, 2, 0):
+        if successes >= 2 or failures >= 2:
+            break
         spec = EpisodeSpec(
             participant=p,
             task=task,
@@ -136,7 +141,8 @@ def test_the_operator_completes_the_task_in_teleop_in_most_episodes(task, option
         )
         row, _ = run_episode(spec)
         successes += bool(row["success"])
-    assert successes >= 2, f"{successes}/3 teleop successes on {task}"
+        failures += not row["success"]
+    assert successes >= 2, f"{failures} of 3 teleop episodes failed on {task}"
 
 
 @pytest.mark.parametrize(

@@ -120,12 +120,28 @@ ORDERS = {
 }
 
 
+#: Reference renders by the SHA-256 of what they are made from (the pickled model and
+#: snapshots): both orders drive the same seeded scene through the same pushes, so when their
+#: states agree to the bit the second order is compared with the same reference frames (a
+#: render of those states by a fresh process), without starting that process again.
+_REFERENCES: dict[bytes, np.ndarray] = {}
+
+
+def _reference(model: object, snaps: list, size: int, workdir: Path) -> np.ndarray:
+    import hashlib
+
+    from frame_reference import reference_frames
+
+    key = hashlib.sha256(pickle.dumps((model, snaps, size))).digest()
+    if key not in _REFERENCES:
+        _REFERENCES[key] = reference_frames(model, snaps, "frontview", size, workdir)
+    return _REFERENCES[key]
+
+
 @pytest.mark.parametrize("order", list(ORDERS))
 def test_every_frame_agrees_with_a_reference_render_of_its_state(
     order: str, tmp_path: Path
 ) -> None:
-    from frame_reference import reference_frames
-
     from robosuite_sa.render.overlay import Rect
 
     before, after, late = ORDERS[order]
@@ -144,7 +160,7 @@ def test_every_frame_agrees_with_a_reference_render_of_its_state(
     with open(tmp_path / "subject.pkl", "rb") as f:
         subject = pickle.load(f)
 
-    refs = reference_frames(subject["model"], subject["snaps"], "frontview", size, tmp_path)
+    refs = _reference(subject["model"], subject["snaps"], size, tmp_path)
     keep = hud_mask(refs.shape[1:], Rect(*subject["panel"]))
     # The states differ where the arm is, by more than any frame may differ from its reference.
     assert min(mad(refs[i], refs[i + 1], keep) for i in range(n_states - 1)) > 3.0

@@ -66,6 +66,22 @@ def test_step_returns_robosuite_tuple_and_assist_info(aligned) -> None:
 
 
 @pytest.fixture(scope="module")
+def plain():
+    """A camera-less Seasoning env (seed 0) for the tests that wrap an env of their own: each
+    wraps it anew and reseeds it before its reset, so its episode is the same whatever ran on
+    the env before (building one env per test cost 0.2-0.5 s each, for nothing they check)."""
+    env = make_env()
+    yield env
+    env.close()
+
+
+def fresh(env, seed: int = 0):
+    """``env`` reseeded, for a wrapper's reset to start an episode of ``seed`` alone."""
+    env.reseed(seed)
+    return env
+
+
+@pytest.fixture(scope="module")
 def rotated():
     """Seasoning with the robot's base turned 0.7 rad about z (robosuite's set_base_ori)."""
     from robosuite_sa.envs.seasoning import Seasoning
@@ -127,8 +143,9 @@ def angle_deg(q1: np.ndarray, q2: np.ndarray) -> float:
 
 
 @pytest.mark.parametrize("robot", ["Panda", "UR5e"])
-def test_orientation_hold_keeps_the_gripper_within_2_degrees(robot) -> None:
-    wrapper = SharedAutonomyWrapper(make_env(robot=robot), AssistConfig.paper("learning"))
+def test_orientation_hold_keeps_the_gripper_within_2_degrees(robot, plain) -> None:
+    env = fresh(plain) if robot == "Panda" else make_env(robot=robot)
+    wrapper = SharedAutonomyWrapper(env, AssistConfig.paper("learning"))
     wrapper.reset()
     start = wrapper.env.eef_quat()
     worst = 0.0
@@ -140,8 +157,8 @@ def test_orientation_hold_keeps_the_gripper_within_2_degrees(robot) -> None:
     assert worst <= 2.0, f"{robot}: orientation drifted {worst:.2f} degrees"
 
 
-def test_operator_rotation_passes_and_is_then_held() -> None:
-    wrapper = SharedAutonomyWrapper(make_env(), AssistConfig.paper("aligned"))
+def test_operator_rotation_passes_and_is_then_held(plain) -> None:
+    wrapper = SharedAutonomyWrapper(fresh(plain), AssistConfig.paper("aligned"))
     wrapper.reset()
     start = wrapper.env.eef_quat()
     turn = np.zeros(7)
@@ -182,11 +199,11 @@ def test_belief_restarts_when_the_phase_changes() -> None:
     pytest.fail("the oracle never reached a second phase")
 
 
-def test_markers_follow_the_belief_only_in_modes_that_show_it(monkeypatch) -> None:
+def test_markers_follow_the_belief_only_in_modes_that_show_it(plain, monkeypatch) -> None:
+    original = plain.set_goal_markers
     for mode, shown in (("aligned", True), ("communication", True), ("learning", False)):
-        env = make_env()
+        env = fresh(plain)
         calls: list = []
-        original = env.set_goal_markers
         monkeypatch.setattr(
             env,
             "set_goal_markers",
@@ -217,9 +234,8 @@ def test_render_frame_has_the_hud_only_in_modes_that_show_it(aligned) -> None:
     assert with_hud.shape == (128, 128, 3) and with_hud.dtype == np.uint8
     assert plain.std() > 5  # not blank
     assert np.abs(with_hud.astype(int) - plain).sum() > 0
-    learning = SharedAutonomyWrapper(
-        make_env(has_offscreen_renderer=True), AssistConfig.paper("learning")
-    )
+    # The same env (and its render context) under a wrapper of a mode without the HUD.
+    learning = SharedAutonomyWrapper(wrapper.env, AssistConfig.paper("learning"))
     learning.reset()
     np.testing.assert_array_equal(
         learning.render_frame("frontview", 96, 96),
@@ -228,11 +244,11 @@ def test_render_frame_has_the_hud_only_in_modes_that_show_it(aligned) -> None:
 
 
 @pytest.mark.render
-def test_render_frame_rejects_unknown_cameras_and_missing_renderer(aligned) -> None:
+def test_render_frame_rejects_unknown_cameras_and_missing_renderer(aligned, plain) -> None:
     wrapper, _ = aligned
     with pytest.raises(ValueError, match=r"unknown camera .topview.; allowed: .*frontview"):
         wrapper.render_frame("topview")
-    no_render = SharedAutonomyWrapper(make_env(), AssistConfig.paper("aligned"))
+    no_render = SharedAutonomyWrapper(fresh(plain), AssistConfig.paper("aligned"))
     no_render.reset()
     with pytest.raises(InvalidConfig, match="has_offscreen_renderer=True"):
         no_render.render_frame()
@@ -274,10 +290,10 @@ def test_two_arm_robots_are_refused() -> None:
         SharedAutonomyWrapper(fake)
 
 
-def test_reset_follows_robosuites_new_robot_objects() -> None:
+def test_reset_follows_robosuites_new_robot_objects(plain) -> None:
     # robosuite builds new Robot and controller objects on every reset; a wrapper holding the
     # old ones would read a stale controller (frame, scale, goal-update mode).
-    wrapper = SharedAutonomyWrapper(make_env(), AssistConfig.paper("aligned"))
+    wrapper = SharedAutonomyWrapper(fresh(plain), AssistConfig.paper("aligned"))
     wrapper.reset()
     before = wrapper.env.robots[0].composite_controller.part_controllers["right"]
     wrapper.reset()

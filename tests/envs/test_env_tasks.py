@@ -13,7 +13,7 @@ from robosuite_sa.envs.markers import MARKER_LIFT
 from robosuite_sa.envs.oracle import Oracle, run_oracle
 from robosuite_sa.errors import InvalidInput
 
-from ._helpers import distinct, make_env, run_oracle_trace
+from ._helpers import make_env, run_oracle_trace
 
 pytestmark = pytest.mark.sim
 
@@ -154,18 +154,6 @@ def test_kitchen_goals_move_with_the_arm_on_ur5e(ur5e_drink: Any) -> None:
         env.step(oracle.act())
     end = np.linalg.norm(env.eef_pos()[:2] - env.goals().position("can")[:2])
     assert end < 0.5 * start
-
-
-def test_oracle_completes_seasoning_on_ur5e_with_the_robotiq140() -> None:
-    # robosuite 1.5.2's default UR5e gripper, the Robotiq85, stalls about 6 cm open (its
-    # finger links collide with its knuckles): too wide for 4-5 cm items.
-    env = make_env(
-        "Seasoning", robots="UR5e", gripper_types="Robotiq140Gripper", seed=1, target="salt"
-    )
-    trace = run_oracle_trace(env)
-    assert trace.success[-1]
-    assert distinct(trace.phases) == list(env.PHASES)
-    env.close()
 
 
 def test_oracle_reaches_the_green_cube_on_ur5e() -> None:

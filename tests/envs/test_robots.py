@@ -20,7 +20,8 @@ from ._helpers import distinct, make_env, run_oracle_trace
 pytestmark = pytest.mark.sim
 
 ORACLE_CASES = [
-    # robosuite's Robotiq85 could not close on the items: another gripper by default
+    # robosuite's Robotiq85 (1.5.2's default) stalls about 6 cm open (its finger links collide
+    # with its knuckles), too wide for 4-5 cm items: the Robotiq140 by default
     pytest.param("UR5e", "Seasoning", {"target": "pepper"}, id="ur5e-seasoning"),
     pytest.param("Kinova3", "Drink", {}, id="kinova3-drink"),  # the Robotiq140 dropped the can
     # the Sawyer's first link rubbed on its base: it stalled reaching to its right
@@ -35,6 +36,10 @@ ORACLE_CASES = [
 @pytest.mark.parametrize(("robot", "task", "options"), ORACLE_CASES)
 def test_the_oracle_completes_the_task(robot: str, task: str, options: dict) -> None:
     env = make_env(task, robots=robot, seed=7, **options)
+    # The gripper each robot gets by default (UR5e: the Robotiq140, whose Seasoning run here
+    # is also test_env_tasks' old "oracle completes Seasoning on UR5e with the Robotiq140").
+    gripper = type(env.robots[0].gripper["right"]).__name__
+    assert gripper == RECOMMENDED_GRIPPERS.get(robot, gripper), (robot, gripper)
     trace = run_oracle_trace(env)
     env.close()
     assert trace.success[-1], f"{robot} {task}: phases {distinct(trace.phases)}"

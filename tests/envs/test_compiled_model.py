@@ -16,6 +16,20 @@ from ._helpers import make_env
 pytestmark = pytest.mark.sim
 
 
+@pytest.fixture(autouse=True)
+def _keep_the_process_cache():
+    """Put this process's compiled models back after each test: the tests here clear the cache
+    to count its hits and misses, and without this every module that runs after them in the
+    same process (a pytest-xdist worker runs many) compiled its tasks again, ~2 s a kitchen."""
+    with compiled._lock:
+        saved, counts = compiled._cache.copy(), dict(compiled._counts)
+    yield
+    with compiled._lock:
+        compiled._cache.clear()
+        compiled._cache.update(saved)
+        compiled._counts.update(counts)
+
+
 def _processed_xml(env) -> str:
     xml = env.model.get_xml()
     for processor in env._xml_processors:

@@ -37,7 +37,7 @@ from robosuite.utils.transform_utils import mat2quat
 from robosuite_sa.assist.goals import GoalSet
 from robosuite_sa.envs._registry import SAEnvMeta
 from robosuite_sa.envs.cameras import OPERATOR_VIEW, add_camera
-from robosuite_sa.envs.compiled import compiled_sim
+from robosuite_sa.envs.compiled import compiled_sim, robot_models_cached
 from robosuite_sa.envs.goal_markers import GoalMarkersMixin
 from robosuite_sa.envs.observables import task_observables
 from robosuite_sa.envs.robots import CONTACT_EXCLUDES, check_single_arm, default_gripper
@@ -271,6 +271,12 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
             )
         self._add_goal_markers(self.model.worldbody)
         self._add_task_state_joints(self.model.worldbody)
+
+    def _load_robots(self) -> None:
+        # robosuite's, with each robot's own model (compiled on every hard reset) compiled once
+        # per process and copied (envs/compiled.py)
+        with robot_models_cached():
+            super()._load_robots()
 
     def _initialize_sim(self, xml_string: str | None = None) -> None:
         # robosuite's MujocoEnv._initialize_sim (1.5.2), with the model compiled once per process

@@ -13,6 +13,16 @@ robosuite's ``sim.model.get_xml()`` (the ``model_file`` of every recorded demons
 to write the model back as MJCF. :class:`CompiledModel` loads its own XML again just before it
 saves, so ``get_xml()`` gives what it gave after a fresh compile, whatever was compiled since
 (without this, two envs in one process gave each other's XML).
+
+robosuite also compiles each robot on its own (robot and gripper, without the scene) whenever it
+loads the robot, on every hard reset: ``Robot.load_model`` ends with
+``RobotModel.set_mujoco_model()``, which compiles the robot's MJCF to fill
+``robot_model.mujoco_model`` (a model none of robosuite 1.5.2's arm controllers read, nor
+robosuite-sa). That compile was about 0.08 s of a Panda reset's 0.18 s. :func:`robot_models_cached`
+fills it with the robot's model compiled once per process from the same XML string robosuite
+would compile (``get_model`` compiles ``get_xml()``), so the attribute holds what a fresh
+compile gives. It is one object for every robot of that XML, not a copy each (a copy of the
+Panda's 44 MB of meshes took 0.06 s): nothing edits it, where the scene models above are edited.
 """
 
 from __future__ import annotations
@@ -21,11 +31,22 @@ import copy
 import hashlib
 import threading
 from collections import OrderedDict
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import Any
 
 import mujoco
 from robosuite.utils.binding_utils import MjData, MjModel, MjSim
 
-__all__ = ["CACHE_SIZE", "CompiledModel", "cache_info", "clear_cache", "compiled_sim"]
+__all__ = [
+    "CACHE_SIZE",
+    "CompiledModel",
+    "cache_info",
+    "clear_cache",
+    "compiled_sim",
+    "robot_model",
+    "robot_models_cached",
+]
 
 CACHE_SIZE = 4
 """Compiled models kept per process (the kitchen's tasks share one XML; ReachCube has its own)."""
@@ -33,6 +54,12 @@ CACHE_SIZE = 4
 _cache: OrderedDict[bytes, mujoco.MjModel] = OrderedDict()
 _lock = threading.Lock()
 _counts = {"hits": 0, "misses": 0}
+
+ROBOT_CACHE_SIZE = 8
+"""Robot-only models kept per process (one per robot and gripper; each a few MB)."""
+
+_robot_cache: OrderedDict[bytes, mujoco.MjModel] = OrderedDict()
+_robot_patch = threading.RLock()
 
 
 class CompiledModel(MjModel):
@@ -79,6 +106,46 @@ def compiled_sim(xml: str) -> MjSim:
     return _CompiledSim(own, xml, key)
 
 
+def robot_model(xml: str) -> mujoco.MjModel:
+    """A robot's own ``mujoco.MjModel`` of ``xml`` (what ``MujocoXML.get_model()`` returns),
+    compiled once per process and shared: read it, do not edit it."""
+    key = hashlib.sha256(xml.encode()).digest()
+    with _lock:
+        model = _robot_cache.get(key)
+        if model is None:
+            model = mujoco.MjModel.from_xml_string(xml)
+            _robot_cache[key] = model
+            while len(_robot_cache) > ROBOT_CACHE_SIZE:
+                _robot_cache.popitem(last=False)
+        else:
+            _robot_cache.move_to_end(key)
+        return model
+
+
+def _set_mujoco_model(self: Any, mujoco_model: mujoco.MjModel | None = None) -> None:
+    """robosuite 1.5.2's ``RobotModel.set_mujoco_model``, with the compile from the cache."""
+    self.mujoco_model = mujoco_model if mujoco_model is not None else robot_model(self.get_xml())
+
+
+@contextmanager
+def robot_models_cached() -> Iterator[None]:
+    """While held, robosuite's robots take their own model from :func:`robot_model`.
+
+    ``RobotModel.set_mujoco_model`` is replaced for the duration (robosuite gives no other
+    way in: ``Robot.load_model`` makes the robot model and compiles it in one call); the lock
+    keeps two threads' envs from restoring each other's replacement.
+    """
+    from robosuite.models.robots.robot_model import RobotModel
+
+    with _robot_patch:
+        original = RobotModel.__dict__["set_mujoco_model"]
+        RobotModel.set_mujoco_model = _set_mujoco_model  # type: ignore[method-assign]
+        try:
+            yield
+        finally:
+            RobotModel.set_mujoco_model = original  # type: ignore[method-assign]
+
+
 def cache_info() -> dict[str, int]:
     """``hits``, ``misses`` and ``size`` of this process's cache."""
     with _lock:
@@ -89,4 +156,5 @@ def clear_cache() -> None:
     """Forget every compiled model (the next reset of each task compiles again)."""
     with _lock:
         _cache.clear()
+        _robot_cache.clear()
         _counts.update(hits=0, misses=0)

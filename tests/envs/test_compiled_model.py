@@ -133,3 +133,31 @@ def test_a_reset_keeps_the_render_context_and_draws_what_a_fresh_env_draws() -> 
             reach.close()
     finally:
         kept.close()
+
+
+def test_a_robots_own_model_is_what_robosuite_compiles(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Each robot's ``robot_model.mujoco_model`` (robosuite compiles it on every load) comes
+    from the cache, the same to the byte as robosuite's own compile, and only while the env
+    loads its robots: robosuite's method is back afterwards."""
+    import contextlib
+    import pickle
+
+    from robosuite.models.robots.robot_model import RobotModel
+
+    from robosuite_sa.envs import base
+
+    original = RobotModel.__dict__["set_mujoco_model"]
+    with monkeypatch.context() as m:
+        m.setattr(base, "robot_models_cached", contextlib.nullcontext)  # robosuite's path
+        plain = make_env("ReachCube", seed=0)
+    cached = make_env("ReachCube", seed=0)
+    try:
+        assert RobotModel.__dict__["set_mujoco_model"] is original
+        want = pickle.dumps(plain.robots[0].robot_model.mujoco_model)
+        assert pickle.dumps(cached.robots[0].robot_model.mujoco_model) == want
+        cached.reset()  # a hard reset loads the robot again: from the cache
+        assert pickle.dumps(cached.robots[0].robot_model.mujoco_model) == want
+        assert RobotModel.__dict__["set_mujoco_model"] is original
+    finally:
+        plain.close()
+        cached.close()

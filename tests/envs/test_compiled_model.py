@@ -16,6 +16,20 @@ from ._helpers import make_env
 pytestmark = pytest.mark.sim
 
 
+@pytest.fixture(autouse=True)
+def _keep_the_process_cache():
+    """Put this process's compiled models back after each test: the tests here clear the cache
+    to count its hits and misses, and without this every module that runs after them in the
+    same process (a pytest-xdist worker runs many) compiled its tasks again, ~2 s a kitchen."""
+    with compiled._lock:
+        saved, counts = compiled._cache.copy(), dict(compiled._counts)
+    yield
+    with compiled._lock:
+        compiled._cache.clear()
+        compiled._cache.update(saved)
+        compiled._counts.update(counts)
+
+
 def _processed_xml(env) -> str:
     xml = env.model.get_xml()
     for processor in env._xml_processors:
@@ -119,3 +133,31 @@ def test_a_reset_keeps_the_render_context_and_draws_what_a_fresh_env_draws() -> 
             reach.close()
     finally:
         kept.close()
+
+
+def test_a_robots_own_model_is_what_robosuite_compiles(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Each robot's ``robot_model.mujoco_model`` (robosuite compiles it on every load) comes
+    from the cache, the same to the byte as robosuite's own compile, and only while the env
+    loads its robots: robosuite's method is back afterwards."""
+    import contextlib
+    import pickle
+
+    from robosuite.models.robots.robot_model import RobotModel
+
+    from robosuite_sa.envs import base
+
+    original = RobotModel.__dict__["set_mujoco_model"]
+    with monkeypatch.context() as m:
+        m.setattr(base, "robot_models_cached", contextlib.nullcontext)  # robosuite's path
+        plain = make_env("ReachCube", seed=0)
+    cached = make_env("ReachCube", seed=0)
+    try:
+        assert RobotModel.__dict__["set_mujoco_model"] is original
+        want = pickle.dumps(plain.robots[0].robot_model.mujoco_model)
+        assert pickle.dumps(cached.robots[0].robot_model.mujoco_model) == want
+        cached.reset()  # a hard reset loads the robot again: from the cache
+        assert pickle.dumps(cached.robots[0].robot_model.mujoco_model) == want
+        assert RobotModel.__dict__["set_mujoco_model"] is original
+    finally:
+        plain.close()
+        cached.close()

@@ -115,6 +115,7 @@ SAME_WORKER = {
 }
 
 
+@pytest.hookimpl(optionalhook=True)  # -p no:xdist: no such hook, and none is needed
 def pytest_xdist_make_scheduler(config: pytest.Config, log: object) -> object:
     """Under pytest-xdist (``make test``) each worker runs whole modules, so their module- and
     session-scoped envs are built once per worker, not once per test; in collection order."""

@@ -48,8 +48,10 @@ __all__ = [
     "robot_models_cached",
 ]
 
-CACHE_SIZE = 4
-"""Compiled models kept per process (the kitchen's tasks share one XML; ReachCube has its own)."""
+CACHE_SIZE = 8
+"""Compiled models kept per process: one per scene XML, and a scene's XML differs with the robot
+and gripper (the kitchen's tasks share one with a given robot; ReachCube has its own). A kitchen
+model is about 60 MB; a process that uses one robot keeps two."""
 
 _cache: OrderedDict[bytes, mujoco.MjModel] = OrderedDict()
 _lock = threading.Lock()

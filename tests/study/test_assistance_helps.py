@@ -1,33 +1,41 @@
 """Assistance helps: on the same seeds and participants, no assisted mode succeeds less often
 than plain teleoperation (issue 11), on Seasoning and Utensil.
 
-A short, seeded version of Study 2 (the default study's first participant, its seeds, a
+A short, seeded version of Study 2 (one participant of the default study, its seeds, a
 shortened horizon) run on the code as it is: it fails if any assisted mode completes fewer of
 these episodes than ``teleop`` does, and it requires teleop itself to complete some (so that
-the comparison means something). One participant (8 episodes, about 2,300 control steps), not
-two as before issue 21: the suite's longest module by far. The same two properties over all
-12 participants and 3 tasks of the committed Study 2 are checked in test_committed_results.py.
+the comparison means something). One participant (8 episodes), not two as before issue 21: the
+suite's longest module by far. It is participant 6, whose episodes are the shortest of the
+twelve (about 1,450 control steps; participant 0's take about 2,300), drawn and seeded exactly
+as in the full study. The same two properties over all 12 participants and 3 tasks of the
+committed Study 2 are checked in test_committed_results.py.
 """
 
 from __future__ import annotations
 
 import pytest
 
-from robosuite_sa.study.runner import run_study, study_preset
+from robosuite_sa.study.episode import run_episode
+from robosuite_sa.study.runner import build_episodes, study_preset
 
 pytestmark = pytest.mark.sim
 
-PARTICIPANTS = 1
+PARTICIPANT = 6  # of the default Study 2 (the first is 0)
 HORIZON = 600  # 30 s; the full study allows 50 s
 
 
 @pytest.fixture(scope="module")
 def rows():
     spec = study_preset(
-        "study2", participants=PARTICIPANTS, tasks=["Seasoning", "Utensil"], horizon=HORIZON
+        "study2", participants=PARTICIPANT + 1, tasks=["Seasoning", "Utensil"], horizon=HORIZON
     )
     assert "teleop" in spec.modes  # teleop is a default condition
-    return run_study(spec, workers=1, progress=False).rows
+    # the study's own episodes of this participant (its parameters and seeds), in its order
+    mine = sorted(
+        (e for e in build_episodes(spec) if e.participant == PARTICIPANT), key=lambda e: e.order
+    )
+    assert len(mine) == 2 * 4
+    return [run_episode(e)[0] for e in mine]
 
 
 @pytest.mark.parametrize("task", ["Seasoning", "Utensil"])

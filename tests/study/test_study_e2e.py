@@ -7,11 +7,14 @@ import json
 import pytest
 
 from robosuite_sa.scripts import study
-from robosuite_sa.study.runner import build_episodes, study_preset
+from robosuite_sa.study.report import write_csv
+from robosuite_sa.study.runner import build_episodes, run_study, study_preset
 
 pytestmark = pytest.mark.sim
 
-ARGS = ["study2", "--participants", "2", "--tasks", "Utensil", "--horizon", "40", "--no-progress"]
+# 20 steps: the modes' inputs already differ, and differ by participant for four of the six
+# pairs (a t statistic to check) but not for the other two (the NaN case to check).
+ARGS = ["study2", "--participants", "2", "--tasks", "Utensil", "--horizon", "20", "--no-progress"]
 
 
 @pytest.fixture(scope="module")
@@ -81,8 +84,12 @@ def test_the_report_states_the_tests_of_this_runs_episodes(first_run) -> None:
 
 
 def test_the_same_seed_gives_the_same_csv_with_two_workers(first_run, tmp_path) -> None:
-    assert study.main([*ARGS, "--out", str(tmp_path), "--workers", "2"]) == 0
-    assert (tmp_path / "episodes.csv").read_text() == (first_run / "episodes.csv").read_text()
+    # the study of ARGS on a pool of two processes (its CSV only: the figures and the report
+    # follow from the rows, and first_run checks that they are written)
+    (spec,) = study.parse_args([*ARGS, "--out", str(tmp_path)]).specs
+    rows = run_study(spec, workers=2, progress=False).rows
+    csv = write_csv(rows, tmp_path / "episodes.csv")
+    assert csv.read_text() == (first_run / "episodes.csv").read_text()
 
 
 def test_the_design_is_paired_and_the_order_randomised() -> None:

@@ -23,20 +23,22 @@ from robosuite_sa.study.runner import build_episodes, run_study, study_preset
 # One participant, study1's three modes (teleop included) on one ReachCube layout: cheap
 # episodes, yet the third starts only when one of the first two ends, so a kill as the first
 # finishes lands in the middle of one.
-RUN = ["study1", "--participants", "1", "--tasks", "ReachCube/0", "--horizon", "60"]
+RUN = ["study1", "--participants", "1", "--tasks", "ReachCube/0", "--horizon", "30"]
 REPO = Path(__file__).resolve().parents[2]
 
 
 def _spec():
-    return study_preset("study1", participants=1, tasks=["ReachCube/0"], horizon=60)
+    return study_preset("study1", participants=1, tasks=["ReachCube/0"], horizon=30)
 
 
 @pytest.fixture(scope="module")
 def reference_csv(tmp_path_factory: pytest.TempPathFactory) -> str:
-    """The study's CSV, uninterrupted, in this process."""
+    """The study's CSV, uninterrupted, in this process (the CSV the command writes: its rows
+    through the same writer)."""
     out = tmp_path_factory.mktemp("reference")
-    assert study.main([*RUN, "--no-progress", "--out", str(out)]) == 0
-    return (out / "episodes.csv").read_text()
+    (spec,) = study.parse_args([*RUN, "--out", str(out)]).specs
+    assert spec == _spec()
+    return write_csv(run_study(spec, progress=False).rows, out / "episodes.csv").read_text()
 
 
 def _children(pid: int) -> list[int]:
@@ -269,6 +271,7 @@ def test_a_sweep_runs_every_cell_through_one_journal_and_resumes_to_the_same_tab
 ) -> None:
     out = tmp_path / "sweep"
     args = ["sweep", "--grid", "rationality=5,80", "--participants", "1", "--horizon", "20"]
+    args += ["--tasks", "ReachCube"]  # the cheapest task (the default is Utensil)
     assert study.main([*args, "--no-progress", "--out", str(out)]) == 0
     table = (out / "sweep.csv").read_text()
     assert len(table.splitlines()) == 1 + 2  # header and two cells

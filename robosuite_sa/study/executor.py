@@ -9,11 +9,12 @@ the env).
 - :class:`LocalExecutor` (the default, no Ray needed): ``workers == 1`` runs in this process;
   more start a :class:`concurrent.futures.ProcessPoolExecutor` of at most as many processes as
   there are episodes to run, capped at the CPU count unless ``force``. Each worker keeps one env
-  per task. A worker that dies (``kill -9``, out of memory) stops the run with
-  :class:`WorkerDied`; the episodes already finished are kept by the caller. A worker never
-  outlives the process that started it: it ends within :data:`ORPHAN_POLL_S` of that
-  process's death (even by ``kill -9``), and it holds none of its directory locks
-  (:mod:`robosuite_sa.locking`), so ``--resume`` works at once.
+  per task; with the ``fork`` start method they are built once, in this process, before the
+  pool starts, and every worker inherits them. A worker that dies (``kill -9``, out of memory)
+  stops the run with :class:`WorkerDied`; the episodes already finished are kept by the
+  caller. A worker never outlives the process that started it: it ends within
+  :data:`ORPHAN_POLL_S` of that process's death (even by ``kill -9``), and it holds none of its
+  directory locks (:mod:`robosuite_sa.locking`), so ``--resume`` works at once.
 - :class:`RayExecutor` (``pip install 'robosuite-sa[ray]'``): one Ray actor per worker, each
   keeping one env per task as a pool worker does; the actors are restartable and their tasks
   retried (``max_restarts=-1``, ``max_task_retries=-1``), so a dead worker's episode runs
@@ -24,6 +25,7 @@ the env).
 from __future__ import annotations
 
 import logging
+import multiprocessing
 import os
 import signal
 import threading
@@ -31,11 +33,13 @@ import time
 from collections.abc import Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 from robosuite_sa.errors import InvalidConfig, RobosuiteSAError, unknown_name
 from robosuite_sa.locking import process_alive
-from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace, run_episode
+
+if TYPE_CHECKING:
+    from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace
 
 __all__ = [
     "EXECUTORS",
@@ -55,7 +59,7 @@ EXECUTORS = ("process", "ray")
 MAX_WORKERS = 4096
 """Workers at most, even when forced (a typo such as 100000 must not fork-bomb a machine)."""
 
-EpisodeResult = tuple[dict[str, Any], EpisodeTrace]
+EpisodeResult = tuple[dict[str, Any], "EpisodeTrace"]
 
 ORPHAN_POLL_S = 0.2
 """Seconds between a pool worker's checks that the process that started it still runs."""
@@ -121,6 +125,29 @@ def _exit_with_parent(driver: int) -> None:
     os._exit(1)
 
 
+def run_episode(spec: EpisodeSpec) -> EpisodeResult:
+    """:func:`robosuite_sa.study.episode.run_episode`, imported on first use: this module (and
+    a driver that only starts Ray) does not import robosuite until an episode runs here."""
+    from robosuite_sa.study.episode import run_episode as run
+
+    return run(spec)
+
+
+def _build_envs_before_fork(episodes: Sequence[EpisodeSpec]) -> None:
+    """Build each task's env once in this process before the pool forks, so that every worker
+    starts with it (its per-process cache, :func:`~robosuite_sa.study.episode.make_env`) instead
+    of each building its own. Only with the ``fork`` start method, where workers inherit it;
+    an episode re-seeds and resets the env, so it does not matter which process built it."""
+    if multiprocessing.get_start_method(allow_none=False) != "fork":
+        return
+    from robosuite_sa.study.episode import make_env
+
+    for task, options, horizon in dict.fromkeys(
+        (e.task, e.env_options, e.horizon) for e in episodes
+    ):
+        make_env(task, options, horizon)
+
+
 class LocalExecutor:
     """This process (one worker) or a local process pool started as episodes need it."""
 
@@ -141,6 +168,7 @@ class LocalExecutor:
             for i, ep in enumerate(episodes):
                 yield i, run_episode(ep)
             return
+        _build_envs_before_fork(episodes)
         self._pool = ProcessPoolExecutor(
             max_workers=workers, initializer=_worker_init, initargs=(os.getpid(),)
         )

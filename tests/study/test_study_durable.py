@@ -300,6 +300,8 @@ def test_the_pool_starts_no_more_workers_than_episodes(monkeypatch: pytest.Monke
     from robosuite_sa.study.runner import build_episodes
 
     monkeypatch.setattr(executor_module, "run_episode", _pid_episode)  # forked workers see it
+    # and no env is built before the pool forks (these episodes need none)
+    monkeypatch.setattr(executor_module, "_build_envs_before_fork", lambda episodes: None)
     episodes = build_episodes(study_preset("study2", participants=1, tasks=["Utensil"]))
     one = list(LocalExecutor(2).run(episodes[:1]))
     assert [row["pid"] for _, (row, _) in one] == [os.getpid()]  # one episode: no pool at all

@@ -47,11 +47,14 @@ from robosuite_sa.render.context import (
     carry_render_context,
     cheap_model_settings,
     cheap_scene_settings,
+    free_contexts_in_their_own,
     release_offscreen_context,
     render_in_own_context,
 )
 
 __all__ = ["SharedAutonomyEnv"]
+
+free_contexts_in_their_own()  # robosuite is imported: its contexts free in their own GL context
 
 logger = logging.getLogger(__name__)
 

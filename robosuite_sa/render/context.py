@@ -10,7 +10,11 @@ making it current. Two of its habits break frames:
   which is the new one (the same object names, so it deletes the new framebuffers), and then
   releases the thread's current context. Later renders read noise or a stale buffer.
   :func:`release_offscreen_context` frees the old one at once, with its own context current,
-  so that nothing is left for the garbage collector to do.
+  so that nothing is left for the garbage collector to do. For the contexts of other envs
+  (robosuite's own, in the same process) importing this module makes
+  ``MjRenderContext.__del__`` make its own GL context current before it frees the
+  ``MjrContext`` (:func:`_free_in_own_context`): a robosuite Lift env dropped while a task's
+  context was current turned that task's next frames to noise.
 - Nothing makes the context current before a render, so with two envs in a process one
   renders into the other's context: :func:`render_in_own_context` makes a sim's ``render``
   (which robosuite's camera observations call too) make its context current first, and
@@ -25,7 +29,9 @@ both and rebuilds the context's ``MjrContext`` (:func:`rebuild_context`).
 
 from __future__ import annotations
 
+import contextlib
 import logging
+import sys
 from typing import Any
 
 import mujoco
@@ -37,6 +43,7 @@ __all__ = [
     "carry_render_context",
     "cheap_model_settings",
     "cheap_scene_settings",
+    "free_contexts_in_their_own",
     "offscreen_context",
     "rebuild_context",
     "release_current",
@@ -47,6 +54,35 @@ __all__ = [
 ]
 
 logger = logging.getLogger(__name__)
+
+
+def _free_in_own_context(self: Any) -> None:
+    """robosuite 1.5.2's ``MjRenderContext.__del__``, with the context's own GL context made
+    current before its ``MjrContext`` is freed (robosuite frees it in whichever is current,
+    deleting that context's framebuffers and textures, which have the same names). A context
+    whose GL context is gone already keeps its objects (they went with it)."""
+    con, gl_ctx = getattr(self, "con", None), getattr(self, "gl_ctx", None)
+    if con is not None and gl_ctx is not None:
+        try:
+            gl_ctx.make_current()
+        except Exception:  # freed already (release_offscreen_context): nothing of it to free
+            pass
+        else:
+            con.free()
+    if gl_ctx is not None:
+        with contextlib.suppress(Exception):  # robosuite ignores a GLError here too
+            gl_ctx.free()
+
+
+def free_contexts_in_their_own() -> None:
+    """Make robosuite's ``MjRenderContext.__del__`` :func:`_free_in_own_context` (once robosuite
+    is imported: this module does not import it). The tasks' module and :func:`render` call it."""
+    binding = sys.modules.get("robosuite.utils.binding_utils")
+    if binding is not None and binding.MjRenderContext.__del__ is not _free_in_own_context:
+        binding.MjRenderContext.__del__ = _free_in_own_context
+
+
+free_contexts_in_their_own()
 
 
 def cheap_model_settings(model: Any) -> None:
@@ -195,6 +231,7 @@ def render(sim: Any, camera: str, width: int, height: int) -> NDArray[np.uint8]:
     is current, which after another env was made, or a context was freed, is not this one.
     The returned array is a fresh copy.
     """
+    free_contexts_in_their_own()
     ctx = sim._render_context_offscreen
     ctx.gl_ctx.make_current()
     frame = sim.render(width=int(width), height=int(height), camera_name=camera)

@@ -90,3 +90,22 @@ def test_another_envs_context_is_made_cheap_only_when_asked(cheap: bool) -> None
             assert reflection == 1
     finally:
         env.close()
+
+
+def test_a_dropped_robosuite_env_leaves_the_tasks_frames_as_they_were(wrapper: Any) -> None:
+    """robosuite frees a garbage-collected context in whichever GL context is current: with
+    the task's current, that deleted the task's framebuffers (every later frame was noise,
+    9182 of 9216 values wrong). It is freed in its own context now."""
+    import gc
+
+    from robosuite_sa.render.context import render
+
+    before = render(wrapper.env.sim, "frontview", 64, 48)
+    lift = suite.make("Lift", robots="Panda", has_offscreen_renderer=True, **OPTS)
+    lift.reset()
+    lift.sim.render(width=32, height=32, camera_name="frontview")
+    render(wrapper.env.sim, "frontview", 64, 48)  # the task's context is current now
+    lift.sim._render_context_offscreen = None  # left to the garbage collector, as in a reset
+    del lift
+    gc.collect()
+    np.testing.assert_array_equal(render(wrapper.env.sim, "frontview", 64, 48), before)

@@ -92,19 +92,25 @@ def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None) -> 
 #: pytest-xdist they go to the workers first and no worker is left with one of them at the end
 #: while the other idles. Order only; a module not listed runs after these.
 SLOW_FIRST = (
-    "tests/study/test_assistance_helps.py",
-    "tests/operators/test_simulated.py",
-    "tests/collection/test_export_faults.py",
-    "tests/wrappers/test_render_frames.py",
     "tests/study/test_study_durable.py",
-    "tests/scripts/test_demo.py",
-    "tests/collection/test_lerobot_export.py",
     "tests/faults/test_killed_study.py",
-    "tests/collection/test_recovery.py",
-    "tests/collection/test_collect_sim.py",
-    "tests/study/test_study_e2e.py",
     "tests/session/test_session_sim.py",
     "tests/session/test_resume.py",
+    "tests/session/test_fit_sessions.py",
+    "tests/collection/test_export_faults.py",
+    "tests/collection/test_lerobot_export.py",
+    "tests/operators/test_simulated.py",
+    "tests/wrappers/test_render_frames.py",
+    "tests/wrappers/test_approach_targets.py",
+    "tests/collection/test_recovery.py",
+    "tests/study/test_assistance_helps.py",
+    "tests/envs/test_robots.py",
+    "tests/wrappers/test_shared_autonomy_wrapper.py",
+    "tests/test_window.py",
+    "tests/collection/test_collect_sim.py",
+    "tests/envs/test_env_tasks.py",
+    "tests/envs/test_task_state.py",
+    "tests/scripts/test_demo.py",
 )
 
 #: Modules that share an expensive session-scoped fixture run on one worker, as one unit.
@@ -112,6 +118,12 @@ SAME_WORKER = {
     "tests/session/test_session_sim.py": "two_sessions",
     "tests/session/test_resume.py": "two_sessions",
     "tests/session/test_fit_sessions.py": "two_sessions",
+    # torch (and lerobot) imported once, the session's sim_collection recorded once
+    "tests/collection/test_export_faults.py": "exports",
+    "tests/collection/test_lerobot_export.py": "exports",
+    # Ray's modules imported and the study's envs built once
+    "tests/study/test_study_durable.py": "killed_studies",
+    "tests/faults/test_killed_study.py": "killed_studies",
 }
 
 

@@ -306,21 +306,8 @@ def _reset_to_demo(env: Any, group: Any, where: str) -> None:
         group.attrs.get("ep_meta"),
         (group["states"].shape[1], group["actions"].shape[1]),
         where,
-        reset=_load_recorded_model,
+        reset_first=False,  # a check: the reset to the env's own model would be replaced
     )
-
-
-def _load_recorded_model(env: Any, model_file: Any, ep_meta: Any) -> None:
-    """:func:`reset_to_model` without its first step, the reset to the env's own model.
-
-    That reset rebuilds the env's model (robosuite recompiles the robot's, about a second)
-    and draws placements that the demo's model and ``ep_meta`` replace at once; what loads
-    and what does not is decided by the rest, which is all the check needs. The export's
-    own resets (:func:`_reset_to_recorded`) are :func:`reset_to_model`'s, whole.
-    """
-    env.set_ep_meta(json.loads(ep_meta) if ep_meta else {})
-    env.reset_from_xml_string(env.edit_model_xml(str(model_file)))
-    env.sim.reset()
 
 
 def _reset_to_recorded(env: Any, src: _Recorded, where: str) -> None:
@@ -335,10 +322,10 @@ def _reset_and_check(
     widths: tuple[int, int],
     where: str,
     *,
-    reset: Callable[[Any, Any, Any], None] = reset_to_model,
+    reset_first: bool = True,
 ) -> None:
     try:
-        reset(env, model_file, ep_meta)
+        reset_to_model(env, model_file, ep_meta, reset_first=reset_first)
     except Exception as exc:  # MuJoCo's and robosuite's errors on a model they cannot load
         raise DemoFileError(
             f"{where}: its `model_file` or `ep_meta` does not load in the {type(env).__name__} "

@@ -56,7 +56,7 @@ from robosuite_sa.collection.export import (
     open_source,
 )
 from robosuite_sa.collection.layout import DemoFileError, demo_sort_key
-from robosuite_sa.collection.playback import set_state
+from robosuite_sa.collection.playback import reset_to_model, set_state
 from robosuite_sa.envs.observables import OBJECT_MODALITY, state_names
 from robosuite_sa.errors import InvalidConfig, RobosuiteSAError, disk_full, is_no_space
 
@@ -277,31 +277,12 @@ def _belief_by_name(names: np.ndarray, belief: np.ndarray, goals: tuple[str, ...
     return out
 
 
-def _reset_to_render(env: Any, model_file: Any, ep_meta: Any) -> None:
-    """:func:`~robosuite_sa.collection.playback.reset_to_model`, with the env's offscreen
-    render context made for the demo's model only.
-
-    Making a context uploads every mesh and texture (about a second or two on llvmpipe). The
-    env is made without one (:func:`export_lerobot`), so the checks and the reset to the
-    env's own model, which the demo's model replaces at once, make none; the reset from the
-    demo's XML makes a new one, as it always did (robosuite frees the old sim's first).
-    """
-    env.has_offscreen_renderer = False
-    try:
-        env.set_ep_meta(json.loads(ep_meta) if ep_meta else {})
-        env.reset()
-    finally:
-        env.has_offscreen_renderer = True
-    env.reset_from_xml_string(env.edit_model_xml(str(model_file)))
-    env.sim.reset()
-
-
 def _frames(plan: _Plan, group: Any, where: str) -> Iterator[dict[str, Any]]:
     """The frames of one demo, in order (see the module docstring)."""
     from robosuite_sa.render import EnvCamera
 
     env = plan.env
-    _reset_to_render(env, group.attrs["model_file"], group.attrs.get("ep_meta"))
+    reset_to_model(env, group.attrs["model_file"], group.attrs.get("ep_meta"))
     task = task_sentence(env)
     camera = EnvCamera(env)
     data = {k: group[k][()] for k in ("states", "actions", "human_actions", "robot_actions")}
@@ -380,7 +361,7 @@ def export_lerobot(
     src = open_source(source)
     repo_id = repo_id or f"robosuite-sa/{out.resolve().name}"
     # No render context yet: the checks reset the env to every demo's model, and each reset
-    # would make one (see _reset_to_render); the frames' resets make them.
+    # would make one; the frames' resets (to each demo's model) make them.
     env = make_env_from_env_args(src.env_args, offscreen=False)
     tmp = out.parent / f".{out.name}.tmp"
     try:
@@ -388,6 +369,7 @@ def export_lerobot(
         _check_frame_args(env, camera, size)
         goals = _goal_names(src.path, src.demos)
         plan = _Plan(env, _features(env, camera, size, goals), goals, camera, size)
+        env.has_offscreen_renderer = True  # the next reset (a demo's frames') makes a context
         # lerobot (torch with it, about 5 s to import) once the source is known to fit
         dataset_class = load_lerobot_dataset_class()
         shutil.rmtree(tmp, ignore_errors=True)  # what an earlier, killed export left

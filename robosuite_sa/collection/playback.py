@@ -103,18 +103,32 @@ def make_playback_env(data_attrs: Any, *, offscreen: bool = False) -> Any:
         ) from exc
 
 
-def reset_to_model(env: Any, model_file: str, ep_meta: str | None) -> None:
+def reset_to_model(
+    env: Any, model_file: str, ep_meta: str | None, *, reset_first: bool = True
+) -> None:
     """Reset ``env`` to a recorded model and episode metadata, as robosuite's playback script
     and robomimic's ``EnvRobosuite.reset_to`` do: the intent and placements come back from
     ``ep_meta`` at the XML reload's deterministic reset.
+
+    The first reset (to the env's own model, which the recorded one replaces at once) makes no
+    offscreen render context: making one uploads every mesh and texture (a second or two on
+    llvmpipe), and only the recorded model's, made by the reload, is ever drawn.
 
     Args:
         env: an env made from the file's ``env_info`` (or robomimic's ``env_args``).
         model_file: a demo's ``model_file`` attribute (MuJoCo XML).
         ep_meta: a demo's ``ep_meta`` attribute (JSON); None or empty: no metadata.
+        reset_first: False skips that first reset, for a caller that only needs to know
+            whether the recorded model loads (its placements are drawn and replaced).
     """
-    env.set_ep_meta(json.loads(ep_meta) if ep_meta else {})
-    env.reset()
+    renders = env.has_offscreen_renderer
+    env.has_offscreen_renderer = False
+    try:
+        env.set_ep_meta(json.loads(ep_meta) if ep_meta else {})
+        if reset_first:
+            env.reset()
+    finally:
+        env.has_offscreen_renderer = renders
     env.reset_from_xml_string(env.edit_model_xml(str(model_file)))
     env.sim.reset()
 

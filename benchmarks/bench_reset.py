@@ -6,8 +6,9 @@ Run: ``python benchmarks/bench_reset.py [--task Seasoning] [--resets 8] [--round
 model (``envs/compiled.py``), and a copy of the same model keeps the old sim's offscreen render
 context (``render/context.py: carry_render_context``), whose making uploads every mesh and
 texture. Each variant runs in a fresh process, alternating round by round so that load on the
-machine hits all alike: ``robosuite`` (neither: every reset compiles and makes a context, as
-before), ``cache`` (the cache, a new context each reset), ``both`` (today's path). Each process
+machine hits all alike: ``robosuite`` (neither: every reset compiles the scene and the robot's
+own model and makes a context, as robosuite does), ``cache`` (both models from the cache, a new
+context each reset), ``both`` (today's path). Each process
 times ``reset()`` plus one 128x128 frame, with and without the offscreen renderer. Ends with one
 JSON line of the medians.
 """
@@ -38,7 +39,7 @@ def child(variant: str, task: str, resets: int, offscreen: bool) -> list[float]:
     if variant in ("robosuite", "cache"):
         base.carry_render_context = lambda old, new: False
     if variant == "robosuite":
-        compiled.CACHE_SIZE = 0
+        compiled.CACHE_SIZE = compiled.ROBOT_CACHE_SIZE = 0
     env = suite.make(
         task,
         robots="Panda",

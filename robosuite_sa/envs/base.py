@@ -277,7 +277,7 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
 
     def _load_robots(self) -> None:
         # robosuite's, with each robot's own model (compiled on every hard reset) compiled once
-        # per process and copied (envs/compiled.py)
+        # per process and shared (envs/compiled.py)
         with robot_models_cached():
             super()._load_robots()
 

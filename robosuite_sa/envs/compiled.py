@@ -92,36 +92,38 @@ class _CompiledSim(MjSim):
 
 def compiled_sim(xml: str) -> MjSim:
     """An ``MjSim`` of ``xml`` (what ``MjSim.from_xml_string`` gives), compiled once per process."""
-    key = hashlib.sha256(xml.encode()).digest()
-    with _lock:
-        model = _cache.get(key)
-        if model is None:
-            _counts["misses"] += 1
-            model = mujoco.MjModel.from_xml_string(xml)
-            _cache[key] = model
-            while len(_cache) > CACHE_SIZE:
-                _cache.popitem(last=False)
-        else:
-            _counts["hits"] += 1
-            _cache.move_to_end(key)
-        own = copy.copy(model)
-    return _CompiledSim(own, xml, key)
+    model, key = _compiled(_cache, xml, CACHE_SIZE, _counts)
+    return _CompiledSim(copy.copy(model), xml, key)
 
 
 def robot_model(xml: str) -> mujoco.MjModel:
     """A robot's own ``mujoco.MjModel`` of ``xml`` (what ``MujocoXML.get_model()`` returns),
     compiled once per process and shared: read it, do not edit it."""
+    return _compiled(_robot_cache, xml, ROBOT_CACHE_SIZE)[0]
+
+
+def _compiled(
+    cache: OrderedDict[bytes, mujoco.MjModel],
+    xml: str,
+    size: int,
+    counts: dict[str, int] | None = None,
+) -> tuple[mujoco.MjModel, bytes]:
+    """The model of ``xml`` in ``cache`` (compiled now if it is not there), and its key; the
+    cache keeps the ``size`` most recently used."""
     key = hashlib.sha256(xml.encode()).digest()
     with _lock:
-        model = _robot_cache.get(key)
+        model = cache.get(key)
+        hit = model is not None
         if model is None:
             model = mujoco.MjModel.from_xml_string(xml)
-            _robot_cache[key] = model
-            while len(_robot_cache) > ROBOT_CACHE_SIZE:
-                _robot_cache.popitem(last=False)
+            cache[key] = model
+            while len(cache) > size:
+                cache.popitem(last=False)
         else:
-            _robot_cache.move_to_end(key)
-        return model
+            cache.move_to_end(key)
+        if counts is not None:
+            counts["hits" if hit else "misses"] += 1
+    return model, key
 
 
 def _set_mujoco_model(self: Any, mujoco_model: mujoco.MjModel | None = None) -> None:

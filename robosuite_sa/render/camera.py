@@ -45,6 +45,7 @@ class EnvCamera:
     def __init__(
         self, env: Any, *, overlay: BeliefOverlay | None = None, cheap: bool = True
     ) -> None:
+        context.free_contexts_in_their_own()  # robosuite is imported by now (the env)
         self._env = env
         self.overlay = overlay
         self._cheap = cheap

@@ -11,9 +11,9 @@ making it current. Two of its habits break frames:
   releases the thread's current context. Later renders read noise or a stale buffer.
   :func:`release_offscreen_context` frees the old one at once, with its own context current,
   so that nothing is left for the garbage collector to do. For the contexts of other envs
-  (robosuite's own, in the same process) importing this module makes
+  (robosuite's own, in the same process) importing the tasks (or making an ``EnvCamera``) makes
   ``MjRenderContext.__del__`` make its own GL context current before it frees the
-  ``MjrContext`` (:func:`_free_in_own_context`): a robosuite Lift env dropped while a task's
+  ``MjrContext`` (:func:`free_contexts_in_their_own`): a robosuite Lift env dropped while a task's
   context was current turned that task's next frames to noise.
 - Nothing makes the context current before a render, so with two envs in a process one
   renders into the other's context: :func:`render_in_own_context` makes a sim's ``render``
@@ -76,7 +76,8 @@ def _free_in_own_context(self: Any) -> None:
 
 def free_contexts_in_their_own() -> None:
     """Make robosuite's ``MjRenderContext.__del__`` :func:`_free_in_own_context` (once robosuite
-    is imported: this module does not import it). The tasks' module and :func:`render` call it."""
+    is imported: this module does not import it). The tasks' module and
+    :class:`~robosuite_sa.render.EnvCamera` (for another env's frames) call it."""
     binding = sys.modules.get("robosuite.utils.binding_utils")
     if binding is not None and binding.MjRenderContext.__del__ is not _free_in_own_context:
         binding.MjRenderContext.__del__ = _free_in_own_context
@@ -231,7 +232,6 @@ def render(sim: Any, camera: str, width: int, height: int) -> NDArray[np.uint8]:
     is current, which after another env was made, or a context was freed, is not this one.
     The returned array is a fresh copy.
     """
-    free_contexts_in_their_own()
     ctx = sim._render_context_offscreen
     ctx.gl_ctx.make_current()
     frame = sim.render(width=int(width), height=int(height), camera_name=camera)

@@ -89,6 +89,17 @@ class _CompiledSim(MjSim):
         self.data = MjData(self.model)
         self._render_context_offscreen = None
 
+    def free(self) -> None:
+        """robosuite 1.5.2's ``MjSim.free`` (every hard reset and ``close`` call it) without its
+        ``gc.collect()``: a full collection on every reset, 0.1 s in a small process and
+        0.3-0.4 s in a test worker or a study driver with a large heap (a third of the test
+        suite's CPU). It was there for reference cycles that kept an old sim alive; this sim
+        is in none (``render_in_own_context`` holds it weakly), and the attributes deleted
+        here release its model and data at once even if something still holds the sim."""
+        del self._render_context_offscreen
+        del self.data
+        del self.model
+
 
 def compiled_sim(xml: str) -> MjSim:
     """An ``MjSim`` of ``xml`` (what ``MjSim.from_xml_string`` gives), compiled once per process."""

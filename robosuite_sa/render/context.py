@@ -32,6 +32,7 @@ from __future__ import annotations
 import contextlib
 import logging
 import sys
+import weakref
 from typing import Any
 
 import mujoco
@@ -213,14 +214,34 @@ def release_offscreen_context(sim: Any) -> None:
 
 
 def render_in_own_context(sim: Any) -> None:
-    """Make ``sim.render`` make the sim's offscreen context current before it renders."""
+    """Make ``sim.render`` make the sim's offscreen context current before it renders.
+
+    The replacement holds the sim weakly: a closure over the sim (or its bound ``render``),
+    stored on the sim, would be a reference cycle, and a sim in a cycle outlives its env's
+    reset until the garbage collector runs (robosuite's ``MjSim.free`` runs a full collection on
+    every hard reset for that reason, about 0.3 s in a large process: see
+    :meth:`~robosuite_sa.envs.base.SharedAutonomyEnv._destroy_sim`).
+    """
     plain = sim.render
+    if getattr(plain, "__self__", None) is not sim:  # already replaced: keep what it does
+        fallback = plain
+
+        def plain_render(this: Any, *args: Any, **kwargs: Any) -> Any:
+            return fallback(*args, **kwargs)
+
+    else:
+        plain_render = plain.__func__
+    del plain
+    ref = weakref.ref(sim)
 
     def render_current(*args: Any, **kwargs: Any) -> Any:
-        ctx = sim._render_context_offscreen
+        this = ref()
+        if this is None:
+            raise RuntimeError("render on a sim that has been freed")
+        ctx = this._render_context_offscreen
         if ctx is not None:
             ctx.gl_ctx.make_current()
-        return plain(*args, **kwargs)
+        return plain_render(this, *args, **kwargs)
 
     sim.render = render_current
 

@@ -161,3 +161,43 @@ def test_a_robots_own_model_is_what_robosuite_compiles(monkeypatch: pytest.Monke
     finally:
         plain.close()
         cached.close()
+
+
+@pytest.mark.render
+@pytest.mark.parametrize("offscreen", [False, True], ids=["no-renderer", "offscreen"])
+def test_a_reset_frees_the_old_sim_at_once_and_runs_no_garbage_collection(
+    offscreen: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A hard reset leaves nothing of the old sim for the garbage collector: with the collector
+    off, the old sim, its model and its data are gone as soon as the reset returns (robosuite's
+    ``MjSim.free`` ran a full ``gc.collect()`` on every reset instead, which found the old sim
+    still referenced, from the env and from a closure on the sim: a process grew by about
+    12 MB a reset), and the reset itself asks for no collection."""
+    import gc
+    import weakref
+
+    from robosuite_sa.render.context import render
+
+    collections: list[tuple] = []
+    env = make_env("Seasoning", seed=3, has_offscreen_renderer=offscreen)
+    try:
+        env.reset()
+        monkeypatch.setattr(gc, "collect", lambda *a: collections.append(a) or 0)
+        gc.disable()
+        try:
+            for _ in range(3):
+                old = env.sim
+                if offscreen:
+                    render(old, "frontview", 32, 32)
+                refs = [weakref.ref(old), weakref.ref(old.model), weakref.ref(old.data)]
+                del old
+                env.step(np.zeros(env.action_dim))
+                env.reset()
+                assert [r() is None for r in refs] == [True, True, True]
+                if offscreen:  # the carried context draws the new sim
+                    assert render(env.sim, "frontview", 32, 32).std() > 5
+        finally:
+            gc.enable()
+        assert collections == []
+    finally:
+        env.close()

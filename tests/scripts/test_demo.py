@@ -96,8 +96,15 @@ def test_the_demo_video_shows_the_arm_where_the_recorded_states_put_it(
         return frame
 
     monkeypatch.setattr(SharedAutonomyWrapper, "render_frame", recording_render_frame)
-    # 25 steps (40 before issue 21): the arm is over 5 cm away and the belief settled by then.
-    result = demo.run_demo(demo.DemoConfig(horizon=25, size=256, out=tmp_path))
+    # What earlier tests left is collected now and frozen, so that the collection before each
+    # frame scans only what the demo makes (all of it still collected), not the worker's heap.
+    gc.collect()
+    gc.freeze()
+    try:
+        # 25 steps (40 before issue 21): the arm is over 5 cm away and the belief settled.
+        result = demo.run_demo(demo.DemoConfig(horizon=25, size=256, out=tmp_path))
+    finally:
+        gc.unfreeze()
     video = iio.imread(result.video)
     assert len(video) == len(snaps) == result.steps + 1
     travel = np.linalg.norm(np.array(eef) - eef[0], axis=1)

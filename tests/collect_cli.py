@@ -5,7 +5,9 @@ from __future__ import annotations
 
 def paced_collect_args(episodes: int, *extra: str) -> list[str]:
     """``python -m robosuite_sa.scripts.collect`` arguments for sim ReachCube episodes, paced at
-    10 steps/s: an episode (about 35 steps) lasts over 3 s, long enough to race or signal."""
+    the control rate, 20 steps/s: an episode (about 35 steps) lasts over 1.5 s, long enough to
+    race or signal (a test acts within a few tens of ms of the file it waits for). Issue 21: 10
+    steps/s before, which only made the tests wait longer."""
     return [
         "-m",
         "robosuite_sa.scripts.collect",
@@ -18,7 +20,7 @@ def paced_collect_args(episodes: int, *extra: str) -> list[str]:
         "--horizon",
         "60",
         "--max_fr",
-        "10",
+        "20",
         *extra,
         "--quiet",
     ]

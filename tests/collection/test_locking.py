@@ -21,7 +21,7 @@ from robosuite_sa.locking import DirectoryLock, DirectoryLocked
 from robosuite_sa.scripts.collect import main
 
 REPO = Path(__file__).resolve().parents[2]
-# Paced at 10 steps/s, two ReachCube episodes take several seconds: long enough to race.
+# Paced at 20 steps/s, two ReachCube episodes take over 3 s: long enough to race.
 COLLECT = paced_collect_args(2, "--keep", "all")
 
 

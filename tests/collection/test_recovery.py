@@ -26,7 +26,7 @@ from robosuite_sa.collection import (
 
 pytestmark = pytest.mark.sim
 
-# Paced at 10 steps/s, an episode of ReachCube (about 35 steps) lasts over 3 s, so a signal
+# Paced at 20 steps/s, an episode of ReachCube (about 35 steps) lasts over 1.5 s, so a signal
 # sent as soon as the second episode file appears lands in the third episode.
 COLLECT = paced_collect_args(5)
 

@@ -10,6 +10,23 @@ os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 # robosuite.devices imports pynput, which needs an X display unless told otherwise.
 os.environ.setdefault("PYNPUT_BACKEND", "dummy")
 
+# glibc maps every allocation above its largest mmap threshold (32 MB) afresh and unmaps it on
+# free: the copy of a kitchen model that each reset makes (57 MB, envs/compiled.py) then costs
+# about 40 ms of page faults in the kernel, 40 % of a reset, and the suite resets and builds
+# envs about 700 times. Freed blocks are kept for the next copy instead: for this process
+# (mallopt) and, through glibc's environment variables, for the workers and apps it starts.
+# Only the allocator's bookkeeping changes, not what any test computes (issue 21).
+import ctypes
+import ctypes.util
+
+_MALLOC = {"MALLOC_MMAP_THRESHOLD_": (-3, 256 << 20), "MALLOC_TRIM_THRESHOLD_": (-1, 1 << 30)}
+_libc_name = ctypes.util.find_library("c")
+_mallopt = getattr(ctypes.CDLL(_libc_name), "mallopt", None) if _libc_name else None
+for _name, (_param, _value) in _MALLOC.items():
+    os.environ.setdefault(_name, str(_value))
+    if _mallopt is not None:  # glibc; elsewhere the variables do nothing either
+        _mallopt(_param, int(os.environ[_name]))
+
 # The render tests share tests/frame_reference.py (reference frames from a fresh process).
 import sys
 from pathlib import Path

@@ -1,6 +1,9 @@
 """Headless test environment, set before anything imports robosuite or pygame."""
 
+import atexit
 import os
+import shutil
+import tempfile
 
 # robosuite forces EGL on Linux unless osmesa/glx is set; Mesa's EGL renders on the CPU.
 os.environ.setdefault("MUJOCO_GL", "egl")
@@ -9,23 +12,6 @@ os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 # robosuite.devices imports pynput, which needs an X display unless told otherwise.
 os.environ.setdefault("PYNPUT_BACKEND", "dummy")
-
-# glibc maps every allocation above its largest mmap threshold (32 MB) afresh and unmaps it on
-# free: the copy of a kitchen model that each reset makes (57 MB, envs/compiled.py) then costs
-# about 40 ms of page faults in the kernel, 40 % of a reset, and the suite resets and builds
-# envs about 700 times. Freed blocks are kept for the next copy instead: for this process
-# (mallopt) and, through glibc's environment variables, for the workers and apps it starts.
-# Only the allocator's bookkeeping changes, not what any test computes (issue 21).
-import ctypes
-import ctypes.util
-
-_MALLOC = {"MALLOC_MMAP_THRESHOLD_": (-3, 256 << 20), "MALLOC_TRIM_THRESHOLD_": (-1, 1 << 30)}
-_libc_name = ctypes.util.find_library("c")
-_mallopt = getattr(ctypes.CDLL(_libc_name), "mallopt", None) if _libc_name else None
-for _name, (_param, _value) in _MALLOC.items():
-    os.environ.setdefault(_name, str(_value))
-    if _mallopt is not None:  # glibc; elsewhere the variables do nothing either
-        _mallopt(_param, int(os.environ[_name]))
 
 # The render tests share tests/frame_reference.py (reference frames from a fresh process).
 import sys
@@ -46,6 +32,14 @@ from collections.abc import Iterator
 
 import pytest
 import sim_guard
+
+# Compiled models kept between processes (envs/compiled.py) in a directory of this run's own,
+# shared by its workers and the apps the tests start, and removed at the end: a run starts
+# from no cache, as CI and a new user do, and leaves nothing in the user's ~/.cache.
+if "ROBOSUITE_SA_MODEL_CACHE" not in os.environ:
+    _models = tempfile.mkdtemp(prefix="robosuite-sa-test-models-")
+    os.environ["ROBOSUITE_SA_MODEL_CACHE"] = _models
+    atexit.register(shutil.rmtree, _models, ignore_errors=True)
 
 _GUARD_SITE = str(Path(__file__).parent / "_sim_guard_site")
 
@@ -102,7 +96,6 @@ def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None) -> 
                 os.environ.pop(k, None)
             else:
                 os.environ[k] = v
-
 
 
 #: The modules that take longest (``--durations``): collected first, so that under

@@ -23,19 +23,37 @@ fills it with the robot's model compiled once per process from the same XML stri
 would compile (``get_model`` compiles ``get_xml()``), so the attribute holds what a fresh
 compile gives. It is one object for every robot of that XML, not a copy each (a copy of the
 Panda's 44 MB of meshes took 0.06 s): nothing edits it, where the scene models above are edited.
+
+Between processes, each robot's own model is also kept on disk as MuJoCo's binary model (MJB,
+``mj_saveModel``), in :func:`disk_cache_dir`: a new process (an app, a study's worker, a test's
+subprocess) loads the Panda's in about 0.1 s where compiling it took 0.5 s. A file is named by
+the SHA-256 of the XML together with MuJoCo's and robosuite's versions, so another XML or another
+version is another file; it is written to a temporary name and renamed, so a reader sees a whole
+file or none; one that does not load (cut short, damaged) is compiled again and replaced. A loaded
+model is the compiled one to the byte (``mj_saveModel`` of both is equal) but for
+``mjModel.signature``, which MJB does not keep (it loads as 0). That is why the scene models are
+not kept on disk: ``mj_saveLastXML`` copies the model's values into the XML it writes only when the
+signatures match, so a scene loaded from MJB gave ``get_xml()`` without the env's edits (no
+``offsamples="0"``, every recorded demo's ``model_file`` different). The directory keeps the
+:data:`DISK_CACHE_FILES` most recently used files.
 """
 
 from __future__ import annotations
 
 import copy
 import hashlib
+import logging
+import os
+import tempfile
 import threading
 from collections import OrderedDict
 from collections.abc import Iterator
 from contextlib import contextmanager
+from pathlib import Path
 from typing import Any
 
 import mujoco
+import robosuite
 from robosuite.utils.binding_utils import MjData, MjModel, MjSim
 
 __all__ = [
@@ -44,9 +62,12 @@ __all__ = [
     "cache_info",
     "clear_cache",
     "compiled_sim",
+    "disk_cache_dir",
     "robot_model",
     "robot_models_cached",
 ]
+
+logger = logging.getLogger(__name__)
 
 CACHE_SIZE = 8
 """Compiled models kept per process: one per scene XML, and a scene's XML differs with the robot
@@ -58,10 +79,17 @@ _lock = threading.Lock()
 _counts = {"hits": 0, "misses": 0}
 
 ROBOT_CACHE_SIZE = 8
-"""Robot-only models kept per process (one per robot and gripper; each a few MB)."""
+"""Robot-only models kept per process (one per robot and gripper; the Panda's is 42 MB)."""
 
 _robot_cache: OrderedDict[bytes, mujoco.MjModel] = OrderedDict()
 _robot_patch = threading.RLock()
+
+DISK_CACHE_ENV = "ROBOSUITE_SA_MODEL_CACHE"
+"""The environment variable naming the directory of compiled models kept between processes;
+``off`` (or ``0``, or empty) keeps none."""
+DISK_CACHE_FILES = 16
+"""Files kept in that directory, the most recently used (one per robot and gripper; the Panda's
+is 42 MB): enough for every robot the tests and studies use."""
 
 
 class CompiledModel(MjModel):
@@ -109,8 +137,9 @@ def compiled_sim(xml: str) -> MjSim:
 
 def robot_model(xml: str) -> mujoco.MjModel:
     """A robot's own ``mujoco.MjModel`` of ``xml`` (what ``MujocoXML.get_model()`` returns),
-    compiled once per process and shared: read it, do not edit it."""
-    return _compiled(_robot_cache, xml, ROBOT_CACHE_SIZE)[0]
+    compiled once per process (and kept on disk for the next: :func:`disk_cache_dir`) and
+    shared: read it, do not edit it."""
+    return _compiled(_robot_cache, xml, ROBOT_CACHE_SIZE, disk=True)[0]
 
 
 def _compiled(
@@ -118,15 +147,18 @@ def _compiled(
     xml: str,
     size: int,
     counts: dict[str, int] | None = None,
+    *,
+    disk: bool = False,
 ) -> tuple[mujoco.MjModel, bytes]:
     """The model of ``xml`` in ``cache`` (compiled now if it is not there), and its key; the
-    cache keeps the ``size`` most recently used."""
+    cache keeps the ``size`` most recently used; with ``disk``, a model not in it is loaded from
+    the disk cache if it is there (and written there once compiled)."""
     key = hashlib.sha256(xml.encode()).digest()
     with _lock:
         model = cache.get(key)
         hit = model is not None
         if model is None:
-            model = mujoco.MjModel.from_xml_string(xml)
+            model = _load_or_compile(xml, key) if disk else mujoco.MjModel.from_xml_string(xml)
             cache[key] = model
             while len(cache) > size:
                 cache.popitem(last=False)
@@ -135,6 +167,71 @@ def _compiled(
         if counts is not None:
             counts["hits" if hit else "misses"] += 1
     return model, key
+
+
+def disk_cache_dir() -> Path | None:
+    """Where compiled models are kept between processes: ``$ROBOSUITE_SA_MODEL_CACHE`` if it is
+    set (``off``, ``0`` or empty: nowhere, ``None``), else ``robosuite-sa/models`` in
+    ``$XDG_CACHE_HOME`` (``~/.cache`` when that is unset)."""
+    value = os.environ.get(DISK_CACHE_ENV)
+    if value is not None:
+        return None if value.strip().lower() in ("", "0", "off") else Path(value)
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "robosuite-sa" / "models"
+
+
+def _disk_path(key: bytes) -> Path | None:
+    directory = disk_cache_dir()
+    if directory is None:
+        return None
+    versions = f"mujoco {mujoco.__version__} robosuite {robosuite.__version__}".encode()
+    return directory / f"{hashlib.sha256(key + versions).hexdigest()[:40]}.mjb"
+
+
+def _load_or_compile(xml: str, key: bytes) -> mujoco.MjModel:
+    """The model of ``xml``: from the disk cache if a whole file of it is there, else compiled
+    (and then written there; a cache that cannot be written is only logged)."""
+    path = _disk_path(key)
+    if path is not None and path.is_file():
+        try:
+            model = mujoco.MjModel.from_binary_path(str(path))
+        except Exception as exc:  # cut short or damaged: compiled again and replaced below
+            logger.warning("compiled-model cache: %s does not load (%s); compiling it", path, exc)
+        else:
+            with _quiet_os_errors(path, "touch"):
+                os.utime(path)  # most recently used
+            return model
+    model = mujoco.MjModel.from_xml_string(xml)
+    if path is not None:
+        _store(model, path)
+    return model
+
+
+def _store(model: mujoco.MjModel, path: Path) -> None:
+    """Write ``model`` to ``path`` whole or not at all, and keep the newest files."""
+    with _quiet_os_errors(path, "write"):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".", suffix=".mjb.tmp")
+        try:
+            os.close(fd)
+            mujoco.mj_saveModel(model, tmp, None)
+            os.replace(tmp, path)
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+        files = sorted(path.parent.glob("*.mjb"), key=lambda f: f.stat().st_mtime, reverse=True)
+        for old in files[DISK_CACHE_FILES:]:
+            old.unlink(missing_ok=True)
+
+
+@contextmanager
+def _quiet_os_errors(path: Path, what: str) -> Iterator[None]:
+    """The disk cache only saves time: a read-only or full disk, or a file another process
+    removed meanwhile, is logged and the model is used from memory."""
+    try:
+        yield
+    except OSError as exc:
+        logger.debug("compiled-model cache: could not %s %s: %s", what, path, exc)
 
 
 def _set_mujoco_model(self: Any, mujoco_model: mujoco.MjModel | None = None) -> None:

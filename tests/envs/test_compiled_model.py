@@ -201,3 +201,71 @@ def test_a_reset_frees_the_old_sim_at_once_and_runs_no_garbage_collection(
         assert collections == []
     finally:
         env.close()
+
+
+def _model_bytes(model: mujoco.MjModel) -> bytes:
+    buffer = np.zeros(mujoco.mj_sizeModel(model), np.uint8)
+    mujoco.mj_saveModel(model, None, buffer)
+    return buffer.tobytes()
+
+
+def test_a_new_process_loads_the_robots_own_model_from_disk_and_the_scene_keeps_its_xml(
+    tmp_path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The robot's own model one process compiled, the next loads from the disk cache without
+    compiling it (here: this process with its memory cache emptied), to the byte what the
+    compiler gives. The scene is compiled in each process, not kept on disk: a model loaded
+    from MJB has no signature, and ``get_xml()`` of it lost the env's edits."""
+    monkeypatch.setenv(compiled.DISK_CACHE_ENV, str(tmp_path / "models"))
+    compiler = mujoco.MjModel.__dict__["from_xml_string"]
+    compiles: list[str] = []
+
+    def counting(xml: str, *args, **kwargs):
+        compiles.append(xml)
+        return compiler(xml, *args, **kwargs)
+
+    monkeypatch.setattr(mujoco.MjModel, "from_xml_string", staticmethod(counting))
+    built = []
+    for _ in range(2):
+        compiled.clear_cache()
+        compiles.clear()
+        env = make_env("Seasoning", seed=5)
+        robot = env.robots[0].robot_model
+        built.append((len(compiles), _model_bytes(robot.mujoco_model), env.sim.model.get_xml()))
+        env.close()
+    assert len(list((tmp_path / "models").glob("*.mjb"))) == 1  # the Panda's own model
+    assert [n for n, _, _ in built] == [2, 1]  # the scene and the robot; then the scene alone
+    assert built[1][1] == built[0][1]  # loaded from disk == compiled by the first round
+    assert built[1][2] == built[0][2] and 'offsamples="0"' in built[1][2]
+
+
+def test_a_damaged_cache_file_is_compiled_again_and_replaced(
+    tmp_path, monkeypatch: pytest.MonkeyPatch, caplog: pytest.LogCaptureFixture
+) -> None:
+    """A file cut short (a process killed mid-write cannot leave one: it writes a temporary
+    name and renames) or overwritten with garbage is logged, compiled again and replaced; with
+    the cache off nothing is written."""
+    import logging
+
+    monkeypatch.setenv(compiled.DISK_CACHE_ENV, str(tmp_path / "models"))
+    compiled.clear_cache()
+    make_env("ReachCube").close()
+    make_env("ReachCube", robots="UR5e").close()
+    files = sorted((tmp_path / "models").glob("*.mjb"))
+    assert len(files) == 2  # each robot's own model
+    whole = {f: f.read_bytes() for f in files}
+    files[0].write_bytes(whole[files[0]][:100_000])
+    files[1].write_bytes(b"not a model")
+    compiled.clear_cache()
+    with caplog.at_level(logging.WARNING, logger="robosuite_sa.envs.compiled"):
+        make_env("ReachCube").close()
+        make_env("ReachCube", robots="UR5e").close()
+    assert sum("does not load" in r.getMessage() for r in caplog.records) == 2
+    assert {f: f.read_bytes() for f in files} == whole  # replaced by the same compile
+    assert not list((tmp_path / "models").glob(".*.tmp"))
+
+    monkeypatch.setenv(compiled.DISK_CACHE_ENV, "off")
+    assert compiled.disk_cache_dir() is None
+    compiled.clear_cache()
+    make_env("ReachCube").close()  # compiled, and nothing written anywhere
+    assert sorted((tmp_path / "models").glob("*.mjb")) == files

@@ -53,6 +53,7 @@ from pathlib import Path
 from typing import Any
 
 import mujoco
+import numpy as np
 import robosuite
 from robosuite.utils.binding_utils import MjData, MjModel, MjSim
 
@@ -213,8 +214,12 @@ def _store(model: mujoco.MjModel, path: Path) -> None:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".", suffix=".mjb.tmp")
         try:
-            os.close(fd)
-            mujoco.mj_saveModel(model, tmp, None)
+            with os.fdopen(fd, "wb") as f:
+                # into memory first: mj_saveModel to a file reports no write error (a full
+                # disk gave a cut-short file), where Python's write raises OSError
+                buffer = np.empty(mujoco.mj_sizeModel(model), np.uint8)
+                mujoco.mj_saveModel(model, None, buffer)
+                f.write(memoryview(buffer))
             os.replace(tmp, path)
         finally:
             if os.path.exists(tmp):

@@ -269,3 +269,43 @@ def test_a_damaged_cache_file_is_compiled_again_and_replaced(
     compiled.clear_cache()
     make_env("ReachCube").close()  # compiled, and nothing written anywhere
     assert sorted((tmp_path / "models").glob("*.mjb")) == files
+
+
+def test_a_cache_that_cannot_be_written_only_costs_the_compile(
+    tmp_path, monkeypatch: pytest.MonkeyPatch, caplog: pytest.LogCaptureFixture
+) -> None:
+    """A cache directory that cannot be made (here a file is in its place) or a write that
+    fails (a full disk) leaves the env as it would be without the cache, and no file behind."""
+    import errno
+    import logging
+
+    blocked = tmp_path / "models"
+    blocked.write_text("a file, not a directory")
+    monkeypatch.setenv(compiled.DISK_CACHE_ENV, str(blocked))
+    compiled.clear_cache()
+    with caplog.at_level(logging.DEBUG, logger="robosuite_sa.envs.compiled"):
+        env = make_env("ReachCube")
+    assert env.robots[0].robot_model.mujoco_model is not None
+    env.close()
+    assert any("could not write" in r.getMessage() for r in caplog.records)
+
+    monkeypatch.setenv(compiled.DISK_CACHE_ENV, str(tmp_path / "full"))
+    real_fdopen = compiled.os.fdopen
+
+    class FullDisk:
+        def __init__(self, fd: int, mode: str) -> None:
+            self._file = real_fdopen(fd, mode)
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc: object) -> None:
+            self._file.close()
+
+        def write(self, data: object) -> int:
+            raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(compiled.os, "fdopen", FullDisk)
+    compiled.clear_cache()
+    make_env("ReachCube").close()
+    assert list((tmp_path / "full").iterdir()) == []  # no cut-short file, no temporary one

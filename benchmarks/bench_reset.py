@@ -40,6 +40,7 @@ def child(variant: str, task: str, resets: int, offscreen: bool) -> list[float]:
         base.carry_render_context = lambda old, new: False
     if variant == "robosuite":
         compiled.CACHE_SIZE = compiled.ROBOT_CACHE_SIZE = 0
+        os.environ[compiled.DISK_CACHE_ENV] = "off"  # the robot's model compiled every time too
     env = suite.make(
         task,
         robots="Panda",

@@ -119,12 +119,13 @@ class _CompiledSim(MjSim):
         self._render_context_offscreen = None
 
     def free(self) -> None:
-        """robosuite 1.5.2's ``MjSim.free`` (every hard reset and ``close`` call it) without its
-        ``gc.collect()``: a full collection on every reset, 0.1 s in a small process and
-        0.3-0.4 s in a test worker or a study driver with a large heap (a third of the test
-        suite's CPU). It was there for reference cycles that kept an old sim alive; this sim
-        is in none (``render_in_own_context`` holds it weakly), and the attributes deleted
-        here release its model and data at once even if something still holds the sim."""
+        """robosuite 1.5.2's ``MjSim.free`` (``close`` and ``reset_from_xml_string`` call it,
+        which ``DataCollectionWrapper`` runs at every recorded episode's start) without its
+        ``gc.collect()``: a full collection each time, 0.3-0.4 s in a test worker or a study
+        driver with a large heap (a third of the test suite's CPU). It was there for reference
+        cycles that kept an old sim alive; this sim is in none (``render_in_own_context``
+        holds it weakly), and the attributes deleted here release its model and data at once
+        even if something still holds the sim."""
         del self._render_context_offscreen
         del self.data
         del self.model

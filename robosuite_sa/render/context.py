@@ -217,10 +217,10 @@ def render_in_own_context(sim: Any) -> None:
     """Make ``sim.render`` make the sim's offscreen context current before it renders.
 
     The replacement holds the sim weakly: a closure over the sim (or its bound ``render``),
-    stored on the sim, would be a reference cycle, and a sim in a cycle outlives its env's
-    reset until the garbage collector runs (robosuite's ``MjSim.free`` runs a full collection on
-    every hard reset for that reason, about 0.3 s in a large process: see
-    :meth:`~robosuite_sa.envs.base.SharedAutonomyEnv._destroy_sim`).
+    stored on the sim, is a reference cycle, and a sim in a cycle outlives its env's hard reset
+    (which drops the old sim) until the garbage collector next runs a full collection: each
+    reset left a kitchen model copy and its data behind, about 12 MB
+    (``benchmarks/bench_reset_heap.py``).
     """
     plain = sim.render
     if getattr(plain, "__self__", None) is not sim:  # already replaced: keep what it does

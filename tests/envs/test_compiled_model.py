@@ -168,11 +168,12 @@ def test_a_robots_own_model_is_what_robosuite_compiles(monkeypatch: pytest.Monke
 def test_a_reset_frees_the_old_sim_at_once_and_runs_no_garbage_collection(
     offscreen: bool, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """A hard reset leaves nothing of the old sim for the garbage collector: with the collector
-    off, the old sim, its model and its data are gone as soon as the reset returns (robosuite's
-    ``MjSim.free`` ran a full ``gc.collect()`` on every reset instead, which found the old sim
-    still referenced, from the env and from a closure on the sim: a process grew by about
-    12 MB a reset), and the reset itself asks for no collection."""
+    """A hard reset, and a reset from XML (a recorded episode's start), leave nothing of the old
+    sim for the garbage collector: with the collector off, the old sim, its model and its data
+    are gone as soon as the reset returns, and neither asks for a collection. Before issue 21 a
+    closure on the sim kept it in a cycle (a process grew by about 12 MB a reset), and
+    robosuite's ``MjSim.free`` (``close``, ``reset_from_xml_string``) ran a full
+    ``gc.collect()``, 0.3-0.4 s in a test worker's heap."""
     import gc
     import weakref
 
@@ -184,15 +185,16 @@ def test_a_reset_frees_the_old_sim_at_once_and_runs_no_garbage_collection(
         env.reset()
         monkeypatch.setattr(gc, "collect", lambda *a: collections.append(a) or 0)
         gc.disable()
+        xml = env.sim.model.get_xml()
         try:
-            for _ in range(3):
+            for reset in (env.reset, env.reset, lambda: env.reset_from_xml_string(xml)):
                 old = env.sim
                 if offscreen:
                     render(old, "frontview", 32, 32)
                 refs = [weakref.ref(old), weakref.ref(old.model), weakref.ref(old.data)]
                 del old
                 env.step(np.zeros(env.action_dim))
-                env.reset()
+                reset()
                 assert [r() is None for r in refs] == [True, True, True]
                 if offscreen:  # the carried context draws the new sim
                     assert render(env.sim, "frontview", 32, 32).std() > 5

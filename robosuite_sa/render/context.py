@@ -222,16 +222,7 @@ def render_in_own_context(sim: Any) -> None:
     reset left a kitchen model copy and its data behind, about 12 MB
     (``benchmarks/bench_reset_heap.py``).
     """
-    plain = sim.render
-    if getattr(plain, "__self__", None) is not sim:  # already replaced: keep what it does
-        fallback = plain
-
-        def plain_render(this: Any, *args: Any, **kwargs: Any) -> Any:
-            return fallback(*args, **kwargs)
-
-    else:
-        plain_render = plain.__func__
-    del plain
+    plain_render = type(sim).render  # unbound: a bound method would hold the sim too
     ref = weakref.ref(sim)
 
     def render_current(*args: Any, **kwargs: Any) -> Any:

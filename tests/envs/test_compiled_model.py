@@ -205,19 +205,16 @@ def test_a_reset_frees_the_old_sim_at_once_and_runs_no_garbage_collection(
         env.close()
 
 
-def _model_bytes(model: mujoco.MjModel) -> bytes:
-    buffer = np.zeros(mujoco.mj_sizeModel(model), np.uint8)
-    mujoco.mj_saveModel(model, None, buffer)
-    return buffer.tobytes()
-
-
 def test_a_new_process_loads_the_robots_own_model_from_disk_and_the_scene_keeps_its_xml(
     tmp_path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """The robot's own model one process compiled, the next loads from the disk cache without
     compiling it (here: this process with its memory cache emptied), to the byte what the
     compiler gives. The scene is compiled in each process, not kept on disk: a model loaded
-    from MJB has no signature, and ``get_xml()`` of it lost the env's edits."""
+    from MJB has no signature, and ``get_xml()`` of it lost the env's edits. (A model's pickle
+    is its ``mj_saveModel`` bytes.)"""
+    import pickle
+
     monkeypatch.setenv(compiled.DISK_CACHE_ENV, str(tmp_path / "models"))
     compiler = mujoco.MjModel.__dict__["from_xml_string"]
     compiles: list[str] = []
@@ -233,7 +230,7 @@ def test_a_new_process_loads_the_robots_own_model_from_disk_and_the_scene_keeps_
         compiles.clear()
         env = make_env("Seasoning", seed=5)
         robot = env.robots[0].robot_model
-        built.append((len(compiles), _model_bytes(robot.mujoco_model), env.sim.model.get_xml()))
+        built.append((len(compiles), pickle.dumps(robot.mujoco_model), env.sim.model.get_xml()))
         env.close()
     assert len(list((tmp_path / "models").glob("*.mjb"))) == 1  # the Panda's own model
     assert [n for n, _, _ in built] == [2, 1]  # the scene and the robot; then the scene alone
@@ -249,6 +246,7 @@ def test_a_damaged_cache_file_is_compiled_again_and_replaced(
     the cache off nothing is written."""
     import logging
 
+    monkeypatch.chdir(tmp_path)  # MuJoCo's warning on the bad file goes to ./MUJOCO_LOG.TXT
     monkeypatch.setenv(compiled.DISK_CACHE_ENV, str(tmp_path / "models"))
     compiled.clear_cache()
     make_env("ReachCube").close()

@@ -12,7 +12,11 @@ data behind until some later collection. Two variants, each in a fresh process t
 ``--objects`` small lists (a heap like a worker's), alternating round by round:
 
 - ``before``: robosuite's ``MjSim.free`` (with the collection) and the closure that held the sim;
-- ``after``: today's path (``_CompiledSim.free`` without the collection, the sim held weakly).
+- ``after``: today's path (``_CompiledSim.free`` without the collection, the sim held weakly);
+- ``hugepages``: today's path in a process started with ``GLIBC_TUNABLES=glibc.malloc.hugetlb=1``
+  (what tests/conftest.py sets for the suite): glibc then asks for transparent huge pages for its
+  large allocations, so copying the 60 MB compiled scene at each hard reset faults in 2 MiB
+  pages instead of 4 KiB ones.
 
 Each process runs ``--resets`` rounds of a step and ``reset()``, then as many
 ``reset_from_xml_string`` (a recorded episode's start, the XML taken once), and prints the CPU time
@@ -34,7 +38,8 @@ from typing import Any
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 
-VARIANTS = ("before", "after")
+VARIANTS = ("before", "after", "hugepages")
+HUGE_PAGES = "glibc.malloc.hugetlb=1"
 
 
 def _rss_mb() -> float:
@@ -100,6 +105,17 @@ def child(variant: str, task: str, resets: int, objects: int) -> dict[str, float
     }
 
 
+def _environment(variant: str) -> dict[str, str]:
+    env = dict(os.environ)
+    tunables = [t for t in env.pop("GLIBC_TUNABLES", "").split(":") if t]
+    tunables = [t for t in tunables if not t.startswith("glibc.malloc.hugetlb")]
+    if variant == "hugepages":
+        tunables.append(HUGE_PAGES)
+    if tunables:
+        env["GLIBC_TUNABLES"] = ":".join(tunables)
+    return env
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--task", default="Seasoning")
@@ -130,6 +146,7 @@ def main() -> None:
                 capture_output=True,
                 text=True,
                 check=True,
+                env=_environment(variant),
             )
             runs[variant].append(json.loads(done.stdout.strip().splitlines()[-1]))
     figures = {v: {k: statistics.median(r[k] for r in rs) for k in rs[0]} for v, rs in runs.items()}
@@ -139,14 +156,15 @@ def main() -> None:
     )
     for v, f in figures.items():
         print(
-            f"  {v:6s}  reset {f['reset_cpu_s'] * 1000:4.0f} ms, reset_from_xml_string "
+            f"  {v:9s}  reset {f['reset_cpu_s'] * 1000:4.0f} ms, reset_from_xml_string "
             f"{f['reset_from_xml_cpu_s'] * 1000:4.0f} ms of CPU   RSS over the resets "
             f"{f['rss_first_mb']:5.0f} -> {f['rss_last_mb']:5.0f} MB   "
             f"a last gc.collect() finds {f['garbage_found']:.0f}"
         )
     for key, what in (("reset_cpu_s", "a reset"), ("reset_from_xml_cpu_s", "a reset from XML")):
         ratio = figures["before"][key] / figures["after"][key]
-        print(f"  {what}: before / after = {ratio:.2f}")
+        huge = figures["after"][key] / figures["hugepages"][key]
+        print(f"  {what}: before / after = {ratio:.2f}, after / hugepages = {huge:.2f}")
     print(json.dumps(figures))
 
 

@@ -41,6 +41,17 @@ if "ROBOSUITE_SA_MODEL_CACHE" not in os.environ:
     os.environ["ROBOSUITE_SA_MODEL_CACHE"] = _models
     atexit.register(shutil.rmtree, _models, ignore_errors=True)
 
+# Transparent huge pages for glibc's large allocations, in the workers (pytest-xdist starts them
+# after this file is read, with this environment) and in the apps the tests start. Every hard
+# reset copies the compiled scene (60 MB, envs/compiled.py) into a fresh mmap; in 4 KiB pages that
+# is 15,000 page faults, about 40 ms of kernel time a reset, and the suite resets 500 times. With
+# 2 MiB pages a reset's kernel time is about 4 ms. It changes where memory comes from, not what
+# is computed (benchmarks/bench_reset_heap.py measures both). glibc reads it at start-up only.
+_TUNABLE = "glibc.malloc.hugetlb=1"
+_tunables = os.environ.get("GLIBC_TUNABLES", "")
+if "glibc.malloc.hugetlb" not in _tunables:
+    os.environ["GLIBC_TUNABLES"] = f"{_tunables}:{_TUNABLE}" if _tunables else _TUNABLE
+
 _GUARD_SITE = str(Path(__file__).parent / "_sim_guard_site")
 
 

@@ -35,6 +35,12 @@ lint: $(VENV)/.installed
 # worker takes whole modules, the slow ones first (tests/conftest.py).
 TEST_WORKERS ?= auto
 
+# The tests write Python's bytecode caches (__pycache__/, ignored by git) even where the
+# environment says not to (PYTHONDONTWRITEBYTECODE, set on this project's machines): without
+# them every worker compiles and assertion-rewrites the test modules again (8 s of collection
+# instead of 3.5 s) and every app a test starts compiles robosuite-sa again.
+test test-fast: export PYTHONDONTWRITEBYTECODE =
+
 test: lint
 	$(PY) -m pytest -n $(TEST_WORKERS) --durations=30
 

@@ -238,16 +238,7 @@ class RayExecutor:
         self._started = False
         self._reaper: Any = None
         if not ray.is_initialized():
-            env_vars = {
-                k: os.environ[k]
-                for k in ("MUJOCO_GL", "PYOPENGL_PLATFORM", "PYNPUT_BACKEND")
-                if k in os.environ
-            }
-            kwargs: dict[str, Any] = {
-                "include_dashboard": False,
-                "configure_logging": False,
-                "runtime_env": {"env_vars": env_vars} if env_vars else None,
-            }
+            kwargs: dict[str, Any] = {"include_dashboard": False, "configure_logging": False}
             if address is None:
                 kwargs["num_cpus"] = self.workers or os.cpu_count() or 1
                 from robosuite_sa.study.reaper import start_reaper
@@ -256,6 +247,17 @@ class RayExecutor:
                 self._reaper = start_reaper(os.path.dirname(ray.__file__))
             else:
                 _probe(address)  # Ray itself retries an unreachable GCS for minutes
+                # A cluster's workers were started by its own raylets: they get this
+                # process's renderer settings through the job's runtime environment. A local
+                # instance's workers inherit them from this process, and there a runtime
+                # environment only added Ray's set-up of it (about 1 s of a 12 s study).
+                env_vars = {
+                    k: os.environ[k]
+                    for k in ("MUJOCO_GL", "PYOPENGL_PLATFORM", "PYNPUT_BACKEND")
+                    if k in os.environ
+                }
+                if env_vars:
+                    kwargs["runtime_env"] = {"env_vars": env_vars}
             try:
                 ray.init(address=address, **kwargs)
             except (ConnectionError, RuntimeError, ValueError) as exc:

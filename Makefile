@@ -13,12 +13,28 @@ export PYNPUT_BACKEND ?= dummy
 
 .PHONY: demo core-demo test test-fast lint bench install clean
 
+# The install ends with what a new environment otherwise does in its first run: the package's
+# bytecode (pip compiles the libraries it installs, not an editable install), and robosuite's
+# controller maths, which numba compiles on first use (about 15 s of CPU) and caches inside
+# robosuite's package; until that cache exists every process that steps an env compiles it
+# again (the first demo, both test workers and the apps they start).
 $(VENV)/.installed: pyproject.toml requirements/lerobot-no-deps.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e '.[dev,gym,ray,lerobot]'
 	$(PY) -m pip install --quiet --no-deps -r requirements/lerobot-no-deps.txt
+	$(PY) -m compileall -q robosuite_sa
+	$(PY) -c "$$WARM_NUMBA"
 	touch $@
+
+# One step of robosuite's Lift with the default arm controller compiles all of it.
+define WARM_NUMBA
+import logging; logging.disable(logging.WARNING)
+import numpy, robosuite
+env = robosuite.make("Lift", robots="Panda", has_renderer=False, has_offscreen_renderer=False, use_camera_obs=False)
+env.reset(); env.step(numpy.zeros(env.action_dim)); env.close()
+endef
+export WARM_NUMBA
 
 install: $(VENV)/.installed
 

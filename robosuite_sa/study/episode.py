@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import logging
 import time
+from collections import OrderedDict
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -26,11 +27,19 @@ from robosuite_sa.sources import SimSource
 from robosuite_sa.study import metrics
 from robosuite_sa.wrappers import SharedAutonomyWrapper
 
-__all__ = ["EpisodeSpec", "EpisodeTrace", "make_env", "run_episode", "summarise"]
+__all__ = ["ENV_CACHE_SIZE", "EpisodeSpec", "EpisodeTrace", "make_env", "run_episode", "summarise"]
 
 logger = logging.getLogger(__name__)
 
-_ENV_CACHE: dict[tuple[str, tuple[tuple[str, Any], ...], int], Any] = {}
+ENV_CACHE_SIZE = 4
+"""Envs :func:`make_env` keeps per process, the most recently used (one per task, env options
+and horizon). Each holds its compiled model (60 MB for the kitchen) and MuJoCo's data, whose
+arena robosuite 1.5.2 sizes at 1.27 GB of address space (``njmax``/``nconmax`` 5000 in its
+``base.xml``), all of which the kernel must be able to commit when the process forks a worker.
+A study's process meets at most the three kitchen tasks and ReachCube; a sweep over horizons or
+env options would otherwise keep one env for every cell it ran."""
+
+_ENV_CACHE: OrderedDict[tuple[str, tuple[tuple[str, Any], ...], int], Any] = OrderedDict()
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -94,20 +103,29 @@ class EpisodeTrace:
 
 
 def make_env(task: str, env_options: tuple[tuple[str, Any], ...], horizon: int) -> Any:
-    """A camera-less env for ``task``, cached per process (building one costs ~0.5 s)."""
+    """A camera-less env for ``task``, cached per process (building one costs ~0.5 s).
+
+    The cache keeps the :data:`ENV_CACHE_SIZE` most recently used envs and closes the one it
+    drops; an episode re-seeds and resets its env, so a rebuilt env gives the same episode.
+    """
     key = (task, env_options, horizon)
     env = _ENV_CACHE.get(key)
-    if env is None:
-        env = suite.make(
-            task,
-            robots="Panda",
-            has_renderer=False,
-            has_offscreen_renderer=False,
-            use_camera_obs=False,
-            horizon=horizon,
-            **dict(env_options),
-        )
-        _ENV_CACHE[key] = env
+    if env is not None:
+        _ENV_CACHE.move_to_end(key)
+        return env
+    env = suite.make(
+        task,
+        robots="Panda",
+        has_renderer=False,
+        has_offscreen_renderer=False,
+        use_camera_obs=False,
+        horizon=horizon,
+        **dict(env_options),
+    )
+    _ENV_CACHE[key] = env
+    while len(_ENV_CACHE) > ENV_CACHE_SIZE:
+        _, dropped = _ENV_CACHE.popitem(last=False)
+        dropped.close()
     return env
 
 

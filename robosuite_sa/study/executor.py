@@ -24,6 +24,7 @@ the env).
 
 from __future__ import annotations
 
+import gc
 import logging
 import multiprocessing
 import os
@@ -137,14 +138,15 @@ def _build_envs_before_fork(episodes: Sequence[EpisodeSpec]) -> None:
     """Build each task's env once in this process before the pool forks, so that every worker
     starts with it (its per-process cache, :func:`~robosuite_sa.study.episode.make_env`) instead
     of each building its own. Only with the ``fork`` start method, where workers inherit it;
-    an episode re-seeds and resets the env, so it does not matter which process built it."""
+    an episode re-seeds and resets the env, so it does not matter which process built it. At
+    most as many as the cache keeps (the first ones the episodes need): more would only be
+    built to be closed again."""
     if multiprocessing.get_start_method(allow_none=False) != "fork":
         return
-    from robosuite_sa.study.episode import make_env
+    from robosuite_sa.study.episode import ENV_CACHE_SIZE, make_env
 
-    for task, options, horizon in dict.fromkeys(
-        (e.task, e.env_options, e.horizon) for e in episodes
-    ):
+    needed = dict.fromkeys((e.task, e.env_options, e.horizon) for e in episodes)
+    for task, options, horizon in list(needed)[:ENV_CACHE_SIZE]:
         make_env(task, options, horizon)
 
 
@@ -168,6 +170,11 @@ class LocalExecutor:
             for i, ep in enumerate(episodes):
                 yield i, run_episode(ep)
             return
+        # Garbage first: forking needs the kernel to commit all of this process's private
+        # memory again, and each MuJoCo data robosuite makes reserves 1.27 GB of it (its
+        # arena), so envs that were dropped but sit in reference cycles (robosuite's do) could
+        # fail the fork with ENOMEM although they are garbage. One collection, under a second.
+        gc.collect()
         _build_envs_before_fork(episodes)
         self._pool = ProcessPoolExecutor(
             max_workers=workers, initializer=_worker_init, initargs=(os.getpid(),)

@@ -61,11 +61,8 @@ from robosuite_sa.collection.episode import (
 from robosuite_sa.collection.gather import GatherResult, Keep, check_keep, gather
 from robosuite_sa.collection.layout import EPISODES_DIR, DemoFileError
 from robosuite_sa.collection.recording import RecordingWrapper
-from robosuite_sa.collection.settings import (
-    MANIFEST,
-    CollectionSettings,
-    write_json_durably,
-)
+from robosuite_sa.collection.settings import MANIFEST, CollectionSettings
+from robosuite_sa.durable import write_json
 from robosuite_sa.errors import DiskFull, InvalidConfig, disk_full, is_no_space
 from robosuite_sa.render.live import leave_a_core_to_control, live_view
 from robosuite_sa.render.window import Window
@@ -232,7 +229,7 @@ class Collector:
 
     # ------------------------------------------------------------------ set-up
     def _write_manifest(self) -> None:
-        write_json_durably(
+        write_json(
             self.directory / MANIFEST,
             {
                 "settings": self.settings.to_dict(),

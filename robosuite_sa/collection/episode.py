@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from robosuite_sa.collection.layout import DemoFileError, check_demo_group
-from robosuite_sa.errors import disk_full, is_no_space
+from robosuite_sa.durable import replacing
 
 __all__ = [
     "EPISODE_GROUP",
@@ -38,7 +38,6 @@ __all__ = [
     "EpisodeBuffer",
     "atomic_write_hdf5",
     "episode_path",
-    "fsync_directory",
     "interrupts_deferred",
     "list_episode_files",
     "read_session_attrs",
@@ -51,20 +50,6 @@ logger = logging.getLogger(__name__)
 EPISODE_GROUP = "episode"
 """Name of the demo group inside an episode file."""
 _EPISODE_RE = re.compile(r"^ep_(\d{6,})\.hdf5$")
-
-
-def fsync_directory(directory: Path) -> None:
-    """Make a rename or a new file in ``directory`` durable (POSIX; a no-op where unsupported)."""
-    try:
-        fd = os.open(directory, os.O_RDONLY)
-    except OSError:  # e.g. Windows cannot open directories
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        logger.debug("fsync of directory %s not supported", directory)
-    finally:
-        os.close(fd)
 
 
 @contextlib.contextmanager
@@ -99,7 +84,8 @@ def interrupts_deferred() -> Iterator[None]:
 
 
 def atomic_write_hdf5(path: Path, fill: Callable[[Any], None]) -> Path:
-    """Write an HDF5 file durably: temporary name, fsync, rename, fsync of the directory.
+    """Write an HDF5 file durably (:func:`~robosuite_sa.durable.replacing`): temporary name,
+    fsync, rename, fsync of the directory.
 
     Args:
         path: the final file name; an existing file there is replaced atomically (readers see
@@ -114,24 +100,10 @@ def atomic_write_hdf5(path: Path, fill: Callable[[Any], None]) -> Path:
             and the temporary one is removed.
     """
     path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp")
-    try:
+    with replacing(path) as tmp:
         with h5py.File(tmp, "w") as f:
             fill(f)
             f.flush()
-        fd = os.open(tmp, os.O_RDWR)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-        os.replace(tmp, path)
-    except BaseException as exc:
-        tmp.unlink(missing_ok=True)  # an exception (or Ctrl-C) mid-write leaves no debris
-        if isinstance(exc, (OSError, RuntimeError)) and is_no_space(exc):
-            # h5py chains the failed close's errors to the write's: one clear message instead
-            raise disk_full(path.parent, f"cannot write {path.name}") from None
-        raise
-    fsync_directory(path.parent)
     return path
 
 

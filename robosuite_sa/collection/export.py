@@ -53,7 +53,6 @@ import numpy as np
 import robosuite
 
 from robosuite_sa.checks import check_seed
-from robosuite_sa.collection.episode import fsync_directory
 from robosuite_sa.collection.layout import (
     STEP_DATASETS,
     DemoFileError,
@@ -62,8 +61,9 @@ from robosuite_sa.collection.layout import (
     demo_sort_key,
 )
 from robosuite_sa.collection.playback import reset_to_model, set_state
+from robosuite_sa.durable import write_bytes
 from robosuite_sa.envs.observables import object_state_layout
-from robosuite_sa.errors import InvalidConfig, disk_full, is_no_space
+from robosuite_sa.errors import InvalidConfig
 
 __all__ = [
     "MJ_MAXVAL",
@@ -343,10 +343,11 @@ def _reset_and_check(
 def write_atomically(out: Path, fill: Callable[[Any], None], source: Path) -> None:
     """Write the HDF5 file ``fill`` makes to ``out``, atomically and durably.
 
-    The file is built in memory and its bytes written with plain writes (temporary name,
-    fsync, rename, fsync of the directory): HDF5 itself never meets a full disk, after which
-    it fails to close its files and can crash the process even at exit. A full disk is then
-    one clear error, and the temporary file is removed (``out``, if it existed, is unchanged).
+    The file is built in memory and its bytes written with plain writes
+    (:func:`~robosuite_sa.durable.write_bytes`: temporary name, fsync, rename, fsync of the
+    directory): HDF5 itself never meets a full disk, after which it fails to close its files
+    and can crash the process even at exit. A full disk is then one clear error, and the
+    temporary file is removed (``out``, if it existed, is unchanged).
 
     Raises:
         DiskFull: ``no space left on DIR``.
@@ -354,19 +355,7 @@ def write_atomically(out: Path, fill: Callable[[Any], None], source: Path) -> No
     image = io.BytesIO()
     with h5py.File(image, "w") as f:
         fill(f)
-    tmp = out.with_name(f".{out.name}.tmp")
-    try:
-        with open(tmp, "wb") as stream:
-            stream.write(image.getbuffer())
-            stream.flush()
-            os.fsync(stream.fileno())
-        os.replace(tmp, out)
-    except BaseException as exc:
-        tmp.unlink(missing_ok=True)  # an error (or Ctrl-C) mid-write leaves no debris
-        if isinstance(exc, OSError) and is_no_space(exc):
-            raise disk_full(out.parent, f"{out} not written (from {source})") from None
-        raise
-    fsync_directory(out.parent)
+    write_bytes(out, image.getbuffer(), what=f"{out} not written (from {source})")
 
 
 def export_robomimic(

@@ -8,16 +8,14 @@ continue a session with the same env and mode.
 from __future__ import annotations
 
 import json
-import os
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
 from robosuite_sa.checks import check_seed, is_number
-from robosuite_sa.collection.episode import fsync_directory
 from robosuite_sa.collection.gather import check_keep
 from robosuite_sa.collection.layout import DemoFileError
-from robosuite_sa.errors import InvalidConfig, disk_full, is_no_space
+from robosuite_sa.errors import InvalidConfig
 
 __all__ = [
     "DEVICES",
@@ -25,7 +23,6 @@ __all__ = [
     "CollectionSettings",
     "load_settings",
     "read_manifest",
-    "write_json_durably",
 ]
 
 MANIFEST = "collection.json"
@@ -151,28 +148,6 @@ def read_manifest(path: Path) -> dict[str, Any]:
     if missing:
         raise DemoFileError(f"{path} is missing {', '.join(missing)}")
     return data
-
-
-def write_json_durably(path: Path, data: dict[str, Any]) -> None:
-    """Write ``data`` as JSON to ``path``: temporary name, fsync, rename, fsync of the
-    directory (a crash leaves the old file or the new one).
-
-    Raises:
-        DiskFull: on a full disk (the old file stays, the temporary one is removed).
-    """
-    tmp = path.with_name(f".{path.name}.tmp")
-    try:
-        with open(tmp, "w") as f:
-            json.dump(data, f, indent=2)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException as exc:
-        tmp.unlink(missing_ok=True)
-        if isinstance(exc, OSError) and is_no_space(exc):
-            raise disk_full(path.parent, f"cannot write {path.name}") from None
-        raise
-    fsync_directory(path.parent)
 
 
 def load_settings(directory: str | Path) -> CollectionSettings:

@@ -33,7 +33,8 @@ from pathlib import Path
 from typing import Any
 
 from robosuite_sa.collection.layout import DEMO_FILE, EPISODES_DIR
-from robosuite_sa.collection.settings import MANIFEST, write_json_durably
+from robosuite_sa.collection.settings import MANIFEST
+from robosuite_sa.durable import write_json
 from robosuite_sa.errors import InvalidConfig
 from robosuite_sa.locking import DirectoryLocked
 from robosuite_sa.study.journal import (
@@ -192,7 +193,7 @@ class SessionRecord:
 
     def write_session(self, data: dict[str, Any]) -> None:
         """``session.json``, durably (temporary name, fsync, rename)."""
-        write_json_durably(self.session_path, data)
+        write_json(self.session_path, data)
 
     def entries(self) -> Iterable[dict[str, Any]]:
         """The trial records, in the order they were written."""

@@ -28,6 +28,7 @@ import numpy as np
 
 from robosuite_sa.checks import check_output_dir as _check_output_dir
 from robosuite_sa.checks import is_number
+from robosuite_sa.durable import fsync_directory, write_json
 from robosuite_sa.errors import InvalidConfig, disk_full, is_no_space
 from robosuite_sa.locking import DirectoryLock
 from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace
@@ -323,24 +324,10 @@ class StudyJournal:
                     f"with --resume {self.directory} or choose another --out"
                 )
             self.run = run
-            self._write_run(run_path, run)
+            # on a full disk: DiskFull, and no run.json nor a temporary file
+            write_json(run_path, run, indent=1, sort_keys=True, trailing_newline=True)
         self._file = DurableLines(self.path)
-        _fsync_dir(self.directory)
-
-    def _write_run(self, run_path: Path, run: dict[str, Any]) -> None:
-        """``run.json``, durably (temporary name, fsync, rename); on a full disk nothing."""
-        tmp = run_path.with_name(f".{run_path.name}.tmp")
-        try:
-            with tmp.open("w") as fh:
-                fh.write(json.dumps(run, indent=1, sort_keys=True) + "\n")
-                fh.flush()
-                os.fsync(fh.fileno())
-            os.replace(tmp, run_path)
-        except OSError as exc:
-            tmp.unlink(missing_ok=True)
-            if is_no_space(exc):
-                raise disk_full(self.directory, f"cannot write {run_path.name}") from None
-            raise
+        fsync_directory(self.directory)  # the entry of a journal file DurableLines created
 
     def _load(self) -> dict[str, dict[str, Any]]:
         """The records of the journal, each checked (:func:`check_entry`); a last line torn by
@@ -418,16 +405,3 @@ def read_run(directory: str | Path) -> dict[str, Any]:
 def trace_from_entry(entry: dict[str, Any]) -> EpisodeTrace:
     """The part of an episode's trace the figures use, read back from its record."""
     return EpisodeTrace(magnitude=list(entry.get("magnitude", [])))
-
-
-def _fsync_dir(directory: Path) -> None:
-    try:
-        fd = os.open(directory, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)

@@ -13,14 +13,17 @@ import numpy as np
 import pygame
 import pytest
 
+from robosuite_sa.assist import AssistConfig
 from robosuite_sa.devices import (
     Gamepad,
     GamepadConfig,
     GamepadNotFound,
     GamepadState,
     VirtualPad,
+    device_action_vector,
     get_profile,
 )
+from robosuite_sa.devices.sticks import PANDA_SPEED
 from robosuite_sa.errors import InvalidInput
 
 # None: SDL's GameController API; the names: raw joystick read through that profile.
@@ -89,6 +92,42 @@ def test_sticks_map_to_action_entries(
     wanted[index] = expected
     np.testing.assert_allclose(motion(action), wanted, atol=1e-4)
     assert action["right_gripper"].tolist() == [-1]
+
+
+#: Control steps a full push takes to reach its steady speed, then the steps it is read over.
+SETTLE_STEPS, SPEED_STEPS = 10, 10
+
+
+@pytest.mark.parametrize(
+    ("stick", "x", "y"),
+    [("left", 0.0, -1.0), ("left", -1.0, 0.0), ("right", 0.0, 1.0)],
+    ids=["+x", "-y", "+z"],
+)
+def test_full_stick_moves_the_arm_at_the_speed_everything_assumes(
+    lift_env: Any, stick: str, x: float, y: float
+) -> None:
+    # One measurement stands behind the assistance's k (AssistConfig.k, m per control step
+    # per unit of action) and the simulated operators' and the fit's PANDA_SPEED (m/s per unit
+    # of stick): how fast a full stick moves robosuite's Panda at the tasks' 20 Hz. It was
+    # taken as benchmarks/bench_robots.py --k takes it, along these three directions.
+    positions = []
+    hard_reset, lift_env.hard_reset = lift_env.hard_reset, False  # rest again, no rebuild
+    try:
+        lift_env.reset()
+        with VirtualPad() as pad:
+            gamepad = make_gamepad(lift_env)
+            pad.set_stick(stick, x, y)  # type: ignore[arg-type]
+            for _ in range(SETTLE_STEPS + SPEED_STEPS):
+                action = gamepad.input2action()
+                assert action is not None
+                obs, *_ = lift_env.step(device_action_vector(lift_env, action))
+                positions.append(obs["robot0_eef_pos"].copy())
+    finally:
+        lift_env.reset()  # the other tests find the arm at rest where it started
+        lift_env.hard_reset = hard_reset
+    per_step = float(np.linalg.norm(positions[-1] - positions[-1 - SPEED_STEPS])) / SPEED_STEPS
+    assert per_step == pytest.approx(AssistConfig.paper().k, rel=0.05)
+    assert per_step * lift_env.control_freq == pytest.approx(PANDA_SPEED, rel=0.05)
 
 
 def test_rotation_mode_while_lb_held(lift_env: Any, pad: VirtualPad) -> None:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import inspect
-import math
 import subprocess
 import sys
 
@@ -12,11 +11,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from robosuite_sa.assist.config import PANDA_K_20HZ
 from robosuite_sa.devices.config import GamepadConfig
 from robosuite_sa.devices.sticks import (
     DEFAULT_DEADZONE,
-    PANDA_SPEED,
     map_sticks,
     radial_deadzone,
     saturate,
@@ -82,12 +79,12 @@ def test_every_axis_can_be_inverted() -> None:
     np.testing.assert_array_equal(inverted, -plain)
 
 
-def test_one_deadzone_and_one_arm_speed_for_the_pad_the_operator_and_the_assistance() -> None:
+def test_one_deadzone_for_the_pad_and_the_simulated_operator() -> None:
+    # The arm speed the operators and the assistance assume is measured on the arm itself:
+    # test_gamepad_device.py, test_full_stick_moves_the_arm_at_the_speed_everything_assumes.
     assert GamepadConfig().deadzone == DEFAULT_DEADZONE
     default = inspect.signature(SimulatedOperator).parameters["deadzone"].default
     assert default == DEFAULT_DEADZONE
-    assert PANDA_SPEED / 20.0 == pytest.approx(PANDA_K_20HZ)  # k is the speed per 20 Hz step
-    assert math.isclose(PANDA_SPEED, 0.256)
 
 
 def test_the_stick_maths_and_the_operators_import_no_pygame() -> None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from robosuite_sa.assist import AssistConfig, GoalSet, SharedAutonomy
+from robosuite_sa.assist import AssistConfig, AssistStep, GoalSet, SharedAutonomy
 
 K = AssistConfig.paper().k
 # Goals A and B 0.20 m apart, both about 0.41 m from the start.
@@ -137,6 +137,44 @@ def test_reference_gate_holds_alpha_while_the_top_two_are_close() -> None:
     alphas = [sa.step(START, np.zeros(3)).alpha for _ in range(30)]
     assert alphas[0] == pytest.approx(0.43)
     assert alphas[-1] == pytest.approx(1.0)
+
+
+def push_toward_a(preset: str, steps: int = 25) -> list[tuple[np.ndarray, AssistStep]]:
+    """``(s, step)`` of a steady full push toward A in `communication`, the arm following the
+    blend (25 steps of at most k stop short of A)."""
+    sa = make("communication", preset=preset)
+    s, trace = START.copy(), []
+    for _ in range(steps):
+        out = sa.step(s, unit(A - s))
+        trace.append((s, out))
+        s = s + K * out.blended_action
+    return trace
+
+
+def test_the_reference_preset_caps_the_belief_floors_alpha_and_heads_for_the_leader() -> None:
+    # The reference code's constants, each deciding what a steady push toward A does (the
+    # gate's 0.15 and 0.25, the 0.4 start and the +0.03 step: the test above).
+    trace = push_toward_a("reference")
+    beliefs = [out.belief[0] for _, out in trace]
+    # The belief in A is clipped at 0.95 and stays there; the paper's goes on to 0.99.
+    assert max(beliefs) == pytest.approx(0.95) and beliefs[-1] == pytest.approx(0.95)
+    assert max(out.belief[0] for _, out in push_toward_a("paper")) > 0.98
+    # The robot heads for the most likely goal, however unsure: straight at A from the start.
+    for s, out in trace:
+        np.testing.assert_allclose(unit(out.robot_action), unit(A - s), atol=1e-9)
+    # While the top two are within 0.15 the gate holds alpha at 0.25; once it opens, pushing
+    # along with the robot takes alpha from 0.4 down by 0.04 a step to its floor, 0.3.
+    gated = [abs(out.belief[0] - out.belief[1]) < 0.15 for _, out in trace]
+    alphas = [out.alpha for _, out in trace]
+    opened = gated.index(False)
+    assert opened > 0 and not any(gated[opened:])
+    assert alphas[:opened] == pytest.approx([0.25] * opened)
+    assert alphas[opened:] == pytest.approx([0.36, 0.32] + [0.30] * (len(trace) - opened - 2))
+    # In teleop the preset does not assist: a push up (where no goal is) stays the push.
+    up = np.array([0.0, 0.0, 0.5])
+    np.testing.assert_array_equal(
+        make("teleop", preset="reference").step(START, up).blended_action, up
+    )
 
 
 def test_teleop_mode_passes_the_operator_through() -> None:

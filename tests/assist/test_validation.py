@@ -59,14 +59,6 @@ def test_confidence_gate_needs_both_fields() -> None:
         AssistConfig(confidence_margin=0.15)
 
 
-def test_reference_preset_has_the_reference_constants() -> None:
-    cfg = AssistConfig.reference("communication")
-    assert (cfg.max_belief, cfg.confidence_margin, cfg.alpha_unconfident) == (0.95, 0.15, 0.25)
-    assert (cfg.alpha_start, cfg.alpha_min, cfg.alpha_max) == (0.4, 0.3, 1.0)
-    assert (cfg.step_up, cfg.step_down, cfg.target) == (0.03, 0.04, "argmax")
-    assert cfg.mode == "communication"
-
-
 def test_config_round_trips_through_json() -> None:
     cfg = AssistConfig.reference("aligned", beta=42.0)
     assert AssistConfig.from_dict(json.loads(json.dumps(cfg.to_dict()))) == cfg

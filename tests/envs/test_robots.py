@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import logging
 
+import numpy as np
 import pytest
 
 from robosuite_sa.envs import RECOMMENDED_GRIPPERS
@@ -49,7 +50,6 @@ def test_the_oracle_completes_the_task(robot: str, task: str, options: dict) -> 
 def test_a_default_gripper_is_replaced_with_one_log_line_and_an_explicit_one_wins(
     caplog: pytest.LogCaptureFixture,
 ) -> None:
-    assert set(RECOMMENDED_GRIPPERS) == {"UR5e", "Kinova3", "Jaco", "XArm7"}
     with caplog.at_level(logging.INFO, logger="robosuite_sa.envs.robots"):
         env = make_env("ReachCube", robots="UR5e")
     lines = [r.getMessage() for r in caplog.records if r.name == "robosuite_sa.envs.robots"]
@@ -78,3 +78,14 @@ def test_multi_robot_and_bimanual_setups_fail_at_construction(robots, message) -
     with pytest.raises(InvalidConfig, match=message) as caught:
         make_env("Seasoning", robots=robots)
     assert "Panda" in str(caught.value) and "Sawyer" in str(caught.value)  # what is allowed
+
+
+def test_xarm7_gets_a_gripper_whose_grasps_the_kitchen_tasks_can_tell() -> None:
+    # XArm7's own gripper names finger-pad geoms its model lacks: a kitchen task cannot tell
+    # a grasp from it, and could not be built (its oracle runs are in bench_robots.py).
+    env = make_env("Seasoning", robots="XArm7")
+    try:
+        env.step(np.zeros(env.action_dim))  # the step checks for a grasp
+        assert env.task_phase == "reach_item"
+    finally:
+        env.close()

@@ -18,11 +18,10 @@ pytestmark = pytest.mark.sim
 
 
 def test_every_task_is_registered() -> None:
-    assert sorted(sa_gym.ENV_IDS) == sorted(
-        f"robosuite_sa/{t}-v0" for t in ("Seasoning", "Drink", "Utensil", "ReachCube")
-    )
-    for env_id in sa_gym.ENV_IDS:
-        assert env_id in gymnasium.registry
+    # The ids the README documents resolve, through Gymnasium's registry, to the task named.
+    for task in ("Seasoning", "Drink", "Utensil", "ReachCube"):
+        spec = gymnasium.spec(f"robosuite_sa/{task}-v0")
+        assert spec.entry_point == "robosuite_sa.gym:make_env" and spec.kwargs == {"task": task}
 
 
 @pytest.mark.render  # the checker renders in every declared render mode

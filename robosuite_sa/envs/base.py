@@ -348,18 +348,16 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
         self.sim.forward()
         self._phase = self.PHASES[0]
         self._phase = self._phase_from_state()
-        self._markers_shown = False
-        self._marker_belief = None
-        self._update_markers()
+        self.reset_goal_markers()
 
     def _reset_task_state(self) -> None:
         """Clear per-episode latches (grasp hysteresis, visited targets)."""
 
     def _pre_action(self, action: NDArray[np.float64], policy_step: bool = False) -> None:
-        # Markers follow moving goals; skip when they already show these very goals (goals()
-        # is cached per instant; the shared-autonomy wrapper sets markers after every step).
-        if policy_step and self._markers_shown and self.goals() is not self._markers_goals:
-            self._update_markers()
+        # Markers follow moving goals (the shared-autonomy wrapper also sets them after every
+        # step; then they already show these goals and this costs nothing).
+        if policy_step:
+            self.refresh_goal_markers()
         super()._pre_action(action, policy_step)
 
     def _post_action(self, action: NDArray[np.float64]) -> tuple[float, bool, dict[str, Any]]:
@@ -373,9 +371,8 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
         if new_phase != self._phase:
             logger.debug("%s: phase %s -> %s", type(self).__name__, self._phase, new_phase)
             self._phase = new_phase
-            if self._markers_shown and self._marker_belief is not None:
-                # A new phase brings a new goal set; the old belief does not describe it.
-                self._marker_belief = np.full(len(self.goals()), 1.0 / len(self.goals()))
+            # A new phase brings a new goal set; the old belief does not describe it.
+            self.make_goal_markers_uniform()
         reward, done, info = super()._post_action(action)
         info["task_phase"] = self._phase
         info["success"] = self.succeeded

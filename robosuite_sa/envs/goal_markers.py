@@ -26,9 +26,13 @@ HIDDEN_MARKER_POS = np.array([0.0, 0.0, -5.0])
 class GoalMarkersMixin:
     """The env's goal markers: built into the model, found in it, shown from a belief.
 
-    The env calls :meth:`_add_goal_markers` when it builds its model and
-    :meth:`_find_goal_markers` when it sets up its references; it provides ``sim``,
-    ``goals()``, ``MAX_GOALS``, ``TABLE_TOP_Z``, ``MARKER_FOOTPRINT`` and ``DEFAULT_FOOTPRINT``.
+    The env calls the private hooks :meth:`_init_goal_markers` when it is made,
+    :meth:`_add_goal_markers` when it builds its model and :meth:`_find_goal_markers` when it
+    sets up its references (each makes sense only there). It calls the public
+    :meth:`reset_goal_markers` at a reset, :meth:`refresh_goal_markers` before each control
+    step and :meth:`make_goal_markers_uniform` when the phase changes; these are safe to call
+    at any time. The env provides ``sim``, ``goals()``, ``MAX_GOALS``, ``TABLE_TOP_Z``,
+    ``MARKER_FOOTPRINT`` and ``DEFAULT_FOOTPRINT``.
     """
 
     sim: Any
@@ -79,6 +83,45 @@ class GoalMarkersMixin:
             self._marker_belief = b.copy()
         self._update_markers(now=True)
 
+    def reset_goal_markers(self) -> None:
+        """Hide the markers for a new episode, as every reset does.
+
+        Unlike ``set_goal_markers(None)`` this leaves the geoms' world positions to the
+        ``forward`` that follows a reset.
+        """
+        self._markers_shown = False
+        self._marker_belief = None
+        self._update_markers()
+
+    def refresh_goal_markers(self) -> None:
+        """Move shown markers to the current goals, unless they show these very goals already.
+
+        :meth:`goals` is cached per simulation instant, so the check costs nothing while the
+        goals stand still; hidden markers stay as they are (and :meth:`goals` is not asked).
+        """
+        if self._markers_shown and self.goals() is not self._markers_goals:
+            self._update_markers()
+
+    def make_goal_markers_uniform(self) -> None:
+        """Make a shown belief uniform over the current goals; hidden markers stay hidden.
+
+        For a new goal set (a new phase), which the old belief does not describe. The discs
+        change at their next update (:meth:`refresh_goal_markers` or :meth:`set_goal_markers`).
+        """
+        if self._markers_shown and self._marker_belief is not None:
+            self._marker_belief = _uniform(len(self.goals()))
+
+    @property
+    def goal_marker_geom_ids(self) -> NDArray[np.intp]:
+        """The marker discs' geom ids in ``sim.model``, one per goal slot (a copy)."""
+        return np.array(self._marker_geom_ids, dtype=np.intp)
+
+    @property
+    def goal_marker_mocap_ids(self) -> NDArray[np.intp]:
+        """The marker bodies' mocap ids (rows of ``sim.data.mocap_pos``), one per goal slot (a
+        copy)."""
+        return np.array(self._marker_mocap_ids, dtype=np.intp)
+
     def _add_goal_markers(self, worldbody: Any) -> None:
         """Append ``MAX_GOALS`` hidden mocap bodies with one marker disc each."""
         for i in range(self.MAX_GOALS):
@@ -118,7 +161,7 @@ class GoalMarkersMixin:
         if self._markers_shown and self._marker_belief is not None:
             goals = self._markers_goals = self.goals()
             if len(self._marker_belief) != len(goals):
-                self._marker_belief = np.full(len(goals), 1.0 / len(goals))
+                self._marker_belief = _uniform(len(goals))
             rgba, ring = marker_style(self._marker_belief)
             radius = ring + np.array(
                 [self.MARKER_FOOTPRINT.get(n, self.DEFAULT_FOOTPRINT) for n in goals.names]
@@ -138,3 +181,8 @@ class GoalMarkersMixin:
                 d.mocap_pos[mid] = HIDDEN_MARKER_POS
             if now:  # the marker geom sits at its mocap body's origin
                 d.geom_xpos[gid] = d.mocap_pos[mid]
+
+
+def _uniform(n: int) -> NDArray[np.float64]:
+    """The uniform belief over ``n`` goals."""
+    return np.full(n, 1.0 / n)

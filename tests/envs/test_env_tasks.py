@@ -75,7 +75,7 @@ def test_phase_does_not_advance_with_time_alone(env: Any) -> None:
 def test_markers_are_visual_only_in_group_one(env: Any) -> None:
     env.reset()
     m = env.sim.model
-    for gid in env._marker_geom_ids:
+    for gid in env.goal_marker_geom_ids:
         assert m.geom_group[gid] == 1
         assert m.geom_contype[gid] == 0 and m.geom_conaffinity[gid] == 0
         assert m.geom_rgba[gid, 3] == 0.0  # hidden after reset
@@ -88,21 +88,44 @@ def test_markers_follow_the_belief_and_hide(env: Any) -> None:
     belief[0] = 0.5
     env.set_goal_markers(belief)
     m, d = env.sim.model, env.sim.data
-    sizes = m.geom_size[env._marker_geom_ids[:n], 0]
+    sizes = m.geom_size[env.goal_marker_geom_ids[:n], 0]
     assert sizes[0] > sizes[1]
-    assert np.all(m.geom_rgba[env._marker_geom_ids[:n], 3] > 0)
+    assert np.all(m.geom_rgba[env.goal_marker_geom_ids[:n], 3] > 0)
     # Discs on the table, under their goals.
-    pos = d.mocap_pos[env._marker_mocap_ids[:n]]
+    pos = d.mocap_pos[env.goal_marker_mocap_ids[:n]]
     np.testing.assert_allclose(pos[:, :2], env.goals().positions[:, :2])
     np.testing.assert_allclose(pos[:, 2], env.TABLE_TOP_Z + MARKER_LIFT)
     env.set_goal_markers(None)
-    assert np.all(m.geom_rgba[env._marker_geom_ids, 3] == 0)
+    assert np.all(m.geom_rgba[env.goal_marker_geom_ids, 3] == 0)
 
 
 def test_markers_reject_a_belief_of_the_wrong_length(env: Any) -> None:
     env.reset()
     with pytest.raises(InvalidInput, match="shape"):
         env.set_goal_markers(np.ones(len(env.goals()) + 1))
+
+
+def test_markers_switch_to_uniform_at_their_next_update_and_hide_at_reset(env: Any) -> None:
+    env.reset()
+    m = env.sim.model
+    n = len(env.goals())
+    ids = env.goal_marker_geom_ids[:n]
+    env.make_goal_markers_uniform()  # hidden markers stay hidden
+    env.forget_goals()
+    env.refresh_goal_markers()
+    assert np.all(m.geom_rgba[ids, 3] == 0)
+    belief = np.full(n, 0.5 / (n - 1))
+    belief[0] = 0.5
+    env.set_goal_markers(belief)
+    assert m.geom_rgba[ids[0], 3] > m.geom_rgba[ids[1], 3]  # the likeliest is the most opaque
+    env.make_goal_markers_uniform()
+    env.refresh_goal_markers()  # the goals are those shown: nothing to redraw
+    assert m.geom_rgba[ids[0], 3] > m.geom_rgba[ids[1], 3]
+    env.forget_goals()
+    env.refresh_goal_markers()
+    np.testing.assert_array_equal(m.geom_rgba[ids], np.broadcast_to(m.geom_rgba[ids[0]], (n, 4)))
+    env.reset_goal_markers()
+    assert np.all(m.geom_rgba[env.goal_marker_geom_ids, 3] == 0)
 
 
 def test_shaped_reward_is_between_zero_and_one_before_success() -> None:

@@ -56,7 +56,7 @@ def test_markers_set_once_follow_a_moved_item_at_the_next_step(env) -> None:
     env.sim.data.set_joint_qpos(salt.joints[0], qpos)
     env.sim.forward()
     env.forget_goals()
-    marker = env._marker_mocap_ids[env.goals().index("salt")]
+    marker = env.goal_marker_mocap_ids[env.goals().index("salt")]
     before = env.sim.data.mocap_pos[marker].copy()
     env.step(np.zeros(env.action_dim))
     assert env.sim.data.mocap_pos[marker][1] - before[1] == pytest.approx(0.05, abs=2e-3)

@@ -308,9 +308,9 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
         m = self.sim.model
         self._find_task_state(m)
         self._find_goal_markers(m)
-        self._observed_body_ids = [
-            m.body_name2id(obj.root_body) for obj in self._observed_objects().values()
-        ]
+        ids = [m.body_name2id(obj.root_body) for obj in self._observed_objects().values()]
+        self._observed_body_ids = np.array(ids, dtype=np.intp)
+        self._observed_body_ids.flags.writeable = False  # handed out by observed_body_ids
 
     def reseed(self, seed: int | np.random.Generator) -> None:
         """Restart the env's generator from ``seed`` (an int >= 0, or a Generator to use).
@@ -419,6 +419,12 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
     def object_names(self) -> tuple[str, ...]:
         """Names of the objects in ``object_pos`` (3 values each, world frame, m)."""
         return tuple(self._observed_objects())
+
+    @property
+    def observed_body_ids(self) -> NDArray[np.intp]:
+        """The body ids in ``sim.model`` of the objects in ``object_pos``, in the order of
+        :attr:`object_names` (read-only; found anew each time the model is loaded)."""
+        return self._observed_body_ids
 
     def reward(self, action: NDArray[np.float64] | None = None) -> float:
         """1.0 on success; with shaping, a staged reward below 1.0 before it.

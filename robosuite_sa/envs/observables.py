@@ -27,8 +27,8 @@ def task_observables(env: Any) -> list[Observable]:
     """``goal_pos``, ``phase_index`` and ``object_pos`` of a robosuite-sa ``env``.
 
     ``goal_pos`` is ``MAX_GOALS`` positions (zeros past the current goals), ``phase_index``
-    the phase's index, ``object_pos`` the positions of ``env._observed_objects()`` (through the
-    body ids ``env._observed_body_ids``), all world frame, in metres.
+    the phase's index, ``object_pos`` the positions of the bodies ``env.observed_body_ids`` (the
+    objects ``env.object_names``), all world frame, in metres.
     """
 
     @sensor(modality=OBJECT_MODALITY)
@@ -44,7 +44,7 @@ def task_observables(env: Any) -> list[Observable]:
 
     @sensor(modality=OBJECT_MODALITY)
     def object_pos(obs_cache: dict[str, Any]) -> NDArray[np.float64]:
-        return np.array(env.sim.data.body_xpos[env._observed_body_ids]).ravel()
+        return np.array(env.sim.data.body_xpos[env.observed_body_ids]).ravel()
 
     # One observable for all objects: robosuite updates every observable at every physics
     # substep, so one per object would cost more than the sensors themselves.

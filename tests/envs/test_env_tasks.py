@@ -57,6 +57,8 @@ def test_goal_and_phase_observables(env: Any) -> None:
     assert obs["object_pos"].shape == (3 * len(env.object_names),)
     first = env.sim.model.body_name2id(env._observed_objects()[env.object_names[0]].root_body)
     np.testing.assert_allclose(obs["object_pos"][:3], env.sim.data.body_xpos[first])
+    assert env.observed_body_ids[0] == first
+    assert len(env.observed_body_ids) == len(env.object_names)
 
 
 def test_eef_pos_is_robosuites_eef_observation(env: Any) -> None:

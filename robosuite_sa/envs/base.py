@@ -219,7 +219,7 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
     # ----------------------------------------------------------------- task state
     @property
     def _phase(self) -> str:
-        if not self._task_state_adr:  # before the first model is loaded
+        if not self.task_state_qpos:  # before the first model is loaded
             return self.PHASES[0]
         return self._task_choice("phase", self.PHASES)
 

@@ -135,14 +135,14 @@ class KitchenEnv(SharedAutonomyEnv):
     @property
     def target(self) -> str:
         """The item the task wants this episode, one of :attr:`TARGETS` (simulation state)."""
-        if not self._task_state_adr:
+        if not self.task_state_qpos:  # before the first model is loaded
             return self._drawn_target
         return self._task_choice("target", self.TARGETS)
 
     @target.setter
     def target(self, name: str) -> None:
         self._drawn_target = name
-        if self._task_state_adr:
+        if self.task_state_qpos:
             self._set_task_state("target", [self.TARGETS.index(name)])
 
     _held = task_flag("held", "The gripper holds the task's item (after the release hysteresis).")

@@ -12,6 +12,8 @@ those of a scene without them.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from types import MappingProxyType
 from typing import Any, ClassVar
 
 import numpy as np
@@ -28,7 +30,9 @@ class TaskStateMixin:
     """Reads and writes the values of :attr:`TASK_STATE` in ``self.sim`` (see the module).
 
     The env calls :meth:`_add_task_state_joints` when it builds its model and
-    :meth:`_find_task_state` when it sets up its references.
+    :meth:`_find_task_state` when it sets up its references; it and its tasks read and write
+    the values with :meth:`_task_state` and :meth:`_set_task_state`, and ask
+    :attr:`task_state_qpos` whether a model is loaded yet.
     """
 
     sim: Any
@@ -38,6 +42,12 @@ class TaskStateMixin:
     def _init_task_state(self) -> None:
         self._task_state_adr: dict[str, slice] = {}  # qpos of each TASK_STATE value
         self._task_state_vel: dict[str, slice] = {}  # and its qvel
+
+    @property
+    def task_state_qpos(self) -> Mapping[str, slice]:
+        """Where each value of :attr:`TASK_STATE` sits in ``sim.data.qpos`` (read-only); empty
+        until the first model is loaded."""
+        return MappingProxyType(self._task_state_adr)
 
     def _add_task_state_joints(self, worldbody: Any) -> None:
         """Append one body with one slide joint per value entry to ``worldbody``."""

@@ -130,6 +130,16 @@ def test_markers_switch_to_uniform_at_their_next_update_and_hide_at_reset(env: A
     assert np.all(m.geom_rgba[env.goal_marker_geom_ids, 3] == 0)
 
 
+def test_the_accessors_hand_out_nothing_that_changes_the_env(env: Any) -> None:
+    env.reset()
+    with pytest.raises(ValueError, match="read-only"):
+        env.observed_body_ids[0] = 0
+    with pytest.raises(TypeError):
+        env.task_state_qpos["phase"] = slice(0, 1)
+    env.goal_marker_geom_ids[:] = 0  # a copy
+    assert len(set(env.goal_marker_geom_ids.tolist())) == env.MAX_GOALS
+
+
 def test_shaped_reward_is_between_zero_and_one_before_success() -> None:
     shaped = make_env("Seasoning", seed=11, target="salt", reward_shaping=True)
     shaped.reset()

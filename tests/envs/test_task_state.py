@@ -96,7 +96,7 @@ def test_the_task_state_joints_move_nothing_and_are_not_moved() -> None:
     nq = env.sim.model.nq
     task = np.zeros(nq, dtype=bool)
     for name in env.TASK_STATE:
-        task[env._task_state_adr[name]] = True
+        task[env.task_state_qpos[name]] = True
     # the robot's and the objects' joints come first, as in a scene without them
     assert np.flatnonzero(task).tolist() == list(range(nq - task.sum(), nq))
     start = env.sim.get_state().flatten()

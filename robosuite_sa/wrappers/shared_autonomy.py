@@ -320,10 +320,12 @@ class SharedAutonomyWrapper(Wrapper):
         return self._camera.frame(camera, width, height, hud=hud)
 
     @property
-    def _overlay(self) -> BeliefOverlay | None:
-        """The overlay the HUD is drawn with (made at the first frame that shows it)."""
+    def overlay(self) -> BeliefOverlay | None:
+        """The overlay :meth:`render_frame` draws the HUD with: None until the first frame that
+        shows the HUD makes a default :class:`~robosuite_sa.render.BeliefOverlay`, unless one
+        is set before (e.g. to lay it out or warm it up ahead of the first frame)."""
         return self._camera.overlay
 
-    @_overlay.setter
-    def _overlay(self, overlay: BeliefOverlay | None) -> None:
+    @overlay.setter
+    def overlay(self, overlay: BeliefOverlay | None) -> None:
         self._camera.overlay = overlay

@@ -87,10 +87,10 @@ def test_the_demo_video_shows_the_arm_where_the_recorded_states_put_it(
         frame = original(self, camera, width, height, **kw)
         snaps.append(snapshot(self.env.sim))
         eef.append(self.env.eef_pos())
-        panels.append(self._overlay.layout(frame.shape, self.hud_state()).panel)
+        panels.append(self.overlay.layout(frame.shape, self.hud_state()).panel)
         huds.append(self.hud_state())
         intended.append(self.intended_goal)
-        overlays.append(self._overlay)
+        overlays.append(self.overlay)
         if not models:
             models.append(copy.copy(self.env.sim.model._model))
         return frame

@@ -77,7 +77,7 @@ from frame_reference import snapshot
 env = suite.make("Seasoning", robots="Panda", has_renderer=False,
                  has_offscreen_renderer=True, use_camera_obs=False, seed=1)
 wrapper = SharedAutonomyWrapper(env, AssistConfig.paper("communication"))
-wrapper._overlay = BeliefOverlay()  # built before the first frame
+wrapper.overlay = BeliefOverlay()  # built before the first frame
 wrapper.reset()
 {after}
 snaps, states = [], []
@@ -103,7 +103,7 @@ for i in range({n_frames}):
     if i == 1:
         {late}
     gc.collect()
-panel = wrapper._overlay.layout(frames[0].shape, wrapper.hud_state()).panel
+panel = wrapper.overlay.layout(frames[0].shape, wrapper.hud_state()).panel
 with open("subject.pkl", "wb") as f:
     pickle.dump({{"model": env.sim.model._model, "snaps": snaps, "frames": np.stack(frames),
                  "panel": (panel.x, panel.y, panel.width, panel.height)}}, f)

@@ -219,7 +219,7 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
     # ----------------------------------------------------------------- task state
     @property
     def _phase(self) -> str:
-        if not self._task_state_adr:  # before the first model is loaded
+        if not self.task_state_qpos:  # before the first model is loaded
             return self.PHASES[0]
         return self._task_choice("phase", self.PHASES)
 
@@ -308,9 +308,9 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
         m = self.sim.model
         self._find_task_state(m)
         self._find_goal_markers(m)
-        self._observed_body_ids = [
-            m.body_name2id(obj.root_body) for obj in self._observed_objects().values()
-        ]
+        ids = [m.body_name2id(obj.root_body) for obj in self._observed_objects().values()]
+        self._observed_body_ids = np.array(ids, dtype=np.intp)
+        self._observed_body_ids.flags.writeable = False  # handed out by observed_body_ids
 
     def reseed(self, seed: int | np.random.Generator) -> None:
         """Restart the env's generator from ``seed`` (an int >= 0, or a Generator to use).
@@ -348,18 +348,16 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
         self.sim.forward()
         self._phase = self.PHASES[0]
         self._phase = self._phase_from_state()
-        self._markers_shown = False
-        self._marker_belief = None
-        self._update_markers()
+        self.reset_goal_markers()
 
     def _reset_task_state(self) -> None:
         """Clear per-episode latches (grasp hysteresis, visited targets)."""
 
     def _pre_action(self, action: NDArray[np.float64], policy_step: bool = False) -> None:
-        # Markers follow moving goals; skip when they already show these very goals (goals()
-        # is cached per instant; the shared-autonomy wrapper sets markers after every step).
-        if policy_step and self._markers_shown and self.goals() is not self._markers_goals:
-            self._update_markers()
+        # Markers follow moving goals (the shared-autonomy wrapper also sets them after every
+        # step; then they already show these goals and this costs nothing).
+        if policy_step:
+            self.refresh_goal_markers()
         super()._pre_action(action, policy_step)
 
     def _post_action(self, action: NDArray[np.float64]) -> tuple[float, bool, dict[str, Any]]:
@@ -373,9 +371,8 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
         if new_phase != self._phase:
             logger.debug("%s: phase %s -> %s", type(self).__name__, self._phase, new_phase)
             self._phase = new_phase
-            if self._markers_shown and self._marker_belief is not None:
-                # A new phase brings a new goal set; the old belief does not describe it.
-                self._marker_belief = np.full(len(self.goals()), 1.0 / len(self.goals()))
+            # A new phase brings a new goal set; the old belief does not describe it.
+            self.make_goal_markers_uniform()
         reward, done, info = super()._post_action(action)
         info["task_phase"] = self._phase
         info["success"] = self.succeeded
@@ -422,6 +419,12 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
     def object_names(self) -> tuple[str, ...]:
         """Names of the objects in ``object_pos`` (3 values each, world frame, m)."""
         return tuple(self._observed_objects())
+
+    @property
+    def observed_body_ids(self) -> NDArray[np.intp]:
+        """The body ids in ``sim.model`` of the objects in ``object_pos``, in the order of
+        :attr:`object_names` (read-only; found anew each time the model is loaded)."""
+        return self._observed_body_ids
 
     def reward(self, action: NDArray[np.float64] | None = None) -> float:
         """1.0 on success; with shaping, a staged reward below 1.0 before it.

@@ -10,8 +10,9 @@ One model serves every mode; only what it perceives changes. Each control step
    HudState`: the displayed belief per goal). It acts on the snapshot of ``d = round(
    reaction_delay_s * control_freq)`` steps ago.
 2. **Plan.** The waypoint and gripper logic of :class:`~robosuite_sa.envs.oracle.Oracle`
-   (rise, travel, descend, close; carry, lower, open), run on the delayed snapshot, gives the
-   next waypoint ``p`` and the gripper button.
+   (rise, travel, descend, close; carry, lower, open), as a person follows it
+   (:mod:`robosuite_sa.operators.planner`), run on the delayed snapshot, gives the next
+   waypoint ``p`` and the gripper button.
 3. **Decide** (:mod:`robosuite_sa.operators.model`): within ``take_over_distance`` of its
    goal the operator steers itself (``take_over``); with the interface shown it ``release``s
    when the displayed top goal is its own with belief >= ``release_threshold`` and
@@ -44,7 +45,6 @@ from numpy.typing import NDArray
 
 from robosuite_sa.assist.goals import GoalSet
 from robosuite_sa.devices.sticks import DEFAULT_DEADZONE, PANDA_SPEED, saturate, scaled_deadzone
-from robosuite_sa.envs.oracle import Oracle
 from robosuite_sa.operators.model import (
     Decision,
     OperatorParams,
@@ -54,34 +54,16 @@ from robosuite_sa.operators.model import (
     stalled,
     thumb_to_stick,
 )
+from robosuite_sa.operators.planner import OperatorPlanner
 from robosuite_sa.render import HudState
 
 __all__ = ["SimulatedOperator"]
 
 logger = logging.getLogger(__name__)
 
-#: Height (m) above a grasp point from which the operator descends: higher than the oracle's
-#: 0.08, since assistance pulling toward the grasp point makes the arm sag below the hover.
-PLAN_HOVER = 0.12
-#: m sideways from the grasp point beyond which the operator, descending, stops going lower
-#: and centres over the item first.
-DESCEND_XY = 0.01
-#: A standing item (grasp point more than TALL_ITEM m above the table) is grasped once the
-#: gripper is within CLOSE_ABOVE m above its grasp point: the Panda's hand meets a shaker's
-#: top about 1.5 cm above its middle.
-TALL_ITEM = 0.03
-CLOSE_ABOVE = 0.025
-#: m sideways from the grasp point within which the operator presses "close".
-GRASP_TOLERANCE = 0.012
-#: m sideways from the place within which the operator presses "open" to put an item down.
-PLACE_TOLERANCE = 0.015
 #: Plan steps done carefully (descending onto an item, lowering it) at FINE_EFFORT x effort.
 FINE_MODES = ("descend", "close", "lower", "release")
 FINE_EFFORT = 0.5
-#: m from the grasp point within which the operator descends onto it directly.
-DIRECT_APPROACH = 0.05
-#: m sideways from a waypoint within which the operator heads straight for it.
-DIRECT_RADIUS = 0.05
 #: Grasping: between SAFE_XY_LOW and SAFE_XY_HIGH m sideways of the item and lower than
 #: SAFE_HEIGHT above its grasp point, the gripper could knock the item over: a person steers.
 SAFE_XY_LOW = 0.015
@@ -106,7 +88,7 @@ class _Snapshot:
 
 
 class _Percept:
-    """The env as the operator saw it ``d`` steps ago: what :class:`Oracle` reads, delayed."""
+    """The env as the operator saw it ``d`` steps ago: what the planner reads, delayed."""
 
     def __init__(self, env: Any, snap: _Snapshot) -> None:
         self._env = env
@@ -142,82 +124,6 @@ class _Percept:
     def place_surface(self, place: str) -> NDArray[np.float64]:
         ps = self.snap.place_surface
         return ps.copy() if ps is not None else self.snap.eef.copy()
-
-
-class _Planner(Oracle):
-    """The oracle's waypoint logic, remembering the waypoint and button it chose.
-
-    A person closes or opens the gripper only once they see it in place: the oracle's switch
-    to ``close`` waits until the gripper is within :data:`GRASP_TOLERANCE` of the grasp point
-    sideways, and to ``release`` until the item is within :data:`PLACE_TOLERANCE` of the place
-    (assistance pulling toward another goal can hold the arm off while it descends).
-    """
-
-    last_target: NDArray[np.float64]
-    last_grip: float
-
-    def _reach(self, eef: NDArray[np.float64], goal: NDArray[np.float64], grasp: bool) -> NDArray:
-        # Brought next to the grasp point (by the robot, say), a person goes straight for it
-        # instead of rising to the hover point first: rising would move away from the goal.
-        dist = float(np.linalg.norm(eef - goal))
-        xy = float(np.linalg.norm(eef[:2] - goal[:2]))
-        if self._mode == "travel" and dist < DIRECT_APPROACH and eef[2] > goal[2] - 0.005:
-            if xy < GRASP_TOLERANCE:
-                self._switch("descend")
-        tall = goal[2] - self.env.table_offset[2] > TALL_ITEM
-        if self._mode == "descend" and grasp and tall and xy < GRASP_TOLERANCE:
-            if eef[2] - goal[2] < CLOSE_ABOVE:
-                # The fingers already span a standing item's middle: close before the hand
-                # comes down on its top (pressing on a shaker's rim tips it).
-                Oracle._switch(self, "close")
-                return goal
-        if self._mode == "descend" and grasp:
-            # Blocked just short of the grasp point (fingers on the item): close there.
-            self._best = min(getattr(self, "_best", dist), dist)
-            self._best_hist = [*getattr(self, "_best_hist", []), self._best][-12:]
-            stuck = len(self._best_hist) == 12 and self._best_hist[0] - self._best < 0.002
-            if stuck and dist < 0.035 and xy < GRASP_TOLERANCE:
-                Oracle._switch(self, "close")
-                self._best_hist = []
-                return goal
-        else:
-            self._best_hist = []
-            self._best = dist
-        target = super()._reach(eef, goal, grasp)
-        if self._mode == "descend" and xy > DESCEND_XY and eef[2] > goal[2] + 0.01:
-            # Off-centre on the way down: a person stops going lower and centres first
-            # (coming down 2-3 cm off, the fingers hit the item's side and tip it).
-            return np.array([goal[0], goal[1], eef[2]])
-        return target
-
-    @staticmethod
-    def _via_height(
-        eef: NDArray[np.float64], target: NDArray[np.float64], z: float
-    ) -> NDArray[np.float64]:
-        """As the oracle's, but straight to a waypoint already within DIRECT_RADIUS sideways."""
-        if float(np.linalg.norm(eef[:2] - target[:2])) < DIRECT_RADIUS:
-            return target
-        return Oracle._via_height(eef, target, z)
-
-    def _switch(self, mode: str) -> None:
-        env = self.env
-        if mode == "close":
-            goal = env.goals().position(env.intended_goal)
-            if float(np.linalg.norm(env.eef_pos()[:2] - goal[:2])) > GRASP_TOLERANCE:
-                super()._switch("travel")  # off to one side: back up and come down again
-                return
-        if mode == "release" and env.target is not None:
-            off = env.grasp_point(env.target)[:2] - env.place_surface(env.intended_goal)[:2]
-            if float(np.linalg.norm(off)) > PLACE_TOLERANCE:
-                return
-        super()._switch(mode)
-
-    def _action(
-        self, eef: NDArray[np.float64], target: NDArray[np.float64], grip: float
-    ) -> NDArray[np.float64]:
-        self.last_target = np.asarray(target, dtype=np.float64).copy()
-        self.last_grip = float(grip)
-        return super()._action(eef, target, grip)
 
 
 class SimulatedOperator:
@@ -261,7 +167,7 @@ class SimulatedOperator:
             maxlen=self.delay_steps + self.window_steps + 1
         )
         self._percept: _Percept | None = None
-        self._planner: _Planner | None = None
+        self._planner: OperatorPlanner | None = None
         self._thumb = np.zeros(3)
         self.last_decision: Decision = "steer"
         self.decisions: Counter[str] = Counter()
@@ -274,7 +180,7 @@ class SimulatedOperator:
         snap = self._snapshot(None)
         self._buffer.append(snap)
         self._percept = _Percept(self.env, snap)
-        self._planner = _Planner(self._percept, hover=PLAN_HOVER)
+        self._planner = OperatorPlanner(self._percept)
         self._thumb = np.zeros(3)
         self.last_decision = "steer"
         self.decisions = Counter()
@@ -293,8 +199,9 @@ class SimulatedOperator:
         seen = self._seen(self.delay_steps)
         self._percept.snap = seen
         self._percept.target = getattr(self.env, "target", None)
-        plan = self._planner.act()
-        waypoint, grip = self._planner.last_target, self._planner.last_grip
+        waypoint, grip = self._planner.plan()
+        # The plan's orientation correction: the operator's second stick.
+        rotation = self._planner.action(waypoint, grip)[3:6]
 
         decision = self._decide(seen)
         self.last_decision = decision
@@ -306,7 +213,7 @@ class SimulatedOperator:
         else:
             push = (waypoint - seen.eef) / self.params.slow_radius
             effort = self.params.effort
-            if self._planner._mode in FINE_MODES:
+            if self._planner.mode in FINE_MODES:
                 effort *= FINE_EFFORT  # the careful part: slower, so the noise moves less
             m = min(effort, float(np.linalg.norm(push)))
             if decision == "intervene":
@@ -317,7 +224,7 @@ class SimulatedOperator:
             raw = thumb_to_stick(intended, self.deadzone, self.params.deadzone_compensation)
             self._thumb += self._lag * (raw - self._thumb)
             action[:3] = scaled_deadzone(saturate(self._thumb), self.deadzone)
-        action[3:6] = scaled_deadzone(saturate(plan[3:6]), self.deadzone)
+        action[3:6] = scaled_deadzone(saturate(rotation), self.deadzone)
         action[-1] = 1.0 if grip > 0 else -1.0
         self._pushed.append(action[:3].copy())
         return action

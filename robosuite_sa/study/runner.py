@@ -38,6 +38,7 @@ __all__ = [
     "build_episodes",
     "condition_key",
     "participant_params",
+    "participant_seed",
     "run_studies",
     "run_study",
     "study_preset",
@@ -128,6 +129,27 @@ def _check_participants_fixed(spec: StudySpec) -> None:
         ParticipantDistribution(fixed=tuple(pinned))  # unknown field names fail here
 
 
+def participant_seed(seed: int, p: int, *stream: int) -> np.random.SeedSequence:
+    """The seeds of participant ``p``'s ``stream`` under the master ``seed``.
+
+    ``SeedSequence(seed, spawn_key=(p, *stream))``: every random number of a study comes from
+    one of these, each stream named by the entries after ``p``:
+
+    - ``(0,)``: the participant's parameters (:func:`participant_params`);
+    - ``(1,)``: their order of conditions (:func:`build_episodes`);
+    - ``(2, condition_key(label))``: a condition's env and operator seeds, the same in every
+      mode (:func:`build_episodes`);
+    - ``(3, condition_key(task), k)``: a session's practice trials
+      (:data:`robosuite_sa.session.design.PRACTICE_KEY`).
+
+    Never change this recipe, its streams or their numbers: every study, sweep and session
+    already run drew its participants, orders and placements from it, so a change gives the
+    same seed other episodes. Committed results would no longer reproduce, and ``--resume``
+    would refuse every journal written before (its episodes' seeds differ).
+    """
+    return np.random.SeedSequence(seed, spawn_key=(p, *stream))
+
+
 def participant_params(spec: StudySpec, p: int) -> OperatorParams:
     """Participant ``p``'s parameters.
 
@@ -136,7 +158,7 @@ def participant_params(spec: StudySpec, p: int) -> OperatorParams:
     and the others drawn as they would be for participant ``p`` (the draws keep their order,
     and the slow radius its stability floor under the pinned delay and thumb lag).
     """
-    rng = np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(p, 0)))
+    rng = np.random.default_rng(participant_seed(spec.seed, p, 0))
     if not spec.participants_fixed:
         return spec.distribution.sample(rng)
     pinned = {**dict(spec.distribution.fixed), **dict(spec.participants_fixed[p])}
@@ -229,13 +251,11 @@ def build_episodes(spec: StudySpec) -> list[EpisodeSpec]:
     cells = [(c, m) for c in range(len(spec.conditions)) for m in spec.modes]
     for p in range(spec.participants):
         params = participant_params(spec, p)
-        order_rng = np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(p, 1)))
-        order = order_rng.permutation(len(cells))
+        order = np.random.default_rng(participant_seed(spec.seed, p, 1)).permutation(len(cells))
         position = {int(cell): i for i, cell in enumerate(order)}
         for idx, (c, mode) in enumerate(cells):
             cond = spec.conditions[c]
-            key = (p, 2, condition_key(cond.label))
-            seeds = np.random.SeedSequence(spec.seed, spawn_key=key).generate_state(2)
+            seeds = participant_seed(spec.seed, p, 2, condition_key(cond.label)).generate_state(2)
             episodes.append(
                 EpisodeSpec(
                     participant=p,

@@ -125,3 +125,31 @@ def test_seeds_are_keyed_by_the_condition_not_its_position() -> None:
         subset = seeds(study_preset("study2", participants=3, tasks=[task], modes=["aligned"]))
         assert subset and all(full[k] == v for k, v in subset.items())
     assert len({v[0] for k, v in full.items() if k[0] == 0}) == 3  # one env seed per task
+
+
+def test_every_participant_seed_follows_the_one_recipe_that_old_results_were_drawn_with() -> None:
+    # participant_params and build_episodes both draw from participant_seed; the recipe is
+    # spelled out here by hand, so that a change to it (which would make every committed
+    # result and journal irreproducible) fails
+    import numpy as np
+
+    from robosuite_sa.study.runner import condition_key, participant_params, participant_seed
+
+    def by_hand(seed: int, *key: int) -> np.random.SeedSequence:
+        return np.random.SeedSequence(seed, spawn_key=key)
+
+    spec = study_preset("study2", participants=2, seed=5)
+    episodes = build_episodes(spec)
+    cells = len(spec.conditions) * len(spec.modes)
+    for p in range(2):
+        assert participant_seed(5, p, 1).generate_state(4).tolist() == (
+            by_hand(5, p, 1).generate_state(4).tolist()
+        )
+        drawn = spec.distribution.sample(np.random.default_rng(by_hand(5, p, 0)))
+        mine = [e for e in episodes if e.participant == p]
+        assert participant_params(spec, p) == drawn and {e.params for e in mine} == {drawn}
+        order = np.random.default_rng(by_hand(5, p, 1)).permutation(cells)
+        assert [mine[int(i)].order for i in order] == list(range(cells))
+        for e in mine:
+            seeds = by_hand(5, p, 2, condition_key(e.condition)).generate_state(2)
+            assert (e.env_seed, e.operator_seed) == (int(seeds[0]), int(seeds[1]))

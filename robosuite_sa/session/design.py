@@ -29,7 +29,13 @@ import numpy as np
 
 from robosuite_sa.errors import InvalidConfig
 from robosuite_sa.study.episode import EpisodeSpec
-from robosuite_sa.study.runner import StudySpec, build_episodes, condition_key, study_preset
+from robosuite_sa.study.runner import (
+    StudySpec,
+    build_episodes,
+    condition_key,
+    participant_seed,
+    study_preset,
+)
 
 __all__ = [
     "PRACTICE_KEY",
@@ -250,8 +256,8 @@ def _practice_spec(
     """Practice ``k`` of ``before``'s task: the task's own placements (random ReachCube
     layout), seeds of its own (from the simulated participant ``index``), in ``mode`` (None:
     ``before``'s)."""
-    key = (index, PRACTICE_KEY, condition_key(before.task), k)
-    seeds = np.random.SeedSequence(spec.seed, spawn_key=key).generate_state(2)
+    stream = (PRACTICE_KEY, condition_key(before.task), k)
+    seeds = participant_seed(spec.seed, index, *stream).generate_state(2)
     return replace(
         before,
         condition=before.task,

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import itertools
+import zlib
 from collections import Counter
 
+import numpy as np
 import pytest
 
 from robosuite_sa.errors import InvalidConfig
@@ -70,6 +72,12 @@ def test_a_practice_trial_in_teleop_precedes_each_task_on_seeds_no_trial_uses() 
     assert sum(t.practice for t in design.trials) == 2
     seeds = [t.spec.env_seed for t in design.trials]
     assert len(set(seeds)) == len({(t.spec.condition, t.practice) for t in design.trials})
+    # the practice's seeds by hand (simulated participant 2's stream 3, practice 0): a change
+    # of the recipe would give every recorded session's practice other placements
+    for t in (t for t in design.trials if t.practice):
+        key = (2, 3, zlib.crc32(t.spec.task.encode("utf-8")), 0)
+        seeds = np.random.SeedSequence(0, spawn_key=key).generate_state(2).tolist()
+        assert [t.spec.env_seed, t.spec.operator_seed] == seeds
 
 
 @pytest.mark.parametrize("bad", [0, -1, 1.5, True, "3"])

@@ -402,7 +402,7 @@ def _grid(spec: Sequence[str]) -> dict[str, list[float]]:
 
 def _specs(args: argparse.Namespace) -> list:
     """The studies the run consists of (a sweep: one per cell), checked."""
-    from robosuite_sa.study.runner import Condition, StudySpec, build_episodes, study_preset
+    from robosuite_sa.study.runner import build_episodes, study_preset
 
     if args.study != "sweep":
         spec = study_preset(
@@ -417,30 +417,38 @@ def _specs(args: argparse.Namespace) -> list:
         )
         build_episodes(spec)  # draws every participant: a bad parameter fails here
         return [spec]
+    from robosuite_sa.study.sweep import sweep_specs
+
+    specs = sweep_specs(
+        _grid(args.grid),
+        **_sweep_options(args),
+        seed=args.seed,
+        horizon=args.horizon,
+        preset=args.preset,
+    )
+    for spec in specs:
+        build_episodes(spec)  # draws every participant: a pinned value out of range fails here
+    return specs
+
+
+def _sweep_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The sweep's participants, tasks (their names matched) and modes, where given; those not
+    given are left out, so that :func:`~robosuite_sa.study.sweep.sweep_specs` gives its
+    defaults.
+
+    Raises:
+        UnknownName: a task that does not exist.
+    """
     from robosuite_sa.envs import TASKS
 
-    tasks = [resolve_task(t, TASKS) for t in (args.tasks or ["Utensil"])]
-    specs = []
-    # the same cells as run_sweep builds; only checked here
-    import itertools
-
-    from robosuite_sa.operators.model import ParticipantDistribution
-
-    grid = _grid(args.grid)
-    for values in itertools.product(*grid.values()):
-        spec = StudySpec(
-            name="check",
-            conditions=tuple(Condition(t, t) for t in tasks),
-            modes=tuple(args.modes or ("communication", "aligned")),
-            participants=args.participants or 4,
-            seed=args.seed,
-            horizon=args.horizon,
-            preset=args.preset,
-            distribution=ParticipantDistribution.with_fixed(**dict(zip(grid, values, strict=True))),
-        )
-        build_episodes(spec)
-        specs.append(spec)
-    return specs
+    options: dict[str, Any] = {}
+    if args.participants:
+        options["participants"] = args.participants
+    if args.tasks:
+        options["tasks"] = [resolve_task(t, TASKS) for t in args.tasks]
+    if args.modes:
+        options["modes"] = args.modes
+    return options
 
 
 def _fit_spec_options(args: argparse.Namespace) -> dict:
@@ -598,7 +606,7 @@ def _run(args: argparse.Namespace, executor: Executor, journal: StudyJournal) ->
             lambda staging: run_sweep(
                 _grid(args.grid),
                 out=staging,
-                participants=args.participants or 4,
+                participants=args.specs[0].participants,
                 tasks=[c.task for c in args.specs[0].conditions],
                 modes=list(args.specs[0].modes),
                 seed=args.seed,

@@ -26,21 +26,36 @@ from robosuite_sa.study.provenance import environment
 from robosuite_sa.study.runner import Condition, StudyResult, StudySpec, run_studies
 from robosuite_sa.study.stats import paired_ttest
 
-__all__ = ["DEFAULT_GRID", "plot_sweep", "plot_sweep_line", "run_sweep"]
+__all__ = [
+    "DEFAULT_GRID",
+    "DEFAULT_MODES",
+    "DEFAULT_PARTICIPANTS",
+    "DEFAULT_TASKS",
+    "plot_sweep",
+    "plot_sweep_line",
+    "run_sweep",
+    "sweep_specs",
+]
 
+# The sweep's defaults, here only: run_sweep, sweep_specs and robosuite-sa-study's options all
+# read them from these names.
 DEFAULT_GRID: dict[str, tuple[float, ...]] = {
     "release_threshold": (0.4, 0.6, 0.8),
     "rationality": (5.0, 20.0, 80.0),
 }
+DEFAULT_PARTICIPANTS = 4
+DEFAULT_TASKS: tuple[str, ...] = ("Utensil",)
+#: The first mode is the reference, the last the one compared with it (and with every other).
+DEFAULT_MODES: tuple[str, ...] = ("communication", "aligned")
 
 
 def run_sweep(
     grid: dict[str, Sequence[float]],
     *,
     out: Path,
-    participants: int = 4,
-    tasks: Sequence[str] = ("Utensil",),
-    modes: Sequence[str] = ("communication", "aligned"),
+    participants: int = DEFAULT_PARTICIPANTS,
+    tasks: Sequence[str] = DEFAULT_TASKS,
+    modes: Sequence[str] = DEFAULT_MODES,
     seed: int = 0,
     horizon: int = 1000,
     preset: str = "paper",
@@ -51,25 +66,22 @@ def run_sweep(
 ) -> dict[str, Path]:
     """Run the grid, write ``sweep.csv``, ``sweep.json``, ``sweep.png`` and ``sweep.md``.
 
-    Every cell's episodes go through one executor (``executor``, default a local pool of
-    ``workers``), so a cluster runs the whole grid at once; with a ``journal`` each finished
-    episode is on disk as it ends and a resumed sweep skips them.
+    The cells are the studies of :func:`sweep_specs`. Every cell's episodes go through one
+    executor (``executor``, default a local pool of ``workers``), so a cluster runs the whole
+    grid at once; with a ``journal`` each finished episode is on disk as it ends and a resumed
+    sweep skips them.
     """
     out.mkdir(parents=True, exist_ok=True)
     names = list(grid)
-    specs = [
-        StudySpec(
-            name="sweep " + ", ".join(f"{k}={v:g}" for k, v in fixed.items()),
-            conditions=tuple(Condition(t, t) for t in tasks),
-            modes=tuple(modes),
-            participants=participants,
-            seed=seed,
-            horizon=horizon,
-            preset=preset,
-            distribution=ParticipantDistribution.with_fixed(**fixed),
-        )
-        for fixed in _cells(grid)
-    ]
+    specs = sweep_specs(
+        grid,
+        participants=participants,
+        tasks=tasks,
+        modes=modes,
+        seed=seed,
+        horizon=horizon,
+        preset=preset,
+    )
     results = run_studies(
         specs, workers=workers, progress=progress, executor=executor, journal=journal
     )
@@ -97,6 +109,44 @@ def run_sweep(
     paths["md"] = out / "sweep.md"
     paths["md"].write_text(_markdown(cells, names, participants, tasks, modes))
     return paths
+
+
+def sweep_specs(
+    grid: dict[str, Sequence[float]],
+    *,
+    participants: int = DEFAULT_PARTICIPANTS,
+    tasks: Sequence[str] = DEFAULT_TASKS,
+    modes: Sequence[str] = DEFAULT_MODES,
+    seed: int = 0,
+    horizon: int = 1000,
+    preset: str = "paper",
+) -> list[StudySpec]:
+    """The sweep's studies, one per cell of ``grid``, in the grid's order.
+
+    Cell ``{field: value, ...}`` is a study named ``sweep field=value, ...`` (the name keys its
+    episodes in the journal, so a resumed sweep finds them), whose participants have those
+    fields pinned and the others drawn as usual. ``robosuite-sa-study sweep`` checks these
+    specs and :func:`run_sweep` runs them: one definition, so what is checked is what runs.
+
+    Raises:
+        InvalidConfig: a count or the seed out of range, a mode given twice, or a field of
+            ``grid`` that no operator parameter has (its values are checked as the
+            participants are drawn: :func:`~robosuite_sa.study.runner.build_episodes`).
+        UnknownName: an unknown mode.
+    """
+    return [
+        StudySpec(
+            name="sweep " + ", ".join(f"{k}={v:g}" for k, v in fixed.items()),
+            conditions=tuple(Condition(t, t) for t in tasks),
+            modes=tuple(modes),
+            participants=participants,
+            seed=seed,
+            horizon=horizon,
+            preset=preset,
+            distribution=ParticipantDistribution.with_fixed(**fixed),
+        )
+        for fixed in _cells(grid)
+    ]
 
 
 def _cells(grid: dict[str, Sequence[float]]) -> list[dict[str, float]]:

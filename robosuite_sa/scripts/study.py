@@ -64,14 +64,32 @@ _RUN_OPTIONS = ("study", "participants", "tasks", "modes", "seed", "horizon", "p
 
 def _parser() -> argparse.ArgumentParser:
     from robosuite_sa.study.executor import EXECUTORS
+    from robosuite_sa.study.sweep import DEFAULT_MODES, DEFAULT_PARTICIPANTS, DEFAULT_TASKS
 
     parser = argparse.ArgumentParser(prog="robosuite-sa-study", description=__doc__.split("\n")[0])
     parser.add_argument(
         "study", nargs="?", choices=("study1", "study2", "sweep"), help="what to run"
     )
-    parser.add_argument("--participants", type=int, default=None, help="simulated participants")
-    parser.add_argument("--tasks", nargs="+", default=None, help="task names (or ReachCube/1)")
-    parser.add_argument("--modes", nargs="+", default=None, help=f"of {', '.join(MODES)}")
+    # the sweep's defaults named from where they are defined, so the help cannot drift from them
+    parser.add_argument(
+        "--participants",
+        type=int,
+        default=None,
+        help=f"simulated participants (default: the study's; the sweep's {DEFAULT_PARTICIPANTS})",
+    )
+    sweep_tasks, sweep_modes = " ".join(DEFAULT_TASKS), " ".join(DEFAULT_MODES)
+    parser.add_argument(
+        "--tasks",
+        nargs="+",
+        default=None,
+        help=f"task names (or ReachCube/1; default: the study's; the sweep's {sweep_tasks})",
+    )
+    parser.add_argument(
+        "--modes",
+        nargs="+",
+        default=None,
+        help=f"of {', '.join(MODES)} (default: the study's; the sweep's {sweep_modes})",
+    )
     parser.add_argument("--seed", type=int, default=None, help="master seed (default 0)")
     parser.add_argument("--out", type=path_argument, default=None, help="output directory")
     parser.add_argument(
@@ -98,7 +116,9 @@ def _parser() -> argparse.ArgumentParser:
         nargs="+",
         default=None,
         metavar="FIELD=V1,V2,...",
-        help="sweep: two operator parameters and their values",
+        help="sweep: two operator parameters and their values (default "
+        + " ".join(_default_grid())
+        + ")",
     )
     _add_fit_arguments(parser)
     return parser
@@ -354,10 +374,9 @@ def _grid_strings(where: _Where, spec: Sequence[str] | None) -> list[str]:
     from dataclasses import fields
 
     from robosuite_sa.operators.model import OperatorParams
-    from robosuite_sa.study.sweep import DEFAULT_GRID
 
     if not spec:
-        return [f"{k}={','.join(f'{v:g}' for v in vs)}" for k, vs in DEFAULT_GRID.items()]
+        return _default_grid()
     allowed = sorted(f.name for f in fields(OperatorParams))
     grid = where("grid")
     seen: set[str] = set()
@@ -389,6 +408,13 @@ def _grid_strings(where: _Where, spec: Sequence[str] | None) -> list[str]:
             except InvalidConfig as exc:
                 where.error(f"{grid} {item!r}: {exc}")
     return list(spec)
+
+
+def _default_grid() -> list[str]:
+    """The sweep's default grid as ``--grid`` strings."""
+    from robosuite_sa.study.sweep import DEFAULT_GRID
+
+    return [f"{k}={','.join(f'{v:g}' for v in vs)}" for k, vs in DEFAULT_GRID.items()]
 
 
 def _grid(spec: Sequence[str]) -> dict[str, list[float]]:

@@ -24,7 +24,6 @@ from robosuite_sa.study.executor import Executor
 from robosuite_sa.study.journal import StudyJournal
 from robosuite_sa.study.provenance import environment
 from robosuite_sa.study.runner import Condition, StudyResult, StudySpec, run_studies
-from robosuite_sa.study.stats import paired_ttest
 
 __all__ = [
     "DEFAULT_GRID",
@@ -37,8 +36,8 @@ __all__ = [
     "sweep_specs",
 ]
 
-# The sweep's defaults, here only: run_sweep, sweep_specs and robosuite-sa-study's options all
-# read them from these names.
+# The sweep's defaults, here only: run_sweep, sweep_specs and robosuite-sa-study's options and
+# their help text all read them from these names.
 DEFAULT_GRID: dict[str, tuple[float, ...]] = {
     "release_threshold": (0.4, 0.6, 0.8),
     "rationality": (5.0, 20.0, 80.0),
@@ -162,6 +161,10 @@ def _cell(result: StudyResult, modes: Sequence[str], names: Sequence[str]) -> di
     """One cell's figures: its pinned values (in the grid's order ``names``), the paired test
     of the last mode against the first on total inputs, both modes' success rates, and every
     mode's success and inputs."""
+    # scipy.stats (about 0.6 s) on first use: robosuite-sa-study's parser reads this module's
+    # defaults, and its help and option errors need no statistics
+    from robosuite_sa.study.stats import paired_ttest
+
     pinned = dict(result.spec.distribution.fixed)  # sorted by name there
     fixed = {n: pinned[n] for n in names}
     first, last = modes[0], modes[-1]

@@ -70,3 +70,13 @@ def test_the_command_runs_the_specs_it_checked(
     with pytest.raises(_Ran):
         study._run(args, executor=None, journal=None)
     assert ran == args.specs
+
+
+def test_the_help_names_the_sweeps_defaults(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit):
+        study.parse_args(["--help"])
+    help_text = " ".join(capsys.readouterr().out.split())  # argparse wraps the lines
+    assert f"the sweep's {DEFAULT_PARTICIPANTS})" in help_text
+    assert f"the sweep's {' '.join(DEFAULT_TASKS)})" in help_text
+    assert f"the sweep's {' '.join(DEFAULT_MODES)})" in help_text
+    assert "(default release_threshold=0.4,0.6,0.8 rationality=5,20,80)" in help_text

@@ -64,14 +64,32 @@ _RUN_OPTIONS = ("study", "participants", "tasks", "modes", "seed", "horizon", "p
 
 def _parser() -> argparse.ArgumentParser:
     from robosuite_sa.study.executor import EXECUTORS
+    from robosuite_sa.study.sweep import DEFAULT_MODES, DEFAULT_PARTICIPANTS, DEFAULT_TASKS
 
     parser = argparse.ArgumentParser(prog="robosuite-sa-study", description=__doc__.split("\n")[0])
     parser.add_argument(
         "study", nargs="?", choices=("study1", "study2", "sweep"), help="what to run"
     )
-    parser.add_argument("--participants", type=int, default=None, help="simulated participants")
-    parser.add_argument("--tasks", nargs="+", default=None, help="task names (or ReachCube/1)")
-    parser.add_argument("--modes", nargs="+", default=None, help=f"of {', '.join(MODES)}")
+    # the sweep's defaults named from where they are defined, so the help cannot drift from them
+    parser.add_argument(
+        "--participants",
+        type=int,
+        default=None,
+        help=f"simulated participants (default: the study's; the sweep's {DEFAULT_PARTICIPANTS})",
+    )
+    sweep_tasks, sweep_modes = " ".join(DEFAULT_TASKS), " ".join(DEFAULT_MODES)
+    parser.add_argument(
+        "--tasks",
+        nargs="+",
+        default=None,
+        help=f"task names (or ReachCube/1; default: the study's; the sweep's {sweep_tasks})",
+    )
+    parser.add_argument(
+        "--modes",
+        nargs="+",
+        default=None,
+        help=f"of {', '.join(MODES)} (default: the study's; the sweep's {sweep_modes})",
+    )
     parser.add_argument("--seed", type=int, default=None, help="master seed (default 0)")
     parser.add_argument("--out", type=path_argument, default=None, help="output directory")
     parser.add_argument(
@@ -98,7 +116,9 @@ def _parser() -> argparse.ArgumentParser:
         nargs="+",
         default=None,
         metavar="FIELD=V1,V2,...",
-        help="sweep: two operator parameters and their values",
+        help="sweep: two operator parameters and their values (default "
+        + " ".join(_default_grid())
+        + ")",
     )
     _add_fit_arguments(parser)
     return parser
@@ -354,10 +374,9 @@ def _grid_strings(where: _Where, spec: Sequence[str] | None) -> list[str]:
     from dataclasses import fields
 
     from robosuite_sa.operators.model import OperatorParams
-    from robosuite_sa.study.sweep import DEFAULT_GRID
 
     if not spec:
-        return [f"{k}={','.join(f'{v:g}' for v in vs)}" for k, vs in DEFAULT_GRID.items()]
+        return _default_grid()
     allowed = sorted(f.name for f in fields(OperatorParams))
     grid = where("grid")
     seen: set[str] = set()
@@ -391,6 +410,13 @@ def _grid_strings(where: _Where, spec: Sequence[str] | None) -> list[str]:
     return list(spec)
 
 
+def _default_grid() -> list[str]:
+    """The sweep's default grid as ``--grid`` strings."""
+    from robosuite_sa.study.sweep import DEFAULT_GRID
+
+    return [f"{k}={','.join(f'{v:g}' for v in vs)}" for k, vs in DEFAULT_GRID.items()]
+
+
 def _grid(spec: Sequence[str]) -> dict[str, list[float]]:
     """The checked ``--grid`` strings as ``{field: values}``."""
     grid: dict[str, list[float]] = {}
@@ -402,7 +428,7 @@ def _grid(spec: Sequence[str]) -> dict[str, list[float]]:
 
 def _specs(args: argparse.Namespace) -> list:
     """The studies the run consists of (a sweep: one per cell), checked."""
-    from robosuite_sa.study.runner import Condition, StudySpec, build_episodes, study_preset
+    from robosuite_sa.study.runner import build_episodes, study_preset
 
     if args.study != "sweep":
         spec = study_preset(
@@ -417,30 +443,38 @@ def _specs(args: argparse.Namespace) -> list:
         )
         build_episodes(spec)  # draws every participant: a bad parameter fails here
         return [spec]
+    from robosuite_sa.study.sweep import sweep_specs
+
+    specs = sweep_specs(
+        _grid(args.grid),
+        **_sweep_options(args),
+        seed=args.seed,
+        horizon=args.horizon,
+        preset=args.preset,
+    )
+    for spec in specs:
+        build_episodes(spec)  # draws every participant: a pinned value out of range fails here
+    return specs
+
+
+def _sweep_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The sweep's participants, tasks (their names matched) and modes, where given; those not
+    given are left out, so that :func:`~robosuite_sa.study.sweep.sweep_specs` gives its
+    defaults.
+
+    Raises:
+        UnknownName: a task that does not exist.
+    """
     from robosuite_sa.envs import TASKS
 
-    tasks = [resolve_task(t, TASKS) for t in (args.tasks or ["Utensil"])]
-    specs = []
-    # the same cells as run_sweep builds; only checked here
-    import itertools
-
-    from robosuite_sa.operators.model import ParticipantDistribution
-
-    grid = _grid(args.grid)
-    for values in itertools.product(*grid.values()):
-        spec = StudySpec(
-            name="check",
-            conditions=tuple(Condition(t, t) for t in tasks),
-            modes=tuple(args.modes or ("communication", "aligned")),
-            participants=args.participants or 4,
-            seed=args.seed,
-            horizon=args.horizon,
-            preset=args.preset,
-            distribution=ParticipantDistribution.with_fixed(**dict(zip(grid, values, strict=True))),
-        )
-        build_episodes(spec)
-        specs.append(spec)
-    return specs
+    options: dict[str, Any] = {}
+    if args.participants:
+        options["participants"] = args.participants
+    if args.tasks:
+        options["tasks"] = [resolve_task(t, TASKS) for t in args.tasks]
+    if args.modes:
+        options["modes"] = args.modes
+    return options
 
 
 def _fit_spec_options(args: argparse.Namespace) -> dict:
@@ -598,7 +632,7 @@ def _run(args: argparse.Namespace, executor: Executor, journal: StudyJournal) ->
             lambda staging: run_sweep(
                 _grid(args.grid),
                 out=staging,
-                participants=args.participants or 4,
+                participants=args.specs[0].participants,
                 tasks=[c.task for c in args.specs[0].conditions],
                 modes=list(args.specs[0].modes),
                 seed=args.seed,

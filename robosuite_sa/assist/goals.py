@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import check_array
 from ..errors import InvalidInput
 
 __all__ = ["MAX_POSITION_M", "GoalSet", "check_goal_names", "check_position_range"]
@@ -67,17 +68,11 @@ class GoalSet:
 
     def __init__(self, names: Sequence[str], positions: ArrayLike) -> None:
         names_t = check_goal_names(names)
-        try:
-            pos = np.array(positions, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
-            raise InvalidInput(f"`positions` must be a numeric (G, 3) array: {exc}") from exc
-        if pos.shape != (len(names_t), 3):
-            raise InvalidInput(
-                f"`positions` must have shape ({len(names_t)}, 3) for {len(names_t)} names, "
-                f"got {pos.shape}"
-            )
-        if not np.all(np.isfinite(pos)):
-            raise InvalidInput("`positions` must be finite (no NaN or inf)")
+        g = len(names_t)
+        # Our own copy: it is made read-only below, whoever else holds `positions`.
+        pos = check_array(
+            positions, "positions", shape=(g, 3), copy=True, shape_note=f"for {g} names"
+        )
         check_position_range(pos, "positions")
         pos.setflags(write=False)
         object.__setattr__(self, "names", names_t)

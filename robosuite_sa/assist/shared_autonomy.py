@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import check_array, check_belief
 from ..errors import InvalidInput
 from . import model
 from .config import AssistConfig
@@ -17,20 +18,13 @@ __all__ = ["AssistStep", "SharedAutonomy", "as_vector"]
 
 
 def as_vector(value: ArrayLike, name: str, size: int = 3) -> NDArray[np.float64]:
-    """``value`` as a finite float64 vector of ``size`` entries.
+    """``value`` as a finite float64 vector of ``size`` entries
+    (:func:`robosuite_sa.checks.check_array` with ``shape=(size,)``).
 
     Raises:
         InvalidInput: naming ``name`` and the expected shape, on a wrong shape, NaN or inf.
     """
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInput(f"`{name}` must be a numeric array of shape ({size},): {exc}") from exc
-    if arr.shape != (size,):
-        raise InvalidInput(f"`{name}` must have shape ({size},), got {arr.shape}")
-    if not all(map(math.isfinite, arr.tolist())):  # faster than numpy for a few entries
-        raise InvalidInput(f"`{name}` must be finite (no NaN or inf), got {arr.tolist()}")
-    return arr
+    return check_array(value, name, shape=(size,))
 
 
 @dataclass(frozen=True)
@@ -158,9 +152,7 @@ class SharedAutonomy:
         if prior is None:
             belief = np.full(g, 1.0 / g)
         else:
-            p = as_vector(prior, "prior", g)
-            if (p < 0).any() or p.sum() <= 0:
-                raise InvalidInput("`prior` must be non-negative with a positive sum")
+            p = check_belief(prior, "prior", size=g, normalised=False, shape_note=f"for {g} goals")
             belief = p / p.sum()
         self._goals = goals
         self._belief = model.clip_belief(belief, self.config.max_belief)
@@ -289,7 +281,7 @@ class SharedAutonomy:
 
 def _checked_position(eef_pos: ArrayLike) -> NDArray[np.float64]:
     """``eef_pos`` as a finite ``(3,)`` vector within :data:`MAX_POSITION_M` of the origin."""
-    s = as_vector(eef_pos, "eef_pos")
+    s = check_array(eef_pos, "eef_pos", shape=(3,))
     if max(map(abs, s.tolist())) > MAX_POSITION_M:
         check_position_range(s, "eef_pos")
     return s
@@ -299,7 +291,8 @@ def _human_command(human_translation: ArrayLike) -> tuple[NDArray[np.float64], f
     """The operator's translation clipped to [-1, 1] per component, and its norm."""
     # Three entries: plain floats are cheaper than numpy calls here.
     hx, hy, hz = (
-        min(max(x, -1.0), 1.0) for x in as_vector(human_translation, "human_translation").tolist()
+        min(max(x, -1.0), 1.0)
+        for x in check_array(human_translation, "human_translation", shape=(3,)).tolist()
     )
     return np.array((hx, hy, hz)), math.sqrt(hx * hx + hy * hy + hz * hz)
 

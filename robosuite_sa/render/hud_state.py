@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from robosuite_sa.assist.goals import check_goal_names
+from robosuite_sa.checks import check_array
 from robosuite_sa.errors import InvalidInput, unknown_name
 from robosuite_sa.render.modes import check_mode
 
@@ -61,19 +62,18 @@ class HudState:
         waiting: bool = False,
     ) -> None:
         names = check_goal_names(goal_names, allow_none=True)
-        try:
-            b = np.array(belief, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
-            raise InvalidInput(f"`belief` must be a numeric (G,) array: {exc}") from exc
-        if b.shape != (len(names),):
-            raise InvalidInput(
-                f"`belief` must have shape ({len(names)},) for {len(names)} goal "
-                f"names, got shape {b.shape}"
-            )
-        if not np.all(np.isfinite(b)):
-            raise InvalidInput(f"`belief` must be finite (no NaN or inf), got {b.tolist()}")
-        if np.any(b < 0.0) or np.any(b > 1.0 + _BELIEF_TOLERANCE):
-            raise InvalidInput(f"`belief` entries must be in [0, 1], got {b.tolist()}")
+        g = len(names)
+        # Our own copy, made read-only. The range's top allows round-off; the message, which
+        # prints the bounds to 6 digits, says [0, 1].
+        b = check_array(
+            belief,
+            "belief",
+            shape=(g,),
+            low=0.0,
+            high=1.0 + _BELIEF_TOLERANCE,
+            copy=True,
+            shape_note=f"for {g} goal names",
+        )
         b.setflags(write=False)
         try:
             a = float(alpha)

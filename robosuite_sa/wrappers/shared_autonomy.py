@@ -12,8 +12,9 @@ from robosuite.utils import transform_utils as T
 from robosuite.wrappers import Wrapper
 
 from robosuite_sa.assist import AssistConfig, AssistStep, SharedAutonomy
+from robosuite_sa.checks import check_array
 from robosuite_sa.envs.robots import arm_action_indexes
-from robosuite_sa.errors import InvalidConfig, InvalidInput
+from robosuite_sa.errors import InvalidConfig
 from robosuite_sa.render import BeliefOverlay, EnvCamera, HudState
 
 __all__ = ["BeliefListener", "SharedAutonomyWrapper", "base_env"]
@@ -233,15 +234,7 @@ class SharedAutonomyWrapper(Wrapper):
 
     def _checked_action(self, action: ArrayLike) -> NDArray[np.float64]:
         """``action`` as our own float64 copy of the env's action shape, finite."""
-        try:
-            a = np.array(action, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
-            raise InvalidInput(f"`action` must be numeric of shape ({self._action_dim},)") from exc
-        if a.shape != (self._action_dim,):
-            raise InvalidInput(f"`action` must have shape ({self._action_dim},), got {a.shape}")
-        if not np.isfinite(a).all():
-            raise InvalidInput(f"`action` must be finite (no NaN or inf), got {a.tolist()}")
-        return a
+        return check_array(action, "action", shape=(self._action_dim,), copy=True)
 
     def _assist_info(
         self,

@@ -14,8 +14,8 @@ from numpy.typing import ArrayLike, NDArray
 from robosuite.utils.mjcf_utils import new_body, new_geom
 
 from robosuite_sa.assist.goals import GoalSet
+from robosuite_sa.checks import check_belief
 from robosuite_sa.envs.markers import MARKER_HALF_HEIGHT, MARKER_LIFT, marker_style
-from robosuite_sa.errors import InvalidInput
 
 __all__ = ["HIDDEN_MARKER_POS", "GoalMarkersMixin"]
 
@@ -70,13 +70,13 @@ class GoalMarkersMixin:
             self._markers_shown = False
             self._marker_belief = None
         else:
-            b = np.asarray(belief, dtype=np.float64)
             n = len(self.goals())
-            if b.shape != (n,):
-                raise InvalidInput(f"`belief` must have shape ({n},) for {n} goals, got {b.shape}")
-            marker_style(b)  # validates before anything changes
+            # Checked as marker_style checks it, before anything changes; our own copy.
+            b = check_belief(
+                belief, "belief", size=n, normalised=False, copy=True, shape_note=f"for {n} goals"
+            )
             self._markers_shown = True
-            self._marker_belief = b.copy()
+            self._marker_belief = b
         self._update_markers(now=True)
 
     def _add_goal_markers(self, worldbody: Any) -> None:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from robosuite_sa.errors import InvalidInput
+from robosuite_sa.checks import check_belief
 
 __all__ = [
     "MARKER_HALF_HEIGHT",
@@ -48,11 +48,7 @@ def marker_style(belief: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.flo
         InvalidInput: if the belief is not a non-empty 1-D finite non-negative vector with a
             positive sum.
     """
-    b = np.asarray(belief, dtype=np.float64)
-    if b.ndim != 1 or b.size == 0:
-        raise InvalidInput(f"`belief` must be a non-empty 1-D vector, got shape {b.shape}")
-    if not np.all(np.isfinite(b)) or np.any(b < 0) or b.sum() <= 0:
-        raise InvalidInput("`belief` must be finite, non-negative and have a positive sum")
+    b = check_belief(belief, "belief", normalised=False)
     rel = b / b.max()
     rgba = np.empty((b.size, 4))
     rgba[:, :3] = (1.0 - rel)[:, None] * _LOW + rel[:, None] * _HIGH

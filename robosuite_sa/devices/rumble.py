@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from robosuite_sa.checks import check_array
 from robosuite_sa.errors import InvalidInput
 
 __all__ = ["RumblePulse", "RumbleTracker", "check_belief"]
@@ -34,11 +35,17 @@ class RumblePulse:
 
 
 def check_belief(belief: Sequence[float] | NDArray[np.floating]) -> NDArray[np.float64]:
-    """``belief`` as a float array, or InvalidInput unless it is non-empty, 1-D and finite."""
-    values = np.asarray(belief, dtype=np.float64)
-    if values.ndim != 1 or values.size == 0 or not np.all(np.isfinite(values)):
-        raise InvalidInput(f"`belief` must be a non-empty 1-D finite array, got {belief!r}")
-    return values
+    """``belief`` as a float array, or InvalidInput unless it is non-empty, 1-D and finite.
+
+    It need not be normalised (the tracker compares entries only), so this is
+    :func:`robosuite_sa.checks.check_array`, not the stricter
+    :func:`robosuite_sa.checks.check_belief`.
+    """
+    try:
+        return check_array(belief, "belief", shape=("n",), nonempty=True)
+    except InvalidInput as exc:
+        # Every refusal starts alike, whatever was wrong; the detail follows.
+        raise InvalidInput(f"`belief` must be a non-empty 1-D finite array; {exc}") from exc
 
 
 class RumbleTracker:

@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from robosuite_sa.assist.config import PANDA_K_20HZ
+from robosuite_sa.checks import check_array
 from robosuite_sa.errors import InvalidInput
 
 if TYPE_CHECKING:  # config imports this module; the type is only needed for annotations
@@ -180,9 +181,8 @@ class GamepadState:
 
     def __post_init__(self) -> None:
         for name in ("translation", "rotation"):
-            value = _frozen(getattr(self, name))
-            if value.shape != (3,) or not np.all(np.isfinite(value)):
-                raise InvalidInput(f"`{name}` must be 3 finite values, got {value!r}")
+            value = check_array(getattr(self, name), name, shape=(3,), copy=True)
+            value.setflags(write=False)  # our own copy, frozen as the dataclass is
             object.__setattr__(self, name, value)
         if self.gripper not in (-1.0, 1.0):
             raise InvalidInput(f"`gripper` must be -1.0 or 1.0, got {self.gripper!r}")

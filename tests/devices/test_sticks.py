@@ -17,11 +17,13 @@ from robosuite_sa.devices.config import GamepadConfig
 from robosuite_sa.devices.sticks import (
     DEFAULT_DEADZONE,
     PANDA_SPEED,
+    GamepadState,
     map_sticks,
     radial_deadzone,
     saturate,
     scaled_deadzone,
 )
+from robosuite_sa.errors import InvalidInput
 from robosuite_sa.operators.simulated import SimulatedOperator
 
 unit = st.floats(-1, 1, allow_nan=False)
@@ -102,3 +104,15 @@ def test_the_stick_maths_and_the_operators_import_no_pygame() -> None:
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120
     ).stdout
     assert out.strip().splitlines()[-1] == "[] False"
+
+
+def test_a_pad_state_keeps_read_only_copies_and_refuses_bad_commands() -> None:
+    given_translation = np.array([0.5, 0.0, -0.5])
+    state = GamepadState(translation=given_translation)
+    given_translation[0] = 0.0
+    assert state.translation.tolist() == [0.5, 0.0, -0.5]
+    assert not state.translation.flags.writeable
+    with pytest.raises(InvalidInput, match=r"`translation` must have shape \(3,\), got shape"):
+        GamepadState(translation=[0.0, 0.0])
+    with pytest.raises(InvalidInput, match=r"`rotation` must be finite .* at index 2"):
+        GamepadState(rotation=[0.0, 0.0, math.nan])

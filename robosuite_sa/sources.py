@@ -25,6 +25,7 @@ from typing import Any, Literal, Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from robosuite_sa.checks import check_array
 from robosuite_sa.errors import InvalidConfig
 from robosuite_sa.operators import SimulatedOperator
 
@@ -171,19 +172,12 @@ class ReplaySource:
         operator: the ``operator`` name to report (default ``replay``).
 
     Raises:
-        InvalidConfig: for actions that are not a non-empty 2-D array of finite numbers.
+        InvalidInput: for actions that are not a non-empty 2-D array of finite numbers.
     """
 
     def __init__(self, actions: ArrayLike, *, operator: str = "replay") -> None:
-        try:
-            array = np.array(actions, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
-            raise InvalidConfig(f"`actions` must be a (T, A) array of numbers: {exc}") from exc
-        if array.ndim != 2 or len(array) == 0:
-            raise InvalidConfig(f"`actions` must be a non-empty (T, A) array, got {array.shape}")
-        if not np.isfinite(array).all():
-            raise InvalidConfig("`actions` must be finite (no NaN or inf)")
-        self.actions = array
+        # Our own copy: a recording the caller changes later does not change the replay.
+        self.actions = check_array(actions, "actions", shape=("T", "A"), nonempty=True, copy=True)
         self.operator = operator
         self.position = 0
         """Index of the next action to play."""

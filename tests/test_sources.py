@@ -10,7 +10,7 @@ import pygame
 import pytest
 
 from robosuite_sa.devices import KeyboardInput
-from robosuite_sa.errors import InvalidConfig
+from robosuite_sa.errors import InvalidConfig, InvalidInput
 from robosuite_sa.sources import (
     ActionSource,
     GamepadSource,
@@ -134,5 +134,6 @@ def test_a_sim_source_passes_the_hud_and_never_ends() -> None:
     ids=["empty", "1-d", "nan", "text"],
 )
 def test_a_replay_refuses_what_is_no_action_array(actions: Any) -> None:
-    with pytest.raises(InvalidConfig, match="actions"):
+    # A bad array is an input error, not a config error (errors.py).
+    with pytest.raises(InvalidInput, match="actions"):
         ReplaySource(actions)

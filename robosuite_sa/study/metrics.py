@@ -7,6 +7,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
+from robosuite_sa.checks import check_array
 from robosuite_sa.errors import InvalidInput
 
 __all__ = [
@@ -48,9 +49,7 @@ def count_inputs(
         sample_period: seconds between samples.
         deadzone: absolute values at or below this count as released.
     """
-    a = np.asarray(human_actions, dtype=np.float64)
-    if a.ndim != 2:
-        raise InvalidInput(f"`human_actions` must be a (T, D) array, got shape {a.shape}")
+    a = check_array(human_actions, "human_actions", shape=("T", "D"), finite=False)
     if control_freq <= 0 or sample_period <= 0:
         raise InvalidInput("`control_freq` and `sample_period` must be positive")
     if a.shape[0] == 0:
@@ -62,19 +61,14 @@ def count_inputs(
 
 
 def _as_2d(values: ArrayLike, name: str) -> np.ndarray:
-    a = np.asarray(values, dtype=np.float64)
-    if a.ndim == 1 and a.size == 0:
+    a = check_array(values, name, finite=False)
+    if a.ndim == 1 and a.size == 0:  # an empty trace, recorded as []
         return a.reshape(0, 1)
-    if a.ndim != 2:
-        raise InvalidInput(f"`{name}` must be a (T, D) array, got shape {a.shape}")
-    return a
+    return check_array(a, name, shape=("T", "D"), finite=False)
 
 
 def _as_1d(values: ArrayLike, name: str) -> np.ndarray:
-    a = np.asarray(values, dtype=np.float64)
-    if a.ndim != 1:
-        raise InvalidInput(f"`{name}` must be a (T,) array, got shape {a.shape}")
-    return a
+    return check_array(values, name, shape=("T",), finite=False)
 
 
 def input_magnitude(human_actions: ArrayLike) -> float:

@@ -11,9 +11,17 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy import stats
 
-from robosuite_sa.errors import InvalidInput
+from robosuite_sa.checks import check_array
 
 __all__ = ["paired_tests", "paired_ttest", "pivot", "wilcoxon_signed_rank"]
+
+
+def _paired(a: ArrayLike, b: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """``a`` and ``b`` as float arrays if they are paired samples: 1-D, of equal length
+    (NaN passes: scipy and the means carry it into the results)."""
+    x = check_array(a, "a", shape=("n",), finite=False)
+    y = check_array(b, "b", shape=x.shape, finite=False, shape_note="as `a` (paired samples)")
+    return x, y
 
 
 def paired_ttest(a: ArrayLike, b: ArrayLike) -> dict[str, float]:
@@ -28,10 +36,7 @@ def paired_ttest(a: ArrayLike, b: ArrayLike) -> dict[str, float]:
     Returns:
         ``n``, ``df``, ``mean_a``, ``mean_b``, ``mean_diff``, ``t``, ``p``, ``cohens_dz``.
     """
-    x = np.asarray(a, dtype=np.float64)
-    y = np.asarray(b, dtype=np.float64)
-    if x.shape != y.shape or x.ndim != 1:
-        raise InvalidInput(f"paired samples must be equal-length 1-D arrays: {x.shape}, {y.shape}")
+    x, y = _paired(a, b)
     n = int(x.size)
     d = x - y
     out: dict[str, float] = {
@@ -65,10 +70,7 @@ def wilcoxon_signed_rank(a: ArrayLike, b: ArrayLike) -> dict[str, float]:
     Returns:
         ``n_nonzero``, ``w``, ``p``.
     """
-    x = np.asarray(a, dtype=np.float64)
-    y = np.asarray(b, dtype=np.float64)
-    if x.shape != y.shape or x.ndim != 1:
-        raise InvalidInput(f"paired samples must be equal-length 1-D arrays: {x.shape}, {y.shape}")
+    x, y = _paired(a, b)
     d = x - y
     nz = int(np.count_nonzero(d))
     out: dict[str, float] = {"n_nonzero": nz, "w": math.nan, "p": math.nan}

@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from robosuite_sa.study.stats import paired_tests, paired_ttest
+from robosuite_sa.errors import InvalidInput
+from robosuite_sa.study.stats import paired_tests, paired_ttest, wilcoxon_signed_rank
 
 
 def test_paired_ttest_matches_the_formula() -> None:
@@ -64,3 +65,11 @@ def test_completed_only_pairs_need_both_episodes_to_succeed() -> None:
     assert (every["n"], both["n"]) == (4, 2)
     assert both["mean_a"] == pytest.approx(4.5) and both["mean_b"] == pytest.approx(9.0)
     assert both["completed_only"] and "p_wilcoxon" in both
+
+
+@pytest.mark.parametrize("test", [paired_ttest, wilcoxon_signed_rank], ids=["t", "wilcoxon"])
+def test_samples_that_are_not_paired_are_refused_naming_the_shapes(test) -> None:
+    with pytest.raises(InvalidInput, match=r"`b` must have shape \(3,\) as `a` .*got shape \(2,\)"):
+        test([1.0, 2.0, 3.0], [1.0, 2.0])
+    with pytest.raises(InvalidInput, match=r"`a` must have shape \(n,\), got shape \(2, 2\)"):
+        test([[1.0, 2.0], [3.0, 4.0]], [[1.0, 2.0], [3.0, 4.0]])

@@ -207,20 +207,21 @@ def check_array(
             f"`{name}` must be a numeric array{of_shape}, got {reprlib.repr(value)}: its "
             f"entries must be numeric ({exc})"
         ) from exc
+    # The shape tuple is read once: the array's attributes cost more than a tuple's items.
+    found = arr.shape
     # A fixed shape is one tuple comparison; only named axes need the comparison per axis.
-    if shape is not None and arr.shape != shape and not _shape_fits(arr.shape, shape):
+    if shape is not None and found != shape and not _shape_fits(found, shape):
         note = f" {shape_note}" if shape_note else ""
         raise InvalidInput(
-            f"`{name}` must have shape {_shape_text(shape)}{note}, got shape "
-            f"{_shape_text(arr.shape)}"
+            f"`{name}` must have shape {_shape_text(shape)}{note}, got shape {_shape_text(found)}"
         )
-    if nonempty and (arr.ndim == 0 or arr.shape[0] == 0):
+    if nonempty and (not found or found[0] == 0):
         kind = "" if shape is None else f" {_shape_text(shape)}"
         raise InvalidInput(
-            f"`{name}` must be a non-empty{kind} array, got shape {_shape_text(arr.shape)}"
+            f"`{name}` must be a non-empty{kind} array, got shape {_shape_text(found)}"
         )
     if finite:
-        if arr.ndim == 1 and arr.size <= _FEW:
+        if len(found) == 1 and found[0] <= _FEW:
             ok = all(map(math.isfinite, arr.tolist()))
         else:
             ok = bool(np.isfinite(arr).all())

@@ -70,6 +70,9 @@ def test_a_push_along_with_a_goal_never_lowers_it(case, mode, preset) -> None:
     # step of it moves away from it, whatever its component; the property is about pushes
     # that bring the end effector closer (all of them, for a goal beyond k / (2 cos)).
     assume(np.linalg.norm(goals[0] - (s + cfg.k * a_h)) < np.linalg.norm(goals[0] - s))
+    # A push: an input below the threshold is letting go, read otherwise (a size drawn at the
+    # threshold itself can land a rounding error below it: 0.05 * a unit vector).
+    assume(np.linalg.norm(a_h) >= cfg.input_threshold)
     sa = SharedAutonomy(cfg)
     sa.reset(GoalSet([f"g{i}" for i in range(len(goals))], goals), prior)
     before = sa.belief[0]

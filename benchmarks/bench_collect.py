@@ -37,7 +37,7 @@ os.environ.setdefault("PYNPUT_BACKEND", "dummy")
 import h5py
 import numpy as np
 
-from robosuite_sa import AssistConfig, SharedAutonomyWrapper, episode
+from robosuite_sa import AssistConfig, SharedAutonomyWrapper, loop
 from robosuite_sa.collection import (
     CollectionSettings,
     EpisodeBuffer,
@@ -46,7 +46,7 @@ from robosuite_sa.collection import (
     gather,
     make_sim_operator,
 )
-from robosuite_sa.collection.episode import episode_path, write_episode
+from robosuite_sa.collection.episode_file import episode_path, write_episode
 from robosuite_sa.collection.gather import check_episode_file
 from robosuite_sa.sources import ReplaySource, SimSource
 
@@ -57,7 +57,7 @@ def operator_actions(env: object, steps: int) -> list[np.ndarray]:
     """The sim operator's actions for one episode, recorded once, to replay in both stacks."""
     wrapper = SharedAutonomyWrapper(env, AssistConfig.paper("aligned"))
     actions: list[np.ndarray] = []
-    episode.run(
+    loop.run(
         wrapper,
         SimSource(make_sim_operator(env)),
         horizon=steps,
@@ -82,7 +82,7 @@ def run_plain(
     """The actions replayed through the one episode loop, nothing recorded: (reset s, step s)."""
     reset_s = _reset(wrapper, env)
     started = time.perf_counter()
-    episode.run(wrapper, ReplaySource(actions), horizon=None, reset=False, success_hold=None)
+    loop.run(wrapper, ReplaySource(actions), horizon=None, reset=False, success_hold=None)
     return reset_s, (time.perf_counter() - started) / len(actions)
 
 
@@ -93,11 +93,11 @@ def run_collect(
     reset_s = _reset(wrapper, env)
     buffer = EpisodeBuffer()
 
-    def record(step: episode.StepRecord) -> None:
+    def record(step: loop.StepRecord) -> None:
         buffer.record(step.action, step.phase, step.intended_goal, step.reward, step.info)
 
     started = time.perf_counter()
-    episode.run(
+    loop.run(
         wrapper, ReplaySource(actions), horizon=None, reset=False, success_hold=None, on_step=record
     )
     return reset_s, (time.perf_counter() - started) / len(actions), buffer

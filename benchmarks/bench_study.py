@@ -81,9 +81,9 @@ def bench_journal(n: int = 200) -> float:
 
     import numpy as np
 
-    from robosuite_sa.operators.model import OperatorParams
-    from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace
+    from robosuite_sa.operators.participant_model import OperatorParams
     from robosuite_sa.study.journal import StudyJournal
+    from robosuite_sa.study.participant_episode import EpisodeSpec, EpisodeTrace
 
     spec = EpisodeSpec(
         participant=0,

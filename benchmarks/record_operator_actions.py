@@ -33,11 +33,18 @@ def run(
 ) -> np.ndarray:
     """The operator's actions over ``steps`` control steps of one seeded episode (it goes on
     after success: the comparison wants the same number of steps on both checkouts)."""
-    from robosuite_sa import episode
+    try:  # the one episode loop, robosuite_sa/loop.py (robosuite_sa/episode.py before issue 24)
+        from robosuite_sa import loop as episode
+    except ImportError:
+        from robosuite_sa import episode  # type: ignore[no-redef]
     from robosuite_sa.assist import AssistConfig
     from robosuite_sa.operators import ParticipantDistribution, SimulatedOperator
     from robosuite_sa.sources import SimSource
-    from robosuite_sa.study.episode import make_env
+
+    try:
+        from robosuite_sa.study.participant_episode import make_env
+    except ImportError:
+        from robosuite_sa.study.episode import make_env  # type: ignore[no-redef]
     from robosuite_sa.wrappers import SharedAutonomyWrapper
 
     env = make_env(task, options, steps)

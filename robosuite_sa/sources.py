@@ -1,6 +1,6 @@
 """Where the operator's actions come from: one small protocol, and its four implementations.
 
-Every app and the study drive an episode through :func:`robosuite_sa.episode.run`, which asks
+Every app and the study drive an episode through :func:`robosuite_sa.loop.run`, which asks
 an :class:`ActionSource` for the operator's env action before every step:
 
 - :class:`GamepadSource`: a :class:`~robosuite_sa.devices.Gamepad`. What Back means is a

@@ -4,7 +4,7 @@ Nothing here imports robosuite or mujoco, so every function is unit-testable in 
 """
 
 from .config import MODES, AssistConfig
+from .core import AssistStep, SharedAutonomy
 from .goals import GoalSet
-from .shared_autonomy import AssistStep, SharedAutonomy
 
 __all__ = ["MODES", "AssistConfig", "AssistStep", "GoalSet", "SharedAutonomy"]

@@ -5,18 +5,20 @@
   policy and lock in :mod:`~.directory`; the action sources are
   :mod:`robosuite_sa.sources` (re-exported here), shared with teleop.
 - Each finished episode is written durably to its own file
-  (:mod:`~robosuite_sa.collection.episode`) before the next starts, and :func:`gather`
+  (:mod:`~robosuite_sa.collection.episode_file`) before the next starts, and :func:`gather`
   assembles ``demo.hdf5`` from those files (:mod:`~.layout` describes it).
 - :func:`check_hdf5` checks a file against the layout, with errors naming what is missing.
 - :func:`playback_demo` restores or replays a demo and reports the largest state divergence.
 """
 
 from robosuite_sa.collection.collector import CollectionReport, Collector, EpisodeOutcome
+from robosuite_sa.collection.demo_playback import PlaybackResult, make_playback_env, playback_demo
 from robosuite_sa.collection.directory import lock_collection
 from robosuite_sa.collection.env import build_env, env_make_kwargs
-from robosuite_sa.collection.episode import Episode, EpisodeBuffer, list_episode_files
+from robosuite_sa.collection.episode_file import Episode, EpisodeBuffer, list_episode_files
 from robosuite_sa.collection.gather import KEEP_POLICIES, GatherResult, gather
-from robosuite_sa.collection.layout import (
+from robosuite_sa.collection.recording import RecordingWrapper
+from robosuite_sa.collection.schema import (
     DATA_ATTRS,
     DEMO_ATTRS,
     DEMO_FILE,
@@ -26,8 +28,6 @@ from robosuite_sa.collection.layout import (
     DemoFileSummary,
     check_hdf5,
 )
-from robosuite_sa.collection.playback import PlaybackResult, make_playback_env, playback_demo
-from robosuite_sa.collection.recording import RecordingWrapper
 from robosuite_sa.collection.settings import (
     DEVICES,
     MANIFEST,

@@ -16,7 +16,7 @@ One collection directory holds one session::
 Every finished episode is written durably before the next one starts; ``demo.hdf5`` is
 assembled when the session ends (normally, on Ctrl-C or on an error) and can be rebuilt from
 the episode files at any time (:func:`~robosuite_sa.collection.gather.gather`). Each episode
-runs through the one loop, :func:`robosuite_sa.episode.run`. The settings and manifest are in
+runs through the one loop, :func:`robosuite_sa.loop.run`. The settings and manifest are in
 :mod:`~robosuite_sa.collection.settings`, the env in :mod:`~robosuite_sa.collection.env`, the
 directory's policy and lock in :mod:`~robosuite_sa.collection.directory`, the action sources
 in :mod:`robosuite_sa.sources`, the window in :mod:`robosuite_sa.render.window`.
@@ -39,7 +39,7 @@ from typing import Any
 import robosuite
 from tqdm import tqdm
 
-from robosuite_sa import episode as episode_loop
+from robosuite_sa import loop as episode_loop
 from robosuite_sa.assist import AssistConfig
 from robosuite_sa.checks import has_display
 from robosuite_sa.collection.directory import (
@@ -50,7 +50,7 @@ from robosuite_sa.collection.directory import (
     next_attempt,
 )
 from robosuite_sa.collection.env import build_env, env_make_kwargs, prebuilt_env_kwargs
-from robosuite_sa.collection.episode import (
+from robosuite_sa.collection.episode_file import (
     Episode,
     EpisodeBuffer,
     episode_path,
@@ -59,8 +59,8 @@ from robosuite_sa.collection.episode import (
     write_episode,
 )
 from robosuite_sa.collection.gather import GatherResult, Keep, check_keep, gather
-from robosuite_sa.collection.layout import EPISODES_DIR, DemoFileError
 from robosuite_sa.collection.recording import RecordingWrapper
+from robosuite_sa.collection.schema import EPISODES_DIR, DemoFileError
 from robosuite_sa.collection.settings import MANIFEST, CollectionSettings
 from robosuite_sa.durable import write_json
 from robosuite_sa.errors import DiskFull, InvalidConfig, disk_full, is_no_space

@@ -10,8 +10,8 @@ from pathlib import Path
 import h5py
 
 from robosuite_sa.checks import SEED_LIMIT
-from robosuite_sa.collection.episode import EPISODE_GROUP, list_episode_files
-from robosuite_sa.collection.layout import DEMO_FILE, EPISODES_DIR, DemoFileError
+from robosuite_sa.collection.episode_file import EPISODE_GROUP, list_episode_files
+from robosuite_sa.collection.schema import DEMO_FILE, EPISODES_DIR, DemoFileError
 from robosuite_sa.collection.settings import MANIFEST, CollectionSettings, read_manifest
 from robosuite_sa.errors import DiskFull, InvalidConfig, disk_full, is_no_space
 from robosuite_sa.locking import DirectoryLock, DirectoryLocked

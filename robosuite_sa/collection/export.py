@@ -53,14 +53,14 @@ import numpy as np
 import robosuite
 
 from robosuite_sa.checks import check_seed
-from robosuite_sa.collection.layout import (
+from robosuite_sa.collection.demo_playback import reset_to_model, set_state
+from robosuite_sa.collection.schema import (
     STEP_DATASETS,
     DemoFileError,
     check_demo_values,
     check_hdf5,
     demo_sort_key,
 )
-from robosuite_sa.collection.playback import reset_to_model, set_state
 from robosuite_sa.durable import write_bytes
 from robosuite_sa.envs.observables import object_state_layout
 from robosuite_sa.errors import InvalidConfig

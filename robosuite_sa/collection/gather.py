@@ -1,14 +1,14 @@
 """Assemble ``DIR/demo.hdf5`` from the durable episode files in ``DIR/episodes``.
 
 The assembled file is always rebuilt from the episode files (never patched in place) and
-replaces the old one atomically (:func:`~robosuite_sa.collection.episode.atomic_write_hdf5`),
+replaces the old one atomically (:func:`~robosuite_sa.collection.episode_file.atomic_write_hdf5`),
 so an interrupted gather leaves the previous ``demo.hdf5`` intact. An existing ``demo.hdf5``
 is replaced only if every demo it holds came from an episode file that the new one keeps;
-otherwise :class:`~robosuite_sa.collection.layout.DemoFileError` says which demos would be
+otherwise :class:`~robosuite_sa.collection.schema.DemoFileError` says which demos would be
 lost, and nothing is written.
 
 Every episode file is checked as playback checks a demo
-(:func:`~robosuite_sa.collection.layout.check_demo`: layout, values, checksums, the states'
+(:func:`~robosuite_sa.collection.schema.check_demo`: layout, values, checksums, the states'
 width against its model, and the session's ``env_info``) before anything is written. A damaged
 one stops the gather, naming it and what is wrong; with ``skip_damaged`` (``--skip-damaged``)
 it is left out, left on disk and reported.
@@ -24,13 +24,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-from robosuite_sa.collection.episode import (
+from robosuite_sa.collection.episode_file import (
     EPISODE_GROUP,
     atomic_write_hdf5,
     list_episode_files,
     session_attrs_of,
 )
-from robosuite_sa.collection.layout import (
+from robosuite_sa.collection.schema import (
     DEMO_FILE,
     EPISODES_DIR,
     DemoFileError,

@@ -47,6 +47,7 @@ from typing import Any
 import h5py
 import numpy as np
 
+from robosuite_sa.collection.demo_playback import reset_to_model, set_state
 from robosuite_sa.collection.export import (
     DemoSource,
     _check_parent,
@@ -55,8 +56,7 @@ from robosuite_sa.collection.export import (
     make_env_from_env_args,
     open_source,
 )
-from robosuite_sa.collection.layout import DemoFileError, demo_sort_key
-from robosuite_sa.collection.playback import reset_to_model, set_state
+from robosuite_sa.collection.schema import DemoFileError, demo_sort_key
 from robosuite_sa.envs.observables import OBJECT_MODALITY, state_names
 from robosuite_sa.errors import InvalidConfig, RobosuiteSAError, disk_full, is_no_space
 

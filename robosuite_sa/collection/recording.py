@@ -3,7 +3,7 @@
 The collector needs robosuite's reset semantics (the model reloaded from the episode's own
 XML and reset with ``deterministic_reset=True``, so that the recorded states replay) and its
 state after every step, but writes each episode itself, durably and at once
-(:mod:`robosuite_sa.collection.episode`). This subclass therefore never touches the disk:
+(:mod:`robosuite_sa.collection.episode_file`). This subclass therefore never touches the disk:
 its periodic and end-of-episode flushes only start a fresh episode in memory.
 
 Put it *inside* the shared-autonomy wrapper,

@@ -14,7 +14,7 @@ from typing import Any
 
 from robosuite_sa.checks import check_seed, is_number
 from robosuite_sa.collection.gather import check_keep
-from robosuite_sa.collection.layout import DemoFileError
+from robosuite_sa.collection.schema import DemoFileError
 from robosuite_sa.errors import InvalidConfig
 
 __all__ = [

@@ -18,7 +18,7 @@ from robosuite_sa.devices import _sdl
 
 _sdl.prepare_headless_environment()
 
-from robosuite_sa.devices.config import OUTPUT_AXES, GamepadConfig  # noqa: E402
+from robosuite_sa.devices.gamepad_config import OUTPUT_AXES, GamepadConfig  # noqa: E402
 from robosuite_sa.devices.profile_files import load_profile, profile_from_mapping  # noqa: E402
 from robosuite_sa.devices.profiles import (  # noqa: E402
     BUILTIN_PROFILES,

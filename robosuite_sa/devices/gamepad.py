@@ -48,7 +48,7 @@ from robosuite_sa.devices.backends import (
     open_backend,
     start_sdl,
 )
-from robosuite_sa.devices.config import GamepadConfig
+from robosuite_sa.devices.gamepad_config import GamepadConfig
 from robosuite_sa.devices.profiles import STANDARD_AXES, STANDARD_BUTTONS, GamepadProfile
 from robosuite_sa.devices.rumble import RumbleTracker, check_belief
 from robosuite_sa.devices.sticks import GamepadState, map_sticks

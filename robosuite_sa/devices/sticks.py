@@ -23,7 +23,7 @@ from robosuite_sa.checks import check_array
 from robosuite_sa.errors import InvalidInput
 
 if TYPE_CHECKING:  # config imports this module; the type is only needed for annotations
-    from robosuite_sa.devices.config import GamepadConfig
+    from robosuite_sa.devices.gamepad_config import GamepadConfig
 
 __all__ = [
     "DEFAULT_DEADZONE",

@@ -13,7 +13,7 @@ measures, per mode, the probability of each of three things at a step:
 - **steer**: any other input.
 
 as a function of the belief the interface showed in the operator's own goal before the step
-(:func:`robosuite_sa.collection.playback.hud_at`), split by whether the shown leader was the
+(:func:`robosuite_sa.collection.demo_playback.hud_at`), split by whether the shown leader was the
 operator's goal or another. In modes without the interface nothing was shown: the same belief
 (the robot's, unseen) is the control. The probabilities pool the steps of the participants;
 the intervals are percentile bootstraps over participants (participants resampled with

@@ -2,7 +2,7 @@
 
 Whatever recorded them (``robosuite-sa-collect``, a session of ``robosuite-sa-session``, a
 study run with ``robosuite-sa-study --record``), episodes are in the collection format
-(:mod:`robosuite_sa.collection.layout`): a ``demo.hdf5`` holds ``data/demo_N`` groups, an
+(:mod:`robosuite_sa.collection.schema`): a ``demo.hdf5`` holds ``data/demo_N`` groups, an
 episode file holds one group ``episode``. :func:`find_episodes` finds them in what the command
 line names:
 
@@ -15,14 +15,14 @@ line names:
   attempts the researcher marked invalid.
 
 :func:`read_episode` checks each demo with the collection's own check
-(:func:`~robosuite_sa.collection.layout.check_demo`, as playback, gather and the exports do:
+(:func:`~robosuite_sa.collection.schema.check_demo`, as playback, gather and the exports do:
 every stream present, one row per action, no NaN, the checksums, states that fit the model),
 then restores every recorded state in the env rebuilt from the file
-(:func:`~robosuite_sa.collection.playback.make_playback_env`,
-:func:`~robosuite_sa.collection.playback.reset_to_model`) to read what the file does not hold:
+(:func:`~robosuite_sa.collection.demo_playback.make_playback_env`,
+:func:`~robosuite_sa.collection.demo_playback.reset_to_model`) to read what the file does not hold:
 the end effector, the goals and the approach targets the assistance inferred over. What the
 operator saw is the collection's own definition too
-(:func:`~robosuite_sa.collection.playback.hud_at`: before step ``t`` the belief after step
+(:func:`~robosuite_sa.collection.demo_playback.hud_at`: before step ``t`` the belief after step
 ``t - 1``).
 
 Who the participant is: the ``participant`` attribute of the demo or of the episode file's
@@ -217,8 +217,8 @@ def _open(path: Path) -> Any:
 
 def _groups_of(path: Path) -> tuple[list[str], dict[str, str]]:
     """The demo groups of one file and, per demo of a ``demo.hdf5``, its source episode file."""
-    from robosuite_sa.collection.episode import EPISODE_GROUP
-    from robosuite_sa.collection.layout import demo_sort_key
+    from robosuite_sa.collection.episode_file import EPISODE_GROUP
+    from robosuite_sa.collection.schema import demo_sort_key
 
     with _open(path) as f:
         if "data" in f:
@@ -342,8 +342,8 @@ class _EnvCache:
         self._envs: dict[str, Any] = {}
 
     def get(self, attrs: dict[str, str], where: str) -> Any:
-        from robosuite_sa.collection.layout import DemoFileError
-        from robosuite_sa.collection.playback import make_playback_env
+        from robosuite_sa.collection.demo_playback import make_playback_env
+        from robosuite_sa.collection.schema import DemoFileError
 
         key = attrs.get("env_info", "")
         env = self._envs.get(key)
@@ -416,7 +416,7 @@ def read_episode(ref: EpisodeRef, envs: _EnvCache | None = None) -> EpisodeData:
     Raises:
         FitDataError: naming the file, demo and dataset or attribute that is wrong.
     """
-    from robosuite_sa.collection.layout import DemoFileError, check_demo
+    from robosuite_sa.collection.schema import DemoFileError, check_demo
 
     own_cache = envs is None
     envs = envs if envs is not None else _EnvCache()
@@ -459,7 +459,12 @@ class _LoadedGroup(dict):
 
 
 def _read_group(ref: EpisodeRef, h5_group: Any, root_attrs: Any, env: Any) -> EpisodeData:
-    from robosuite_sa.collection.playback import hud_at, reset_to_model, set_state, waiting_flags
+    from robosuite_sa.collection.demo_playback import (
+        hud_at,
+        reset_to_model,
+        set_state,
+        waiting_flags,
+    )
 
     where = ref.where
     group = _LoadedGroup(h5_group)

@@ -68,7 +68,7 @@ from robosuite_sa.assist.config import INTERFACE_MODES
 from robosuite_sa.devices.sticks import DEFAULT_DEADZONE, PANDA_SPEED
 from robosuite_sa.fit.data import EpisodeData
 from robosuite_sa.fit.participants import FittedParticipant
-from robosuite_sa.operators.model import MIN_ROBOT_SPEED, OperatorParams
+from robosuite_sa.operators.participant_model import MIN_ROBOT_SPEED, OperatorParams
 from robosuite_sa.operators.simulated import SAFE_HEIGHT, SAFE_XY_HIGH, SAFE_XY_LOW
 
 __all__ = ["OperatorFit", "fit_operator", "fit_operators"]
@@ -239,7 +239,7 @@ def fit_thumb(episodes: Sequence[EpisodeData]) -> dict[str, float]:
 
 def mean_resultant_length(kappa: float) -> float:
     """``A(kappa) = coth(kappa) - 1/kappa``: the mean cosine of a 3-D von Mises-Fisher draw
-    with its mean direction (:func:`~robosuite_sa.operators.model.sample_direction`)."""
+    with its mean direction (:func:`~robosuite_sa.operators.participant_model.sample_direction`)."""
     if kappa < 1e-6:
         return kappa / 3.0
     return 1.0 / math.tanh(kappa) - 1.0 / kappa
@@ -296,9 +296,10 @@ def _own_goal(e: EpisodeData) -> FloatArray:
 
 
 def _stalled(e: EpisodeData, goal: FloatArray, d: int, w: int) -> NDArray[np.bool_]:
-    """Per step, the operator model's stall test (:func:`~robosuite_sa.operators.model.stalled`)
-    on what it saw ``d`` steps ago: the arm's velocity over the ``w`` steps before that, toward
-    one's own goal, below MIN_ROBOT_SPEED (False until a whole window of the phase was seen)."""
+    """Per step, the operator model's stall test
+    (:func:`~robosuite_sa.operators.participant_model.stalled`) on what it saw ``d`` steps ago: the
+    arm's velocity over the ``w`` steps before that, toward one's own goal, below MIN_ROBOT_SPEED
+    (False until a whole window of the phase was seen)."""
     n = e.steps
     t = np.arange(n)
     seen, past = t - d, t - d - w

@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from robosuite_sa.errors import InvalidConfig
-from robosuite_sa.operators.model import OperatorParams
+from robosuite_sa.operators.participant_model import OperatorParams
 
 __all__ = [
     "PARTICIPANTS_FORMAT",

@@ -13,15 +13,16 @@ One model serves every mode; only what it perceives changes. Each control step
    (rise, travel, descend, close; carry, lower, open), as a person follows it
    (:mod:`robosuite_sa.operators.planner`), run on the delayed snapshot, gives the next
    waypoint ``p`` and the gripper button.
-3. **Decide** (:mod:`robosuite_sa.operators.model`): within ``take_over_distance`` of its
-   goal the operator steers itself (``take_over``); with the interface shown it ``release``s
-   when the displayed top goal is its own with belief >= ``release_threshold`` and
-   ``intervene``s with ``intervene_gain`` times the push when a wrong goal leads; without
-   the interface, in an assisted mode, it judges the robot's intent from the arm's motion
-   (:func:`~robosuite_sa.operators.model.motion_decision`); in ``teleop`` it always steers.
+3. **Decide** (:mod:`robosuite_sa.operators.participant_model`): within ``take_over_distance`` of
+   its goal the operator steers itself (``take_over``); with the interface shown it ``release``s
+   when the displayed top goal is its own with belief >= ``release_threshold`` and ``intervene``s
+   with ``intervene_gain`` times the push when a wrong goal leads; without the interface, in an
+   assisted mode, it judges the robot's intent from the arm's motion
+   (:func:`~robosuite_sa.operators.participant_model.motion_decision`); in ``teleop`` it always
+   steers.
 4. **Aim.** The intended push has magnitude ``m = min(effort, |p - s| / slow_radius)`` and a
    direction drawn from the Boltzmann distribution over directions about ``p - s`` with
-   rationality ``kappa`` (:func:`~robosuite_sa.operators.model.sample_direction`).
+   rationality ``kappa`` (:func:`~robosuite_sa.operators.participant_model.sample_direction`).
 5. **Thumb and pad.** The thumb adds deadzone compensation, lags with a first-order filter
    ``x <- x + (1 - e^{-dt / smoothing_s}) (x* - x)`` (letting go is instant: the stick springs
    back), the gate saturates the deflection at norm 1, and the pad's scaled radial deadzone
@@ -45,7 +46,7 @@ from numpy.typing import NDArray
 
 from robosuite_sa.assist.goals import GoalSet
 from robosuite_sa.devices.sticks import DEFAULT_DEADZONE, PANDA_SPEED, saturate, scaled_deadzone
-from robosuite_sa.operators.model import (
+from robosuite_sa.operators.participant_model import (
     Decision,
     OperatorParams,
     interface_decision,

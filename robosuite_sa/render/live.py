@@ -1,6 +1,6 @@
 """The live window of the interactive apps, decoupled from the control loop.
 
-The control loop (:func:`robosuite_sa.episode.run`) owns the physics, the assistance and the
+The control loop (:func:`robosuite_sa.loop.run`) owns the physics, the assistance and the
 input; it must keep the control rate whatever drawing costs (a 512x512 frame costs about
 30 ms on a CPU, more than half of a 20 Hz period). :class:`LiveView` takes drawing off its
 path:
@@ -291,7 +291,7 @@ class _Latest(Generic[_T]):
 class LiveView:
     """A window that shows the latest state of an env, drawn off the control loop's thread.
 
-    Call :meth:`idle` between control steps (``episode.run(..., idle=view.idle)``): it
+    Call :meth:`idle` between control steps (``loop.run(..., idle=view.idle)``): it
     publishes the state and shows new frames until the deadline it is given. See the module
     docstring for the design.
 
@@ -366,7 +366,7 @@ class LiveView:
         Returns by ``until``: a frame is shown only while the time left exceeds what showing
         one costs. With no time left (an unpaced loop, or one running behind) it shows the
         newest frame if one is ready and returns, so the window never freezes. The pacing
-        of :func:`robosuite_sa.episode.run` calls it between steps.
+        of :func:`robosuite_sa.loop.run` calls it between steps.
 
         Raises:
             LiveViewError: if the render thread failed.

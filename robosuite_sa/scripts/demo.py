@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from robosuite_sa import AssistConfig, SharedAutonomyWrapper, episode
+from robosuite_sa import AssistConfig, SharedAutonomyWrapper, loop
 from robosuite_sa.errors import EXIT_NO_SPACE, DiskFull
 from robosuite_sa.render import VideoRecorder, save_png
 from robosuite_sa.scripts._common import (
@@ -94,13 +94,13 @@ def run_demo(cfg: DemoConfig) -> DemoResult:
         frames = [wrapper.render_frame(cfg.camera, cfg.size, cfg.size)]
         video.add_frame(frames[0])
 
-        def record(step: episode.StepRecord) -> None:
+        def record(step: loop.StepRecord) -> None:
             human.append(step.action[:6].copy())
             frames[0] = wrapper.render_frame(cfg.camera, cfg.size, cfg.size)
             video.add_frame(frames[0])
 
         # reset above, for the first frame: the loop only starts the operator
-        result = episode.run(wrapper, source, horizon=env.horizon, reset=False, on_step=record)
+        result = loop.run(wrapper, source, horizon=env.horizon, reset=False, on_step=record)
     png_path = save_png(cfg.out / f"{stem}.png", frames[0])
     env.close()
     return DemoResult(

@@ -84,7 +84,7 @@ def run_playback(args: argparse.Namespace) -> list[Any]:
     import h5py
 
     from robosuite_sa.collection import DemoFileError
-    from robosuite_sa.collection.playback import make_playback_env, playback_demo
+    from robosuite_sa.collection.demo_playback import make_playback_env, playback_demo
 
     demos = _chosen_demos(args)
     results = []
@@ -134,7 +134,7 @@ def _chosen_demos(args: argparse.Namespace) -> list[str]:
 def _frame_sink(args: argparse.Namespace, group: Any, video: Any, overlay: Any) -> Any:
     """A frame sink that renders the camera, draws the HUD of ``group`` at that step (unless
     ``overlay`` is None) and adds the frame to ``video``."""
-    from robosuite_sa.collection.playback import hud_at, waiting_flags
+    from robosuite_sa.collection.demo_playback import hud_at, waiting_flags
     from robosuite_sa.render import context as render_context
 
     waiting = waiting_flags(group)

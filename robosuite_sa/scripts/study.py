@@ -373,7 +373,7 @@ def _grid_strings(where: _Where, spec: Sequence[str] | None) -> list[str]:
     """``--grid`` checked (fields known, values numbers in the field's range), as given."""
     from dataclasses import fields
 
-    from robosuite_sa.operators.model import OperatorParams
+    from robosuite_sa.operators.participant_model import OperatorParams
 
     if not spec:
         return _default_grid()

@@ -19,7 +19,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
 
-from robosuite_sa import AssistConfig, SharedAutonomyWrapper, episode
+from robosuite_sa import AssistConfig, SharedAutonomyWrapper, loop
 from robosuite_sa.checks import has_display
 from robosuite_sa.devices import Gamepad, GamepadNotFound, KeyboardInput
 from robosuite_sa.render.live import LiveStats, LiveView, leave_a_core_to_control, live_view
@@ -71,7 +71,7 @@ class LoopStats:
     elapsed_s: float = 0.0
     """Seconds the steps took, pacing included (resets excluded)."""
     on_time_steps: int = 0
-    """Steps that started within :data:`robosuite_sa.episode.ON_TIME_S` of their deadline."""
+    """Steps that started within :data:`robosuite_sa.loop.ON_TIME_S` of their deadline."""
     display: LiveStats | None = None
     """What the window did (None without one)."""
 
@@ -133,7 +133,7 @@ def run_loop(
     realtime: bool = True,
 ) -> LoopStats:
     """Step and show until the operator quits (or ``max_steps``), episode after episode of
-    :func:`robosuite_sa.episode.run`: a discard (Start, R) resets the episode.
+    :func:`robosuite_sa.loop.run`: a discard (Start, R) resets the episode.
 
     The window shows the latest state between steps (``view.idle``) and the last one when
     the loop ends (``view.flush``).
@@ -153,7 +153,7 @@ def run_loop(
 
     reset = False  # the caller reset the wrapper; later episodes follow a discard
     while not source.quit_requested and (max_steps is None or len(busy) < max_steps):
-        result = episode.run(
+        result = loop.run(
             wrapper,
             source,
             horizon=None if max_steps is None else max_steps - len(busy),

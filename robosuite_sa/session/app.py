@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from robosuite_sa.assist import AssistConfig
-from robosuite_sa.collection.episode import episode_path, interrupts_deferred, write_episode
+from robosuite_sa.collection.episode_file import episode_path, interrupts_deferred, write_episode
 from robosuite_sa.errors import InvalidConfig, RobosuiteSAError
 from robosuite_sa.session.design import PlannedTrial, SessionDesign, build_design
 from robosuite_sa.session.questionnaire import AnswerSheet, Item, Questionnaire

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from robosuite_sa.errors import InvalidConfig
-from robosuite_sa.study.episode import EpisodeSpec
+from robosuite_sa.study.participant_episode import EpisodeSpec
 from robosuite_sa.study.runner import (
     StudySpec,
     build_episodes,

@@ -32,7 +32,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from robosuite_sa.collection.layout import DEMO_FILE, EPISODES_DIR
+from robosuite_sa.collection.schema import DEMO_FILE, EPISODES_DIR
 from robosuite_sa.collection.settings import MANIFEST
 from robosuite_sa.durable import write_json
 from robosuite_sa.errors import InvalidConfig

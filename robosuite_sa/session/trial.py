@@ -7,11 +7,11 @@ The stack is collection's (:mod:`robosuite_sa.collection.collector`)::
         the task's env     one per task variant, built once per session
 
 Each trial reseeds the env with the trial's seed (the simulated study's placements and
-intent), runs :func:`robosuite_sa.episode.run` until success (held as collection holds it),
+intent), runs :func:`robosuite_sa.loop.run` until success (held as collection holds it),
 the horizon or a give-up, and gives back the demonstration (collection's
-:class:`~robosuite_sa.collection.episode.Episode`) and the row. The row is the simulated
-study's (:func:`robosuite_sa.study.episode`'s, from the same metrics over the steps up to the
-first success, so a held success does not lengthen the task time), plus the session's fields.
+:class:`~robosuite_sa.collection.episode_file.Episode`) and the row. The row is the simulated
+study's (:mod:`robosuite_sa.study.participant_episode`'s, from the same metrics over the steps up to
+the first success, so a held success does not lengthen the task time), plus the session's fields.
 """
 
 from __future__ import annotations
@@ -27,13 +27,13 @@ from typing import Any
 import numpy as np
 import robosuite
 
-from robosuite_sa import episode as episode_loop
+from robosuite_sa import loop as episode_loop
 from robosuite_sa.assist import AssistConfig
 from robosuite_sa.collection.env import env_make_kwargs
-from robosuite_sa.collection.episode import Episode, EpisodeBuffer
+from robosuite_sa.collection.episode_file import Episode, EpisodeBuffer
 from robosuite_sa.collection.recording import RecordingWrapper
 from robosuite_sa.collection.settings import CollectionSettings
-from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace, _row
+from robosuite_sa.study.participant_episode import EpisodeSpec, EpisodeTrace, _row
 
 __all__ = ["SUCCESS_HOLD", "TrialEnv", "TrialEnvs", "TrialOutcome", "demo_dir_name", "now"]
 

@@ -1,10 +1,11 @@
 """Where a study's episodes run: in this process, in a local process pool, or on Ray.
 
-An :class:`Executor` takes a list of :class:`~robosuite_sa.study.episode.EpisodeSpec` and yields
+An :class:`Executor` takes a list of
+:class:`~robosuite_sa.study.participant_episode.EpisodeSpec` and yields
 ``(index, (row, trace))`` as episodes finish, in any order; the runner sorts the rows, so the
 episodes CSV is the same whichever executor runs them and with however many workers (every
-episode depends on its spec alone: :func:`~robosuite_sa.study.episode.run_episode` re-seeds
-the env).
+episode depends on its spec alone:
+:func:`~robosuite_sa.study.participant_episode.run_episode` re-seeds the env).
 
 - :class:`LocalExecutor` (the default, no Ray needed): ``workers == 1`` runs in this process;
   more start a :class:`concurrent.futures.ProcessPoolExecutor` of at most as many processes as
@@ -40,7 +41,7 @@ from robosuite_sa.errors import InvalidConfig, RobosuiteSAError, unknown_name
 from robosuite_sa.locking import process_alive
 
 if TYPE_CHECKING:
-    from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace
+    from robosuite_sa.study.participant_episode import EpisodeSpec, EpisodeTrace
 
 __all__ = [
     "EXECUTORS",
@@ -127,23 +128,24 @@ def _exit_with_parent(driver: int) -> None:
 
 
 def run_episode(spec: EpisodeSpec) -> EpisodeResult:
-    """:func:`robosuite_sa.study.episode.run_episode`, imported on first use: this module (and
-    a driver that only starts Ray) does not import robosuite until an episode runs here."""
-    from robosuite_sa.study.episode import run_episode as run
+    """:func:`robosuite_sa.study.participant_episode.run_episode`, imported on first use: this
+    module (and a driver that only starts Ray) does not import robosuite until an episode runs
+    here."""
+    from robosuite_sa.study.participant_episode import run_episode as run
 
     return run(spec)
 
 
 def _build_envs_before_fork(episodes: Sequence[EpisodeSpec]) -> None:
-    """Build each task's env once in this process before the pool forks, so that every worker
-    starts with it (its per-process cache, :func:`~robosuite_sa.study.episode.make_env`) instead
-    of each building its own. Only with the ``fork`` start method, where workers inherit it;
-    an episode re-seeds and resets the env, so it does not matter which process built it. At
-    most as many as the cache keeps (the first ones the episodes need): more would only be
-    built to be closed again."""
+    """Build each task's env once in this process before the pool forks, so that every worker starts
+    with it (its per-process cache, :func:`~robosuite_sa.study.participant_episode.make_env`)
+    instead of each building its own. Only with the ``fork`` start method, where workers inherit it;
+    an episode re-seeds and resets the env, so it does not matter which process built it. At most as
+    many as the cache keeps (the first ones the episodes need): more would only be built to be
+    closed again."""
     if multiprocessing.get_start_method(allow_none=False) != "fork":
         return
-    from robosuite_sa.study.episode import ENV_CACHE_SIZE, make_env
+    from robosuite_sa.study.participant_episode import ENV_CACHE_SIZE, make_env
 
     needed = dict.fromkeys((e.task, e.env_options, e.horizon) for e in episodes)
     for task, options, horizon in list(needed)[:ENV_CACHE_SIZE]:

@@ -31,8 +31,8 @@ from robosuite_sa.checks import is_number
 from robosuite_sa.durable import fsync_directory, write_json
 from robosuite_sa.errors import InvalidConfig, disk_full, is_no_space
 from robosuite_sa.locking import DirectoryLock
-from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace
 from robosuite_sa.study.metrics import input_magnitude_per_step
+from robosuite_sa.study.participant_episode import EpisodeSpec, EpisodeTrace
 
 __all__ = [
     "JOURNAL_FILE",
@@ -65,8 +65,8 @@ def _plain(value: Any) -> Any:
     raise TypeError(f"{type(value).__name__} is not JSON serialisable")
 
 
-#: What every episode's CSV row holds (:func:`robosuite_sa.study.episode.run_episode`): ``int``
-#: an integer, ``float`` a number (NaN allowed: a metric without data), ``bool`` a flag,
+#: What every episode's CSV row holds (:func:`robosuite_sa.study.participant_episode.run_episode`):
+#: ``int`` an integer, ``float`` a number (NaN allowed: a metric without data), ``bool`` a flag,
 #: ``str`` a string.
 ROW_FIELDS: dict[str, str] = {
     "participant": "int",

@@ -8,8 +8,8 @@ from typing import Any
 
 import numpy as np
 
-from robosuite_sa.study.episode import EpisodeTrace
 from robosuite_sa.study.metrics import input_magnitude_per_step
+from robosuite_sa.study.participant_episode import EpisodeTrace
 
 __all__ = ["magnitude_profiles", "plot_inputs", "plot_magnitude_over_time"]
 

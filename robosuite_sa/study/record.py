@@ -1,7 +1,7 @@
 """``robosuite-sa-study --record``: every simulated episode written in the collection format.
 
 A recorded study writes one file per episode, in the layout of a collection's episode files
-(:mod:`robosuite_sa.collection.episode`: the demo group ``episode`` with the states, the
+(:mod:`robosuite_sa.collection.episode_file`: the demo group ``episode`` with the states, the
 executed and human actions, the robot's action, alpha, the belief and its goal names, the
 phase and the intended goal; the session's ``env`` and ``env_info`` at the root), so that the
 fitting (:mod:`robosuite_sa.fit`), playback and the exports read simulated and human episodes
@@ -19,8 +19,8 @@ The file's root attributes also say which episode of which study it is: ``partic
 (the simulated participant's :class:`~robosuite_sa.operators.OperatorParams`, JSON: the truth
 a recovery study compares its fit with).
 
-The streams are the collection's own (:class:`~robosuite_sa.collection.episode.EpisodeBuffer`
-and :func:`~robosuite_sa.collection.episode.write_episode`); only the states are taken here,
+The streams are the collection's own (:class:`~robosuite_sa.collection.episode_file.EpisodeBuffer`
+and :func:`~robosuite_sa.collection.episode_file.write_episode`); only the states are taken here,
 from the sim before each step, instead of through robosuite's ``DataCollectionWrapper``:
 that wrapper reloads the model from its XML at every reset, which moves a study's episode by
 about 1e-6 within 150 steps (measured), so a recorded study would no longer be the study it
@@ -38,12 +38,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from robosuite_sa.collection.episode import EpisodeBuffer, write_episode
+from robosuite_sa.collection.episode_file import EpisodeBuffer, write_episode
 
 if TYPE_CHECKING:
     from robosuite_sa.assist import AssistConfig
-    from robosuite_sa.episode import StepRecord
-    from robosuite_sa.study.episode import EpisodeSpec
+    from robosuite_sa.loop import StepRecord
+    from robosuite_sa.study.participant_episode import EpisodeSpec
 
 __all__ = ["RECORD_DIR", "EpisodeRecorder", "record_path"]
 
@@ -62,8 +62,8 @@ def record_path(directory: str | Path, study: str, spec: EpisodeSpec) -> Path:
     """``directory/<study>/p<NNN>/<condition>/episodes/ep_00000<M>.hdf5``, one episode's file
     (``M`` the mode's place in :data:`~robosuite_sa.assist.config.MODES`, from 1)."""
     from robosuite_sa.assist.config import MODES
-    from robosuite_sa.collection.episode import episode_path
-    from robosuite_sa.collection.layout import EPISODES_DIR
+    from robosuite_sa.collection.episode_file import episode_path
+    from robosuite_sa.collection.schema import EPISODES_DIR
 
     folder = Path(directory) / _safe(study) / f"p{spec.participant:03d}" / _safe(spec.condition)
     return episode_path(folder / EPISODES_DIR, MODES.index(spec.mode) + 1)

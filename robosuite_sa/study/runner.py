@@ -22,9 +22,9 @@ import numpy as np
 from robosuite_sa.assist.config import MODES
 from robosuite_sa.checks import check_seed
 from robosuite_sa.errors import DiskFull, InvalidConfig, RobosuiteSAError, unknown_name
-from robosuite_sa.operators.model import OperatorParams, ParticipantDistribution
-from robosuite_sa.study.episode import EpisodeSpec, EpisodeTrace
+from robosuite_sa.operators.participant_model import OperatorParams, ParticipantDistribution
 from robosuite_sa.study.executor import Executor, LocalExecutor, WorkerDied
+from robosuite_sa.study.participant_episode import EpisodeSpec, EpisodeTrace
 
 if TYPE_CHECKING:
     from robosuite_sa.study.journal import StudyJournal

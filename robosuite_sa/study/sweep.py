@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from robosuite_sa.operators.model import ParticipantDistribution
+from robosuite_sa.operators.participant_model import ParticipantDistribution
 from robosuite_sa.study.executor import Executor
 from robosuite_sa.study.journal import StudyJournal
 from robosuite_sa.study.provenance import environment

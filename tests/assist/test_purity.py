@@ -15,7 +15,7 @@ CORE = [
     "robosuite_sa.assist.model",
     "robosuite_sa.assist.config",
     "robosuite_sa.assist.goals",
-    "robosuite_sa.assist.shared_autonomy",
+    "robosuite_sa.assist.core",
 ]
 
 

@@ -219,7 +219,7 @@ def test_playback_video_frames_show_the_recorded_states(
     import imageio.v3 as iio
     from frame_reference import hud_mask, hud_panel_errors, mad, reference_frames, snapshot
 
-    from robosuite_sa.collection.playback import _reset_to_demo, hud_at, set_state
+    from robosuite_sa.collection.demo_playback import _reset_to_demo, hud_at, set_state
     from robosuite_sa.render import BeliefOverlay
 
     directory, _ = sim_collection

@@ -11,8 +11,12 @@ import numpy as np
 import pytest
 
 from robosuite_sa.collection import DemoFileError, check_hdf5
-from robosuite_sa.collection.episode import atomic_write_hdf5, read_session_attrs, write_episode
-from robosuite_sa.collection.layout import demo_sort_key
+from robosuite_sa.collection.episode_file import (
+    atomic_write_hdf5,
+    read_session_attrs,
+    write_episode,
+)
+from robosuite_sa.collection.schema import demo_sort_key
 
 
 def _robosuite_only_file(path: Path) -> Path:

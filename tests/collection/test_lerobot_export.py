@@ -18,15 +18,15 @@ import h5py
 import numpy as np
 import pytest
 
+from robosuite_sa.collection.demo_playback import reset_to_model, set_state
 from robosuite_sa.collection.export import make_env_from_env_args
-from robosuite_sa.collection.layout import demo_sort_key
 from robosuite_sa.collection.lerobot_export import (
     ACTION_NAMES,
     DEFAULT_CAMERA,
     DEFAULT_SIZE,
     load_lerobot_dataset_class,
 )
-from robosuite_sa.collection.playback import reset_to_model, set_state
+from robosuite_sa.collection.schema import demo_sort_key
 from robosuite_sa.scripts.collect import main
 
 pytestmark = [pytest.mark.sim, pytest.mark.render]

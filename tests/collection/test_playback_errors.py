@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from robosuite_sa.collection import DemoFileError
-from robosuite_sa.collection.playback import playback_demo
+from robosuite_sa.collection.demo_playback import playback_demo
 from robosuite_sa.scripts.playback import main
 
 pytestmark = pytest.mark.sim

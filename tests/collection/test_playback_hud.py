@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from robosuite_sa.collection import CollectionSettings, Collector
-from robosuite_sa.collection.playback import hud_at
+from robosuite_sa.collection.demo_playback import hud_at
 from robosuite_sa.sources import SimSource, make_sim_operator
 
 pytestmark = pytest.mark.sim

@@ -9,7 +9,7 @@ import h5py
 import numpy as np
 import pytest
 
-from robosuite_sa import AssistConfig, SharedAutonomyWrapper, episode
+from robosuite_sa import AssistConfig, SharedAutonomyWrapper, loop
 from robosuite_sa.collection import RecordingWrapper, list_episode_files, load_settings
 from robosuite_sa.sources import ReplaySource
 
@@ -34,7 +34,7 @@ def test_replaying_the_human_actions_reproduces_the_episode(
     config = AssistConfig.preset(settings.preset, settings.mode)
     wrapper = SharedAutonomyWrapper(RecordingWrapper(env, str(tmp_path)), config)
     replayed: list[np.ndarray] = []
-    result = episode.run(
+    result = loop.run(
         wrapper,
         ReplaySource(human),
         horizon=settings.horizon,
@@ -46,5 +46,5 @@ def test_replaying_the_human_actions_reproduces_the_episode(
     assert result.steps == len(human)
     np.testing.assert_array_equal(np.array(replayed), executed)  # the same blended actions
     # without the hold's end, the replay runs out of actions and saves
-    result = episode.run(wrapper, ReplaySource(human), horizon=None, seed=seed, success_hold=None)
+    result = loop.run(wrapper, ReplaySource(human), horizon=None, seed=seed, success_hold=None)
     assert (result.steps, result.success, result.ended) == (len(human), True, "save")

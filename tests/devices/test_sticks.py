@@ -12,7 +12,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from robosuite_sa.devices.config import GamepadConfig
+from robosuite_sa.devices.gamepad_config import GamepadConfig
 from robosuite_sa.devices.sticks import (
     DEFAULT_DEADZONE,
     GamepadState,

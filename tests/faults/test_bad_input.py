@@ -12,8 +12,8 @@ import pytest
 from helpers import journal_entry
 
 from robosuite_sa.collection import CollectionSettings, DemoFileError
+from robosuite_sa.collection.demo_playback import make_playback_env
 from robosuite_sa.collection.directory import attempt_seed
-from robosuite_sa.collection.playback import make_playback_env
 from robosuite_sa.errors import InvalidConfig
 from robosuite_sa.scripts import study
 from robosuite_sa.scripts.collect import main as collect_main

@@ -18,7 +18,7 @@ from fault_helpers import copy_collection, edit_episode, episode_file
 
 from robosuite_sa.collection import DemoFileError, check_hdf5, gather
 from robosuite_sa.collection.gather import check_episode_file
-from robosuite_sa.collection.layout import model_state_size
+from robosuite_sa.collection.schema import model_state_size
 from robosuite_sa.scripts.collect import main as collect_main
 
 pytestmark = pytest.mark.sim  # the episode files come from a real (short) collection

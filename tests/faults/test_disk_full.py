@@ -166,7 +166,7 @@ def test_a_record_cut_short_by_a_full_disk_is_cut_off_again(
     from helpers import journal_entry
 
     from robosuite_sa.errors import DiskFull
-    from robosuite_sa.study.episode import EpisodeTrace
+    from robosuite_sa.study.participant_episode import EpisodeTrace
     from robosuite_sa.study.runner import build_episodes, study_preset
 
     spec = build_episodes(study_preset("study1", participants=1, tasks=["ReachCube/0"]))[0]

@@ -23,7 +23,7 @@ class Recorded:
 def recorded(tmp_path_factory: pytest.TempPathFactory) -> Recorded:
     """``study1`` with ``--record``: participant 0 on ReachCube layout 0, teleop and
     communication, each episode run in this process (as the study's single worker runs it)."""
-    from robosuite_sa.study.episode import run_episode
+    from robosuite_sa.study.participant_episode import run_episode
     from robosuite_sa.study.runner import build_episodes, study_preset
 
     root = tmp_path_factory.mktemp("recorded")

@@ -40,7 +40,7 @@ def test_recording_leaves_the_episode_unchanged(recorded) -> None:
     depend on whether it records)."""
     import dataclasses
 
-    from robosuite_sa.study.episode import run_episode
+    from robosuite_sa.study.participant_episode import run_episode
 
     spec = next(s for s in recorded.episodes if s.mode == "communication")
     row, _ = run_episode(dataclasses.replace(spec, record_to=None))

@@ -9,7 +9,7 @@ import pytest
 
 from robosuite_sa.devices.sticks import DEFAULT_DEADZONE, saturate, scaled_deadzone
 from robosuite_sa.fit.operator import fit_rationality, fit_thumb, thumb_from_stick
-from robosuite_sa.operators.model import sample_direction, thumb_to_stick
+from robosuite_sa.operators.participant_model import sample_direction, thumb_to_stick
 
 FREQ = 20.0
 

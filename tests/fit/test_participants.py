@@ -13,7 +13,7 @@ from robosuite_sa.fit.participants import (
     load_participants,
     write_participants,
 )
-from robosuite_sa.operators.model import OperatorParams
+from robosuite_sa.operators.participant_model import OperatorParams
 from robosuite_sa.scripts import study
 from robosuite_sa.study.runner import build_episodes, participant_params, study_preset
 

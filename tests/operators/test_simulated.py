@@ -9,7 +9,7 @@ import pytest
 
 from robosuite_sa.operators import OperatorParams, ParticipantDistribution, SimulatedOperator
 from robosuite_sa.render import HudState
-from robosuite_sa.study.episode import EpisodeSpec, make_env, run_episode
+from robosuite_sa.study.participant_episode import EpisodeSpec, make_env, run_episode
 
 pytestmark = pytest.mark.sim
 

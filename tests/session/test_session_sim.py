@@ -11,7 +11,7 @@ import pytest
 from scipy import stats
 from session_run import ANSWERS, read_jsonl
 
-from robosuite_sa.collection.playback import make_playback_env, playback_demo
+from robosuite_sa.collection.demo_playback import make_playback_env, playback_demo
 from robosuite_sa.session.design import build_design
 from robosuite_sa.study.journal import ROW_FIELDS
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import pytest
 
-from robosuite_sa.study.episode import run_episode
+from robosuite_sa.study.participant_episode import run_episode
 from robosuite_sa.study.runner import build_episodes, study_preset
 
 pytestmark = pytest.mark.sim

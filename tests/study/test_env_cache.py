@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import pytest
 
-from robosuite_sa.study import episode
-from robosuite_sa.study.episode import ENV_CACHE_SIZE, make_env
+from robosuite_sa.study import participant_episode
+from robosuite_sa.study.participant_episode import ENV_CACHE_SIZE, make_env
 
 pytestmark = pytest.mark.sim
 
 
 def test_the_cache_keeps_the_most_recent_envs_and_closes_the_one_it_drops(monkeypatch) -> None:
-    monkeypatch.setattr(episode, "_ENV_CACHE", type(episode._ENV_CACHE)())
+    monkeypatch.setattr(participant_episode, "_ENV_CACHE", type(participant_episode._ENV_CACHE)())
     options = (("layout", 0),)
     # one env per horizon (the horizon is part of what an env is built with)
     envs = [make_env("ReachCube", options, 10 + i) for i in range(ENV_CACHE_SIZE)]
@@ -22,7 +22,7 @@ def test_the_cache_keeps_the_most_recent_envs_and_closes_the_one_it_drops(monkey
     assert make_env("ReachCube", options, 10 + ENV_CACHE_SIZE) is newest
     rebuilt = make_env("ReachCube", options, 11)
     assert rebuilt is not envs[1] and rebuilt.sim is not None and rebuilt.horizon == 11
-    for env in episode._ENV_CACHE.values():
+    for env in participant_episode._ENV_CACHE.values():
         env.close()
 
 
@@ -49,7 +49,7 @@ def test_a_pool_is_forked_only_after_dropped_envs_are_collected(monkeypatch) -> 
         raise _PoolStarted
 
     monkeypatch.setattr(executor, "ProcessPoolExecutor", fake_pool)
-    monkeypatch.setattr(episode, "_ENV_CACHE", type(episode._ENV_CACHE)())
+    monkeypatch.setattr(participant_episode, "_ENV_CACHE", type(participant_episode._ENV_CACHE)())
     gc.collect()
     gc.disable()  # no collection but the executor's
     try:
@@ -67,6 +67,6 @@ def test_a_pool_is_forked_only_after_dropped_envs_are_collected(monkeypatch) -> 
             list(executor.LocalExecutor(2, force=True).run(episodes))
     finally:
         gc.enable()
-        for env in episode._ENV_CACHE.values():
+        for env in participant_episode._ENV_CACHE.values():
             env.close()
     assert seen == [True]

@@ -87,7 +87,7 @@ def test_a_sweep_cell_pairs_the_modes_per_participant_and_task_in_the_grid_order
 
     from scipy import stats
 
-    from robosuite_sa.operators.model import ParticipantDistribution
+    from robosuite_sa.operators.participant_model import ParticipantDistribution
     from robosuite_sa.study.sweep import _cell
 
     # learning, aligned inputs per (participant, task); rows shuffled: pairing is by key
@@ -120,7 +120,7 @@ def test_a_sweep_cell_tests_the_last_mode_against_every_other() -> None:
 
     from scipy import stats
 
-    from robosuite_sa.operators.model import ParticipantDistribution
+    from robosuite_sa.operators.participant_model import ParticipantDistribution
     from robosuite_sa.study.sweep import _cell
 
     inputs = {(0, "A"): (500, 350, 300), (0, "B"): (450, 400, 420), (1, "A"): (610, 380, 330)}

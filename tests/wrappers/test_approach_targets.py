@@ -87,7 +87,7 @@ def test_letting_go_over_an_item_lowers_onto_it_and_tips_nothing(wrapped, item) 
 def test_a_cube_is_approached_from_above_and_never_pushed() -> None:
     """ReachCube: the approach rule holds for cubes too (steering at a cube's centre pushed the
     green cube 25 cm along the table in Study 1, participant 2, layout 1, with the interface)."""
-    from robosuite_sa.study.episode import run_episode
+    from robosuite_sa.study.participant_episode import run_episode
     from robosuite_sa.study.runner import build_episodes, study_preset
 
     spec = next(

@@ -19,9 +19,9 @@ import numpy as np
 import robosuite as suite
 from numpy.typing import NDArray
 
-from robosuite_sa import episode as episode_loop
+from robosuite_sa import loop as episode_loop
 from robosuite_sa.assist import AssistConfig
-from robosuite_sa.operators.model import OperatorParams
+from robosuite_sa.operators.participant_model import OperatorParams
 from robosuite_sa.operators.simulated import SimulatedOperator
 from robosuite_sa.sources import SimSource
 from robosuite_sa.study import metrics
@@ -134,7 +134,7 @@ def run_episode(spec: EpisodeSpec) -> tuple[dict[str, Any], EpisodeTrace]:
 
     The env is re-seeded from ``spec.env_seed`` before the reset (robosuite draws placements
     and intent from ``env.rng``), so the episode depends on the spec alone, not on what the
-    process ran before. The episode runs through :func:`robosuite_sa.episode.run`.
+    process ran before. The episode runs through :func:`robosuite_sa.loop.run`.
     """
     started = time.perf_counter()
     env = make_env(spec.task, spec.env_options, spec.horizon)

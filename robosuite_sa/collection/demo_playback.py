@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from robosuite_sa.collection.layout import DemoFileError, check_demo
+from robosuite_sa.collection.schema import DemoFileError, check_demo
 
 __all__ = [
     "PlaybackResult",

@@ -6,7 +6,7 @@ fsync'd. A crash at any moment leaves either the complete file or no file under 
 name (at most a stray ``.ep_NNNNNN.hdf5.tmp``, which the gatherer ignores and removes).
 
 An episode file holds the same group as a ``data/demo_N`` of ``demo.hdf5`` (see
-:mod:`robosuite_sa.collection.layout`), under the name ``episode``, and at its root the
+:mod:`robosuite_sa.collection.schema`), under the name ``episode``, and at its root the
 session's ``env``, ``env_info`` and ``repository_version``, so that ``demo.hdf5`` can be
 rebuilt from the episode files alone.
 """
@@ -29,7 +29,7 @@ import h5py
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from robosuite_sa.collection.layout import DemoFileError, check_demo_group
+from robosuite_sa.collection.schema import DemoFileError, check_demo_group
 from robosuite_sa.durable import replacing
 
 __all__ = [

@@ -9,7 +9,7 @@ import pytest
 
 from robosuite_sa.devices.sticks import saturate, scaled_deadzone
 from robosuite_sa.errors import InvalidConfig
-from robosuite_sa.operators.model import (
+from robosuite_sa.operators.participant_model import (
     OperatorParams,
     ParticipantDistribution,
     interface_decision,
@@ -135,7 +135,7 @@ def test_params_round_trip_through_a_dict() -> None:
 def test_stable_slow_radius_keeps_the_phase_margin_and_the_distribution_uses_it() -> None:
     import math
 
-    from robosuite_sa.operators.model import STABILITY_MARGIN, stable_slow_radius
+    from robosuite_sa.operators.participant_model import STABILITY_MARGIN, stable_slow_radius
 
     for delay, lag in ((0.35, 0.15), (0.25, 0.1), (0.15, 0.05)):
         r = stable_slow_radius(delay, lag)

@@ -5,7 +5,7 @@ an :class:`~robosuite_sa.sources.ActionSource` until the episode ends, and hands
 the caller's ``on_step`` (the demo records video frames, the study its trace, collection its
 streams and window, teleop its window); each app keeps only what it does with a step::
 
-    result = episode.run(wrapper, SimSource(operator), horizon=500, seed=3, on_step=record)
+    result = loop.run(wrapper, SimSource(operator), horizon=500, seed=3, on_step=record)
 
 An episode ends, checked after every step in this order:
 

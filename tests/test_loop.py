@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from robosuite_sa import episode
+from robosuite_sa import loop
 from robosuite_sa.errors import InvalidConfig
 from robosuite_sa.sources import ActionSource, ReplaySource
 
@@ -91,7 +91,7 @@ class Scripted:
 
 def test_it_stops_at_the_horizon_without_success() -> None:
     wrapper = FakeWrapper()
-    result = episode.run(wrapper, Scripted(), horizon=5)
+    result = loop.run(wrapper, Scripted(), horizon=5)
     assert (result.steps, result.success, result.ended) == (5, False, "horizon")
     assert len(result.step_busy_s) == 5 and wrapper.resets == 1
 
@@ -99,24 +99,24 @@ def test_it_stops_at_the_horizon_without_success() -> None:
 @pytest.mark.parametrize(("hold", "steps"), [(0, 3), (2, 5), (4, 7)], ids=["at-once", "2", "4"])
 def test_it_stops_after_the_success_hold(hold: int, steps: int) -> None:
     # success only at step 3: a success that lapses still ends the episode after the hold
-    result = episode.run(FakeWrapper(succeed=[3]), Scripted(), horizon=50, success_hold=hold)
+    result = loop.run(FakeWrapper(succeed=[3]), Scripted(), horizon=50, success_hold=hold)
     assert (result.steps, result.success, result.ended) == (steps, True, "success")
 
 
 def test_without_a_hold_success_does_not_end_it() -> None:
-    result = episode.run(FakeWrapper(succeed=[2]), Scripted(), horizon=6, success_hold=None)
+    result = loop.run(FakeWrapper(succeed=[2]), Scripted(), horizon=6, success_hold=None)
     assert (result.steps, result.success, result.ended) == (6, True, "horizon")
 
 
 def test_the_envs_done_ends_it() -> None:
-    result = episode.run(FakeWrapper(done_at=4), Scripted(), horizon=None)
+    result = loop.run(FakeWrapper(done_at=4), Scripted(), horizon=None)
     assert (result.steps, result.success, result.ended) == (4, False, "done")
 
 
 @pytest.mark.parametrize("reason", ["save", "discard", "quit"])
 def test_a_source_ending_it_gives_its_reason(reason: str) -> None:
     wrapper = FakeWrapper()
-    result = episode.run(wrapper, Scripted(n=3, reason=reason), horizon=None)
+    result = loop.run(wrapper, Scripted(n=3, reason=reason), horizon=None)
     assert (result.steps, result.ended) == (3, reason)
     assert len(wrapper.actions) == 3  # the None is never stepped
 
@@ -124,18 +124,18 @@ def test_a_source_ending_it_gives_its_reason(reason: str) -> None:
 @pytest.mark.parametrize("shown", [True, False], ids=["shown", "hidden"])
 def test_the_hud_goes_to_the_source_only_when_the_interface_shows_it(shown: bool) -> None:
     source = Scripted()
-    episode.run(FakeWrapper(shows_belief=shown), source, horizon=3)
+    loop.run(FakeWrapper(shows_belief=shown), source, horizon=3)
     assert source.huds == (["hud0", "hud1", "hud2"] if shown else [None, None, None])
 
 
 def test_success_comes_from_the_step_info() -> None:
     with pytest.raises(InvalidConfig, match="no `success`"):
-        episode.run(FakeWrapper(success_key=False), Scripted(), horizon=3)
+        loop.run(FakeWrapper(success_key=False), Scripted(), horizon=3)
 
 
 def test_on_step_sees_the_phase_and_goal_before_each_step() -> None:
-    records: list[episode.StepRecord] = []
-    episode.run(FakeWrapper(succeed=[2]), Scripted(), horizon=9, on_step=records.append)
+    records: list[loop.StepRecord] = []
+    loop.run(FakeWrapper(succeed=[2]), Scripted(), horizon=9, on_step=records.append)
     assert [r.index for r in records] == [0, 1]
     assert [(r.phase, r.intended_goal) for r in records] == [("p0", "g0"), ("p1", "g1")]
     assert [r.reward for r in records] == [1.0, 2.0]
@@ -145,9 +145,9 @@ def test_on_step_sees_the_phase_and_goal_before_each_step() -> None:
 
 def test_reseed_reset_and_start_happen_as_asked() -> None:
     wrapper, source = FakeWrapper(), Scripted()
-    episode.run(wrapper, source, horizon=1, seed=11)
-    episode.run(wrapper, source, horizon=1)  # no seed: the env's generator goes on
-    episode.run(wrapper, source, horizon=1, reset=False)  # the caller reset it
+    loop.run(wrapper, source, horizon=1, seed=11)
+    loop.run(wrapper, source, horizon=1)  # no seed: the env's generator goes on
+    loop.run(wrapper, source, horizon=1, reset=False)  # the caller reset it
     assert wrapper.seeds == [11] and wrapper.resets == 2 and source.starts == 3
 
 
@@ -159,8 +159,8 @@ class FakeClock:
         self.now = 100.0
         self.busy = list(busy)
         self.sleeps: list[float] = []
-        monkeypatch.setattr(episode.time, "perf_counter", lambda: self.now)
-        monkeypatch.setattr(episode.time, "sleep", self.sleep)
+        monkeypatch.setattr(loop.time, "perf_counter", lambda: self.now)
+        monkeypatch.setattr(loop.time, "sleep", self.sleep)
 
     def sleep(self, seconds: float) -> None:
         self.sleeps.append(seconds)
@@ -180,7 +180,7 @@ class FakeClock:
 def test_paced_steps_start_at_their_deadlines(monkeypatch: pytest.MonkeyPatch) -> None:
     clock = FakeClock(monkeypatch, busy=[0.01, 0.02, 0.01])
     starts: list[float] = []
-    episode.run(
+    loop.run(
         clock.wrapper(),
         Scripted(),
         horizon=3,
@@ -191,7 +191,7 @@ def test_paced_steps_start_at_their_deadlines(monkeypatch: pytest.MonkeyPatch) -
     np.testing.assert_allclose(starts, [100.01, 100.07, 100.11])
     np.testing.assert_allclose(clock.sleeps, [0.04, 0.03])
     clock.sleeps.clear()
-    episode.run(clock.wrapper(), Scripted(), horizon=3)  # unpaced
+    loop.run(clock.wrapper(), Scripted(), horizon=3)  # unpaced
     assert clock.sleeps == []
 
 
@@ -200,13 +200,13 @@ def test_a_late_step_neither_delays_nor_hurries_the_schedule(
 ) -> None:
     # Step 1 overruns by 20 ms: step 2 starts at once, 20 ms late, and step 3 on its deadline.
     clock = FakeClock(monkeypatch, busy=[0.07, 0.01, 0.01, 0.01])
-    result = episode.run(clock.wrapper(), Scripted(), horizon=4, rate_hz=20.0)
+    result = loop.run(clock.wrapper(), Scripted(), horizon=4, rate_hz=20.0)
     np.testing.assert_allclose(result.step_late_s, [0.0, 0.02, 0.0, 0.0], atol=1e-12)
     assert result.on_time_steps == 3
     np.testing.assert_allclose(result.elapsed_s, 0.16)  # 3 periods and the last step's busy
     # Overrunning by more than a period (130 ms): the schedule restarts from the late step.
     clock = FakeClock(monkeypatch, busy=[0.18, 0.01, 0.01])
-    result = episode.run(clock.wrapper(), Scripted(), horizon=3, rate_hz=20.0)
+    result = loop.run(clock.wrapper(), Scripted(), horizon=3, rate_hz=20.0)
     np.testing.assert_allclose(result.step_late_s, [0.0, 0.13, 0.0], atol=1e-12)
 
 
@@ -218,11 +218,11 @@ def test_idle_gets_each_deadline_in_place_of_the_sleep(monkeypatch: pytest.Monke
         deadlines.append(until)
         clock.now = max(clock.now, until - 0.002)  # returns a little early: the loop waits
 
-    episode.run(clock.wrapper(), Scripted(), horizon=3, rate_hz=20.0, idle=idle)
+    loop.run(clock.wrapper(), Scripted(), horizon=3, rate_hz=20.0, idle=idle)
     np.testing.assert_allclose(deadlines, [100.0, 100.05, 100.1])
     np.testing.assert_allclose(clock.sleeps, [])  # the idle hook spent the time, not sleep
     deadlines.clear()
-    episode.run(clock.wrapper(), Scripted(n=2), horizon=None, idle=idle)  # unpaced: now
+    loop.run(clock.wrapper(), Scripted(n=2), horizon=None, idle=idle)  # unpaced: now
     assert len(deadlines) == 3  # before each of the two steps and before the source's end
 
 
@@ -230,16 +230,16 @@ def test_falling_behind_is_warned_about(
     monkeypatch: pytest.MonkeyPatch, caplog: pytest.LogCaptureFixture
 ) -> None:
     clock = FakeClock(monkeypatch, busy=[0.06] * 200)  # every step over the 50 ms period
-    with caplog.at_level("WARNING", logger="robosuite_sa.episode"):
-        result = episode.run(clock.wrapper(), Scripted(), horizon=200, rate_hz=20.0)
+    with caplog.at_level("WARNING", logger="robosuite_sa.loop"):
+        result = loop.run(clock.wrapper(), Scripted(), horizon=200, rate_hz=20.0)
     assert result.on_time_steps == 1
     warnings = [r.getMessage() for r in caplog.records]
     assert len(warnings) == 2  # every 5 s of the 12 s run
     assert "falling behind" in warnings[0] and "16.7 steps/s of 20" in warnings[0]
     caplog.clear()
     clock = FakeClock(monkeypatch, busy=[0.01] * 200)
-    with caplog.at_level("WARNING", logger="robosuite_sa.episode"):
-        episode.run(clock.wrapper(), Scripted(), horizon=200, rate_hz=20.0)
+    with caplog.at_level("WARNING", logger="robosuite_sa.loop"):
+        loop.run(clock.wrapper(), Scripted(), horizon=200, rate_hz=20.0)
     assert not caplog.records
 
 
@@ -256,15 +256,15 @@ def test_falling_behind_is_warned_about(
 )
 def test_bad_arguments_name_what_is_wrong(kwargs: dict[str, Any], match: str) -> None:
     with pytest.raises(InvalidConfig, match=match):
-        episode.run(FakeWrapper(), Scripted(), **kwargs)
+        loop.run(FakeWrapper(), Scripted(), **kwargs)
 
 
 def test_a_replay_plays_its_actions_then_saves() -> None:
     actions = np.arange(12.0).reshape(4, 3)
     wrapper, source = FakeWrapper(), ReplaySource(actions)
     assert isinstance(source, ActionSource)
-    result = episode.run(wrapper, source, horizon=None)
+    result = loop.run(wrapper, source, horizon=None)
     assert (result.steps, result.ended) == (4, "save")
     np.testing.assert_array_equal(np.array(wrapper.actions), actions)
-    result = episode.run(wrapper, source, horizon=2)  # start() rewinds it
+    result = loop.run(wrapper, source, horizon=2)  # start() rewinds it
     np.testing.assert_array_equal(np.array(wrapper.actions[4:]), actions[:2])

@@ -111,16 +111,8 @@ class OperatorPlanner(Oracle):
     def reach_waypoint(
         self, eef: NDArray[np.float64], goal: NDArray[np.float64], grasp: bool
     ) -> NDArray[np.float64]:
-        """The oracle's reach, as a person does it (see the module docstring).
-
-        Args:
-            eef: the end-effector position (world, m).
-            goal: the intended goal's position (world, m).
-            grasp: whether the phase ends in a grasp (``reach_item``) rather than at the goal.
-
-        Returns:
-            The waypoint (world, m); the gripper closes while the mode is ``close``.
-        """
+        """The oracle's reach, as a person does it (see the module docstring); arguments and
+        result as :meth:`~robosuite_sa.envs.oracle.Oracle.reach_waypoint`'s."""
         t = self.thresholds
         dist = float(np.linalg.norm(eef - goal))
         xy = float(np.linalg.norm(eef[:2] - goal[:2]))

@@ -163,7 +163,7 @@ class BoltzmannSource:
             self.participant.log_volume,
             cfg.k,
         )
-        frame = self.wrapper._base_rotation()
+        frame = self.wrapper.base_rotation()
         action = np.zeros(int(env.action_dim))
         action[:3] = frame.T @ (u / cfg.k)
         action[-1] = -1.0

@@ -164,9 +164,8 @@ class TrialSource:
         """Go on with the same trial, the gripper as the last step commanded it."""
         closed = self._last is not None and self._last[-1] > 0
         if isinstance(self.inner, GamepadSource):
-            self.inner.gamepad.start_control()
+            self.inner.start()  # the pad's control back, and no end reason left over
             self.inner.gamepad.set_grasp(closed)
-            self.inner._ended = None
         else:
             self.inner.resume()
 

@@ -169,8 +169,9 @@ class SharedAutonomyWrapper(Wrapper):
         self._eef_site = robot.eef_site_id[self._arm]
         self._action_dim = int(self._base.action_dim)
 
-    def _base_rotation(self) -> NDArray[np.float64]:
-        """World-from-base rotation of the controller's reference frame."""
+    def base_rotation(self) -> NDArray[np.float64]:
+        """World-from-base rotation of the arm controller's reference frame: an operator's
+        translation ``t`` in the world is the action ``base_rotation().T @ t``."""
         ori = getattr(self._ctrl, "origin_ori", None)
         if ori is None or self._ctrl.input_ref_frame != "base":
             return np.eye(3)
@@ -212,7 +213,7 @@ class SharedAutonomyWrapper(Wrapper):
         # for each goal), not the goals themselves (the item, the place: what the markers show).
         goals_changed = self.assist.set_goals(self._targets())
         # The controller reads translations in its base frame; the goals are in the world's.
-        r_base = self._base_rotation()
+        r_base = self.base_rotation()
         human = a[self._pos].copy()
         out = self.assist.step(base.eef_pos(), r_base @ np.clip(human, -1.0, 1.0))
         # `a` is our own copy of the action: from here on it becomes the executed one

@@ -191,7 +191,7 @@ def _communication_lines(result: FitResult, doc: dict[str, Any]) -> list[str]:
         "Per step: *let go* is no input by the study's count (`robosuite_sa.study.metrics`); "
         "*push against* is an input the arbitration reads as against the robot "
         "(`assist.model.opposes`); *steer* any other input. The belief is the one shown before "
-        "the step (`collection.playback.hud_at`); in teleop and learning it was not shown. "
+        "the step (`collection.demo_playback.hud_at`); in teleop and learning it was not shown. "
         f"Bands and intervals: 95 % bootstrap over participants ({eff.resamples} resamples). "
         "Every cell's steps and participants are in `communication_effect.csv`.",
         "",

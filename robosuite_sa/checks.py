@@ -229,17 +229,20 @@ def check_array(
             raise InvalidInput(
                 f"`{name}` must be finite (no NaN or inf), got {_found(arr, ~np.isfinite(arr))}"
             )
-    if low is not None or high is not None:
-        if low is not None and high is not None:
-            allowed = f"in [{low:g}, {high:g}]"
-        else:
-            allowed = f">= {low:g}" if low is not None else f"<= {high:g}"
-        for bound, beyond in ((low, np.less), (high, np.greater)):
-            if bound is not None and beyond(arr, bound).any():
-                raise InvalidInput(
-                    f"`{name}` entries must be {allowed}, got {_found(arr, beyond(arr, bound))}"
-                )
+    for bound, beyond in ((low, np.less), (high, np.greater)):
+        if bound is not None and beyond(arr, bound).any():
+            raise InvalidInput(
+                f"`{name}` entries must be {_range_text(low, high)}, "
+                f"got {_found(arr, beyond(arr, bound))}"
+            )
     return arr
+
+
+def _range_text(low: float | None, high: float | None) -> str:
+    """The allowed range, its bounds to 6 significant digits: ``in [0, 1]``, ``>= 0``."""
+    if low is not None and high is not None:
+        return f"in [{low:g}, {high:g}]"
+    return f">= {low:g}" if low is not None else f"<= {high:g}"
 
 
 def check_belief(

@@ -14,17 +14,7 @@ from . import model
 from .config import AssistConfig
 from .goals import MAX_POSITION_M, GoalSet, check_position_range
 
-__all__ = ["AssistStep", "SharedAutonomy", "as_vector"]
-
-
-def as_vector(value: ArrayLike, name: str, size: int = 3) -> NDArray[np.float64]:
-    """``value`` as a finite float64 vector of ``size`` entries
-    (:func:`robosuite_sa.checks.check_array` with ``shape=(size,)``).
-
-    Raises:
-        InvalidInput: naming ``name`` and the expected shape, on a wrong shape, NaN or inf.
-    """
-    return check_array(value, name, shape=(size,))
+__all__ = ["AssistStep", "SharedAutonomy"]
 
 
 @dataclass(frozen=True)

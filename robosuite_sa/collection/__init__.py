@@ -6,7 +6,7 @@
   :mod:`robosuite_sa.sources` (re-exported here), shared with teleop.
 - Each finished episode is written durably to its own file
   (:mod:`~robosuite_sa.collection.episode_file`) before the next starts, and :func:`gather`
-  assembles ``demo.hdf5`` from those files (:mod:`~.layout` describes it).
+  assembles ``demo.hdf5`` from those files (:mod:`~.schema` describes it).
 - :func:`check_hdf5` checks a file against the layout, with errors naming what is missing.
 - :func:`playback_demo` restores or replays a demo and reports the largest state divergence.
 """

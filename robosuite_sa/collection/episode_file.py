@@ -131,7 +131,7 @@ def _strings(values: Any) -> NDArray[Any]:
 
 @dataclass
 class Episode:
-    """One finished episode: what ``data/demo_N`` stores (see :mod:`~.layout`).
+    """One finished episode: what ``data/demo_N`` stores (see :mod:`~.schema`).
 
     ``states[t]`` is the state before ``actions[t]``; every per-step array has ``T`` rows.
     """

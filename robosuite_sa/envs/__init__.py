@@ -5,7 +5,7 @@ works like any robosuite task. The registered names are exactly :data:`TASKS`.
 """
 
 from robosuite_sa.envs._registry import EnvNameClash, registered_task_names
-from robosuite_sa.envs.base import SharedAutonomyEnv
+from robosuite_sa.envs.base import ARENA_MEMORY, SharedAutonomyEnv
 from robosuite_sa.envs.drink import Drink
 from robosuite_sa.envs.kitchen import KitchenEnv
 from robosuite_sa.envs.markers import marker_style
@@ -18,6 +18,7 @@ TASKS: tuple[str, ...] = ("Seasoning", "Drink", "Utensil", "ReachCube")
 """The environment names this package adds to robosuite."""
 
 __all__ = [
+    "ARENA_MEMORY",
     "RECOMMENDED_GRIPPERS",
     "TASKS",
     "Drink",

@@ -52,7 +52,17 @@ from robosuite_sa.render.context import (
     render_in_own_context,
 )
 
-__all__ = ["SharedAutonomyEnv"]
+__all__ = ["ARENA_MEMORY", "SharedAutonomyEnv"]
+
+ARENA_MEMORY = "64M"
+"""The size of MuJoCo's arena in each of the tasks' ``MjData`` (the ``memory`` of their MJCF's
+``<size>``), in place of robosuite's ``njmax``/``nconmax`` 5000 (its ``base.xml``), which MuJoCo
+turns into a 1.33 GB arena. The arena holds each step's contacts and constraints; the kitchen's
+busiest steps (a grasp, items touching) use under 1 MB of it (``tests/envs/test_env_oracle.py``
+checks a tenth at most). Almost none of robosuite's 1.33 GB was ever touched, but a fork must
+be able to commit all of it again: a process holding a score of envs could not start a
+subprocess (``ENOMEM`` from ffmpeg's start, or a study's worker pool, on a 24 GB machine). The
+physics is the same to the bit: in MuJoCo 3 these sizes bound memory, not contacts."""
 
 free_contexts_in_their_own()  # robosuite is imported: its contexts free in their own GL context
 
@@ -274,6 +284,13 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
             )
         self._add_goal_markers(self.model.worldbody)
         self._add_task_state_joints(self.model.worldbody)
+        size = self.model.root.find("size")
+        if size is None:  # robosuite's base.xml has one
+            size = new_element("size", name=None)
+            self.model.root.append(size)
+        for name in ("njmax", "nconmax"):
+            size.attrib.pop(name, None)
+        size.set("memory", ARENA_MEMORY)
 
     def _load_robots(self) -> None:
         # robosuite's, with each robot's own model (compiled on every hard reset) compiled once

@@ -173,9 +173,10 @@ class LocalExecutor:
                 yield i, run_episode(ep)
             return
         # Garbage first: forking needs the kernel to commit all of this process's private
-        # memory again, and each MuJoCo data robosuite makes reserves 1.27 GB of it (its
-        # arena), so envs that were dropped but sit in reference cycles (robosuite's do) could
-        # fail the fork with ENOMEM although they are garbage. One collection, under a second.
+        # memory again (an env's model and data, about 130 MB of address space; robosuite's
+        # own envs reserve 1.33 GB for the arena of each data), so envs that were dropped but
+        # sit in reference cycles (robosuite's do) could fail the fork with ENOMEM although
+        # they are garbage. One collection, under a second.
         gc.collect()
         _build_envs_before_fork(episodes)
         self._pool = ProcessPoolExecutor(

@@ -33,9 +33,9 @@ logger = logging.getLogger(__name__)
 
 ENV_CACHE_SIZE = 4
 """Envs :func:`make_env` keeps per process, the most recently used (one per task, env options
-and horizon). Each holds its compiled model (60 MB for the kitchen) and MuJoCo's data, whose
-arena robosuite 1.5.2 sizes at 1.27 GB of address space (``njmax``/``nconmax`` 5000 in its
-``base.xml``), all of which the kernel must be able to commit when the process forks a worker.
+and horizon). Each holds its compiled model (60 MB for the kitchen) and MuJoCo's data (its arena
+64 MB, :data:`robosuite_sa.envs.base.ARENA_MEMORY`), all of which the kernel must be able to
+commit again when the process forks a worker.
 A study's process meets at most the three kitchen tasks and ReachCube; a sweep over horizons or
 env options would otherwise keep one env for every cell it ran."""
 

@@ -76,3 +76,33 @@ def test_goals_and_intent_follow_the_phases(run: tuple[Any, Trace]) -> None:
     for phase, names, intended in zip(trace.phases, trace.goal_names, trace.intended, strict=True):
         assert names == (env.ITEMS if phase == "reach_item" else env.PLACES)
         assert intended == expected_intent[phase]
+
+
+def test_the_arena_holds_the_episodes_busiest_step_ten_times_over(
+    run: tuple[Any, Trace],
+) -> None:
+    """MuJoCo's arena (envs/base.py ARENA_MEMORY) holds each step's contacts and constraints: the
+    oracle's whole episode (reaching, grasping, carrying, placing) used at most a tenth of it."""
+    env, _ = run
+    model, data = env.sim.model._model, env.sim.data._data
+    assert 0 < data.maxuse_arena <= model.narena / 10, (data.maxuse_arena, model.narena)
+
+
+def test_a_process_holding_twenty_of_the_tasks_data_can_still_start_a_subprocess(
+    run: tuple[Any, Trace],
+) -> None:
+    """A fork commits the process's private memory again, arenas included. With robosuite's
+    ``njmax``/``nconmax`` 5000 (1.33 GB an arena) twenty data asked more than this 24 GB machine
+    has, and ffmpeg (started as imageio-ffmpeg does, with a ``preexec_fn``, so forked) failed
+    with ENOMEM."""
+    import os
+    import subprocess
+    import sys
+
+    import mujoco
+
+    env, _ = run
+    held = [mujoco.MjData(env.sim.model._model) for _ in range(20)]
+    done = subprocess.run([sys.executable, "-c", "pass"], preexec_fn=os.setpgrp, check=False)
+    assert done.returncode == 0
+    del held

@@ -31,7 +31,7 @@ class _PoolStarted(Exception):
 
 
 def test_a_pool_is_forked_only_after_dropped_envs_are_collected(monkeypatch) -> None:
-    """A fork must commit the process's memory again (1.27 GB per MuJoCo data): an env that is
+    """A fork must commit the process's memory again (an env's model and data): an env that is
     garbage in a reference cycle is collected before the pool's workers are forked."""
     import gc
     import weakref

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import atexit
+import gc
 import logging
 import os
 from collections.abc import Sequence
@@ -34,6 +36,7 @@ __all__ = [
     "resolve_name",
     "seed_argument",
     "session_from_args",
+    "skip_final_collection",
 ]
 
 
@@ -74,6 +77,27 @@ def configure_logging(level: int = logging.WARNING) -> None:
     robosuite_logger = logging.getLogger("robosuite_logs")
     robosuite_logger.setLevel(logging.WARNING)  # not its per-env "Loading controller" INFO
     robosuite_logger.propagate = False  # it has a handler of its own: no line twice
+
+
+_final_collection_skipped = False
+
+
+def skip_final_collection() -> None:
+    """End this process without Python's last full garbage collection (once per process).
+
+    At exit the interpreter collects every reference cycle still alive; with robosuite's envs,
+    MuJoCo's models and, in the LeRobot export, torch in the heap, the demo then took 0.8 s to
+    end after its work was done and an export 2.3 s, also after Ctrl-C (0.2 and 0.4 s with the
+    collection skipped; ``benchmarks/bench_app_exit.py``). An exit handler freezes the heap instead
+    (``gc.freeze``) and the operating system takes it back. Only objects in cycles are left
+    unfinalized; the apps close what they write in ``with`` blocks and ``finally`` clauses
+    before ``main`` returns, and their files are written whole (``robosuite_sa.durable``)
+    whether or not anything is finalized.
+    """
+    global _final_collection_skipped
+    if not _final_collection_skipped:
+        atexit.register(gc.freeze)
+        _final_collection_skipped = True
 
 
 def resolve_name(

@@ -68,6 +68,7 @@ from robosuite_sa.scripts._common import (
     path_argument,
     resolve_name,
     seed_argument,
+    skip_final_collection,
 )
 
 __all__ = ["main", "parse_collect_args", "parse_export_args", "parse_gather_args"]
@@ -370,6 +371,7 @@ def _terminate_as_interrupt(signum: int, frame: Any) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point: ``robosuite-sa-collect --help``."""
     configure_logging(logging.WARNING)
+    skip_final_collection()
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] == "gather":
         return _gather_main(argv[1:])

@@ -31,6 +31,7 @@ from robosuite_sa.scripts._common import (
     make_session_env,
     path_argument,
     session_from_args,
+    skip_final_collection,
 )
 from robosuite_sa.sources import SimSource, make_sim_operator
 from robosuite_sa.study.metrics import count_inputs
@@ -121,6 +122,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     partial file is removed).
     """
     configure_logging(logging.WARNING)
+    skip_final_collection()
     cfg = parse_args(argv)
     print(f"robosuite-sa demo: {cfg.task} on {cfg.robot}, mode {cfg.mode}, preset {cfg.preset}")
     try:

@@ -20,7 +20,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from robosuite_sa.errors import RobosuiteSAError
-from robosuite_sa.scripts._common import configure_logging
+from robosuite_sa.scripts._common import configure_logging, skip_final_collection
 
 __all__ = ["main", "parse_args"]
 
@@ -84,6 +84,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     the dataset); 130 interrupted.
     """
     configure_logging(logging.WARNING)
+    skip_final_collection()
     args = parse_args(argv)
     from robosuite_sa.fit.run import analyse, write_outputs
 

@@ -26,6 +26,7 @@ from robosuite_sa.scripts._common import (
     configure_logging,
     path_argument,
     resolve_name,
+    skip_final_collection,
 )
 
 __all__ = ["main", "parse_args", "run_playback"]
@@ -156,6 +157,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     is removed).
     """
     configure_logging(logging.WARNING)
+    skip_final_collection()
     args = parse_args(argv)
     from robosuite_sa.collection import DemoFileError
 

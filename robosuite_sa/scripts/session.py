@@ -38,6 +38,7 @@ from robosuite_sa.scripts._common import (
     path_argument,
     resolve_name,
     seed_argument,
+    skip_final_collection,
 )
 
 __all__ = ["main", "parse_args"]
@@ -222,6 +223,7 @@ def _check_devices(device: str) -> str | None:
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point: ``robosuite-sa-session --help``."""
     configure_logging(logging.INFO)
+    skip_final_collection()
     args, options = parse_args(argv)
     from robosuite_sa.session.app import Session, SessionQuit, open_session
     from robosuite_sa.session.record import check_new_directory

@@ -39,7 +39,12 @@ from robosuite_sa.errors import (
     is_no_space,
     unknown_name,
 )
-from robosuite_sa.scripts._common import configure_logging, path_argument, resolve_name
+from robosuite_sa.scripts._common import (
+    configure_logging,
+    path_argument,
+    resolve_name,
+    skip_final_collection,
+)
 
 if TYPE_CHECKING:
     from robosuite_sa.study.executor import Executor
@@ -526,6 +531,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         return report_main((sys.argv[1:] if argv is None else list(argv))[1:])
     configure_logging(logging.WARNING)
+    skip_final_collection()
     args = parse_args(argv)
     from robosuite_sa.study.runner import StudyInterrupted
 

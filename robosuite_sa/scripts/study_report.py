@@ -9,7 +9,7 @@ import sys
 from collections.abc import Sequence
 
 from robosuite_sa.errors import RobosuiteSAError
-from robosuite_sa.scripts._common import configure_logging, path_argument
+from robosuite_sa.scripts._common import configure_logging, path_argument, skip_final_collection
 from robosuite_sa.session.report import write_report
 
 __all__ = ["main"]
@@ -18,6 +18,7 @@ __all__ = ["main"]
 def main(argv: Sequence[str] | None = None) -> int:
     """``robosuite-sa-study report DIR... --out REPORT_DIR`` (exit 2 on a bad directory)."""
     configure_logging(logging.WARNING)
+    skip_final_collection()
     parser = argparse.ArgumentParser(
         prog="robosuite-sa-study report",
         description="The study report of session directories (robosuite-sa-session --out), "

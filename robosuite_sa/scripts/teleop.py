@@ -31,6 +31,7 @@ from robosuite_sa.scripts._common import (
     make_session_env,
     resolve_name,
     session_from_args,
+    skip_final_collection,
 )
 from robosuite_sa.sources import ActionSource, GamepadSource
 
@@ -197,6 +198,7 @@ def parse_args(argv: Sequence[str] | None = None) -> TeleopConfig:
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point: ``robosuite-sa-teleop --help``."""
     configure_logging(logging.INFO)
+    skip_final_collection()
     cfg = parse_args(argv)
     if not has_display():
         print(

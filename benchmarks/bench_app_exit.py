@@ -71,7 +71,8 @@ def run_case(module: str, argv: list[str], collect: bool, sigterm_when: Path | N
     ended = time.time()
     marks = [line.split()[1] for line in err.splitlines() if line.startswith("MAIN-RETURNED")]
     if not marks:
-        raise SystemExit(f"{module} {argv}: no return mark (exit {proc.returncode}):\n{err[-2000:]}")
+        tail = err[-2000:]
+        raise SystemExit(f"{module} {argv}: no return mark (exit {proc.returncode}):\n{tail}")
     return ended - float(marks[-1])
 
 
@@ -83,8 +84,11 @@ def main() -> None:
     work = Path(tempfile.mkdtemp(prefix="bench-app-exit-"))
     demos = work / "demos"
     made = subprocess.run(
-        [sys.executable, "-m", "robosuite_sa.scripts.collect", "--directory", str(demos)]
-        + ["--task", "ReachCube", "--device", "sim", "--episodes", "2", "--no-window", "--quiet"],
+        [
+            *(sys.executable, "-m", "robosuite_sa.scripts.collect", "--directory", str(demos)),
+            *("--task", "ReachCube", "--device", "sim", "--episodes", "2", "--no-window"),
+            "--quiet",
+        ],
         capture_output=True,
         text=True,
         env={**os.environ, "PYTHONPATH": str(HERE)},
@@ -117,7 +121,8 @@ def main() -> None:
     for case, by in times.items():
         skip, collect = statistics.median(by["skip"]), statistics.median(by["collect"])
         figures[case] = {"skip_s": round(skip, 3), "collect_s": round(collect, 3)}
-        print(f"  {case:26s} skip {skip:6.2f} s   collect {collect:6.2f} s   ratio {skip / collect:.2f}")
+        ratio = skip / collect
+        print(f"  {case:26s} skip {skip:6.2f} s   collect {collect:6.2f} s   ratio {ratio:.2f}")
     print(json.dumps(figures))
 
 

@@ -79,9 +79,6 @@ def configure_logging(level: int = logging.WARNING) -> None:
     robosuite_logger.propagate = False  # it has a handler of its own: no line twice
 
 
-_final_collection_skipped = False
-
-
 def skip_final_collection() -> None:
     """End this process without Python's last full garbage collection (once per process).
 
@@ -94,10 +91,8 @@ def skip_final_collection() -> None:
     before ``main`` returns, and their files are written whole (``robosuite_sa.durable``)
     whether or not anything is finalized.
     """
-    global _final_collection_skipped
-    if not _final_collection_skipped:
-        atexit.register(gc.freeze)
-        _final_collection_skipped = True
+    atexit.unregister(gc.freeze)  # registered once however often an app's main runs
+    atexit.register(gc.freeze)
 
 
 def resolve_name(

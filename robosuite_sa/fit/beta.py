@@ -65,11 +65,11 @@ def _profile_at(table: StepTable, human_model: str, log_beta: float) -> tuple[fl
 
     For fixed ``beta`` the normalisers ``Z_t`` are fixed, and the log-likelihood's derivative in
     ``v = log V`` is ``n_release - sum_t V / (V + Z_t)``, decreasing in ``v``: its root (by
-    ``brentq``) is the profile's ``V``, so each ``beta`` costs one normaliser evaluation.
+    ``brentq``) is the profile's ``V``, so each ``beta`` costs one normaliser evaluation (two
+    for ``aligned``, whose pushes have a normaliser of their own).
     """
     beta = math.exp(log_beta)
-    w, q = table.weights(human_model)
-    log_z = model.log_normalizer(table.distance, w, beta, table.radius)
+    log_z, log_q = table.log_terms(human_model, beta)
     lo, hi = (math.log(ball_volume(table.radius)) + b for b in LOG_VOLUME_RANGE)
     releases = int(table.release.sum())
 
@@ -82,7 +82,7 @@ def _profile_at(table: StepTable, human_model: str, log_beta: float) -> tuple[fl
         v = hi
     else:
         v = optimize.brentq(slope, lo, hi, xtol=1e-9)
-    ll = np.where(table.release, v, -beta * q) - np.logaddexp(v, log_z)
+    ll = np.where(table.release, v, log_q) - np.logaddexp(v, log_z)
     return float(ll.sum()), float(v)
 
 

@@ -5,16 +5,28 @@ one of two costs (``u = k a_H`` the displacement one step asks for, ``U = k``):
 
 - ``effort``: ``Q = d(s + u, theta) - d(s, theta) + |u|`` (the paper without communication);
 - ``belief``: ``Q = d(s + u, theta) - d(s, theta) + b(theta) |u|`` (with communication; ``b``
-  the belief the robot showed in the goal before the step).
+  the belief the robot showed in the goal before the step);
+
+and a third, the reading the robot uses now in ``aligned`` (``AssistConfig.aligned_model =
+"release"``, docs/design.md) written as a model of the person:
+
+- ``aligned``: letting go as under ``belief`` (through the normaliser of the belief-weighted
+  cost: the likelier, the higher the belief shown in one's goal), a push by the cost
+  ``Q_a = d(s + u, theta) - d(s, theta) + |u| + b(theta) rebuttal(u)``, the paper's cost plus
+  the belief shown times the part of the push that points away from the goal
+  (:func:`~robosuite_sa.assist.model.rebuttal`): a person who sees their goal shown strongly
+  pushes away from it the less.
 
 ``theta`` is the operator's own goal (the episode's intended goal), at the approach target the
 assistance inferred over (:meth:`~robosuite_sa.envs.base.SharedAutonomyEnv.assist_targets`).
-Both costs and the per-goal normaliser ``Z = ∫_{|u| <= U} exp(-beta Q) du`` are
+The costs and the normaliser ``Z = ∫_{|u| <= U} exp(-beta Q) du`` of the first two are
 :mod:`robosuite_sa.assist.model`'s own (:func:`~robosuite_sa.assist.model.cost`,
 :func:`~robosuite_sa.assist.model.log_normalizer`, exact for the literal cost): one
-implementation of the likelihood. What this module adds on top of them is only the sum over
-many steps (the normaliser is vectorised over goals; here every step is passed as one "goal")
-and the treatment of letting go.
+implementation of the likelihood. What this module adds on top of them is the sum over
+many steps (the normaliser is vectorised over goals; here every step is passed as one "goal"),
+the treatment of letting go, and the normaliser of the rebuttal cost
+(:func:`log_normalizer_rebuttal`), which the robot never needs (far from the goals it is the
+same for every goal and cancels).
 
 **Letting go is an atom.** A released stick reads exactly zero (the pad's deadzone), at 30-60 %
 of the steps. A density over the ball gives a single point probability zero, and the density's
@@ -28,15 +40,16 @@ zero input (``Q(s, 0) = 0`` under every goal) and a measure ``V`` of its own (m^
     P(let go)      = V / (V + Z)
     p(push u)      = exp(-beta Q(s, u)) / (V + Z)        for |a_H| >= input_threshold
 
-which integrates to one over {let go} and the ball. ``V`` (``release_volume``) is fitted with
-``beta``, per participant and mode: how much of the stick's range "counts as" letting go, the
-base rate of releasing. This keeps what each model says about letting go: under ``belief`` a
-high displayed belief makes effort dearer, ``Z`` smaller and letting go likelier (the paper's
-"people let go when the robot is right", the proper form of what the assistance reads from a
-release); under ``effort`` ``Z`` does not depend on the belief, so neither does letting go. A
-push below ``input_threshold`` (the assistance's own line between a push and letting go)
-counts as letting go; the ball of that radius is left in ``Z`` (its share of ``Z`` is
-``(0.05)^3 ≈ 1e-4`` of the volume, below the quadrature's error).
+which integrates to one over {let go} and the ball (for ``aligned``: ``Z = Z_belief`` in
+``P(let go)``, and the pushes ``(1 - P(let go)) exp(-beta Q_a) / Z_a``). ``V``
+(``release_volume``) is fitted with ``beta``, per participant and mode: how much of the stick's
+range "counts as" letting go, the base rate of releasing. This keeps what each model says about
+letting go: under ``belief`` a high displayed belief makes effort dearer, ``Z`` smaller and
+letting go likelier (the paper's "people let go when the robot is right", the proper form of
+what the assistance reads from a release); under ``effort`` ``Z`` does not depend on the
+belief, so neither does letting go. A push below ``input_threshold`` (the assistance's own line
+between a push and letting go) counts as letting go; the ball of that radius is left in ``Z``
+(its share of ``Z`` is ``(0.05)^3 ≈ 1e-4`` of the volume, below the quadrature's error).
 
 :func:`sample_input` draws exactly from this distribution (rejection from the uniform ball),
 for the recovery checks.
@@ -55,20 +68,30 @@ from numpy.typing import NDArray
 from robosuite_sa.assist import model
 from robosuite_sa.errors import InvalidConfig
 
+_LOG_2PI = math.log(2.0 * math.pi)
+
 __all__ = [
     "HUMAN_MODELS",
     "HumanModel",
     "StepTable",
     "ball_volume",
     "log_likelihood_steps",
+    "log_normalizer_rebuttal",
     "sample_input",
     "step_table",
 ]
 
 FloatArray = NDArray[np.float64]
-HumanModel = Literal["effort", "belief"]
-HUMAN_MODELS: tuple[str, ...] = ("effort", "belief")
-"""``effort``: ``+|u|``, the paper without communication; ``belief``: ``+b(theta)|u|``."""
+HumanModel = Literal["effort", "belief", "aligned"]
+HUMAN_MODELS: tuple[str, ...] = ("effort", "belief", "aligned")
+"""``effort``: ``+|u|``, the paper without communication; ``belief``: ``+b(theta)|u|``, the
+paper with communication; ``aligned``: the robot's reading now (letting go through the
+normaliser of ``b(theta)|u|``, a push by ``+|u| + b(theta) rebuttal(u)``)."""
+HUMAN_MODEL_LABELS: dict[str, str] = {
+    "effort": "|u| (paper, no communication)",
+    "belief": "b(θ)|u| (paper, with communication)",
+    "aligned": "release + rebuttal (the robot's aligned model)",
+}
 
 
 def ball_volume(radius: float) -> float:
@@ -85,6 +108,7 @@ class StepTable:
         distance: ``(N,)`` ``D = d(s, theta)`` to the own goal's target (m).
         cost_effort: ``(N,)`` ``Q`` of the step's input with ``w = 1`` (m; 0 for a release).
         cost_belief: ``(N,)`` ``Q`` with ``w = b(theta)``.
+        cost_aligned: ``(N,)`` ``Q_a = Q(w = 1) + b(theta) rebuttal(u)`` (0 for a release).
         belief: ``(N,)`` the belief shown in the own goal before the step.
         episode: ``(N,)`` index of the step's episode (for splits by episode).
         radius: ``U`` (m).
@@ -97,12 +121,18 @@ class StepTable:
     belief: FloatArray
     episode: NDArray[np.int64]
     radius: float
+    cost_aligned: FloatArray | None = None
+
+    def __post_init__(self) -> None:
+        if self.cost_aligned is None:  # a table built without pushes' rebuttals: none
+            object.__setattr__(self, "cost_aligned", self.cost_effort.copy())
 
     def __len__(self) -> int:
         return len(self.release)
 
     def select(self, mask: NDArray[np.bool_]) -> StepTable:
         """The steps where ``mask`` holds."""
+        assert self.cost_aligned is not None
         return StepTable(
             self.release[mask],
             self.distance[mask],
@@ -111,15 +141,40 @@ class StepTable:
             self.belief[mask],
             self.episode[mask],
             self.radius,
+            self.cost_aligned[mask],
         )
 
     def weights(self, human_model: str) -> tuple[FloatArray, FloatArray]:
-        """``(effort weight w, cost Q)`` per step under ``human_model``."""
+        """``(effort weight w, cost Q)`` per step under ``human_model``: the weight inside the
+        normaliser that sets P(let go), and the cost of the step's push."""
         if human_model == "effort":
             return np.ones(len(self)), self.cost_effort
         if human_model == "belief":
             return self.belief, self.cost_belief
-        raise InvalidConfig(f"unknown human model {human_model!r}; allowed: effort, belief")
+        if human_model == "aligned":
+            assert self.cost_aligned is not None
+            return self.belief, self.cost_aligned
+        raise InvalidConfig(
+            f"unknown human model {human_model!r}; allowed: {', '.join(HUMAN_MODELS)}"
+        )
+
+    def log_terms(self, human_model: str, beta: float) -> tuple[FloatArray, FloatArray]:
+        """``(log Z, log q)`` per step under ``human_model`` at ``beta``: the log-likelihood
+        of a step is ``log V - log(V + Z)`` for a release and ``log q - log(V + Z)`` for a
+        push (the module docstring). ``log q = -beta Q`` for ``effort`` and ``belief``;
+        ``log Z_belief - beta Q_a - log Z_a`` for ``aligned``."""
+        w, q = self.weights(human_model)
+        log_z = model.log_normalizer(self.distance, w, float(beta), self.radius)
+        if human_model != "aligned":
+            return log_z, -beta * q
+        pushes = ~self.release
+        log_q = np.zeros(len(self))
+        if pushes.any():
+            log_za = log_normalizer_rebuttal(
+                self.distance[pushes], self.belief[pushes], float(beta), self.radius
+            )
+            log_q[pushes] = log_z[pushes] - beta * q[pushes] - log_za
+        return log_z, log_q
 
 
 def step_table(
@@ -154,6 +209,7 @@ def step_table(
     n = len(a)
     q_effort = np.zeros(n)
     q_belief = np.zeros(n)
+    q_aligned = np.zeros(n)
     distance = np.linalg.norm(np.asarray(target) - np.asarray(eef), axis=1)
     b = np.asarray(belief, dtype=np.float64)
     for t in np.flatnonzero(~release):
@@ -161,8 +217,9 @@ def step_table(
         u = k * a[t]
         q_effort[t] = model.cost(offsets, u, 1.0)[0]
         q_belief[t] = model.cost(offsets, u, b[t])[0]
+        q_aligned[t] = q_effort[t] + b[t] * model.rebuttal(offsets, u)[0]
     ep = np.broadcast_to(np.asarray(episode, dtype=np.int64), (n,)).copy()
-    return StepTable(release, distance, q_effort, q_belief, b, ep, float(k))
+    return StepTable(release, distance, q_effort, q_belief, b, ep, float(k), q_aligned)
 
 
 def concat(tables: Sequence[StepTable]) -> StepTable:
@@ -180,6 +237,7 @@ def concat(tables: Sequence[StepTable]) -> StepTable:
         np.concatenate([t.belief for t in tables]),
         np.concatenate([t.episode for t in tables]),
         radius,
+        np.concatenate([t.cost_aligned for t in tables]),  # type: ignore[misc]
     )
 
 
@@ -188,22 +246,87 @@ def log_likelihood_steps(
 ) -> FloatArray:
     """``(N,)`` the log-likelihood of every step under ``human_model`` (module docstring).
 
-    ``log P(let go) = log V - log(V + Z)``, ``log p(u) = -beta Q - log(V + Z)`` with
+    ``log P(let go) = log V - log(V + Z)``, ``log p(u) = log q - log(V + Z)`` with
     ``log Z = log_normalizer(D, w, beta, U)`` of :mod:`robosuite_sa.assist.model` (the
-    steps passed as its goals).
+    steps passed as its goals) and ``log q`` of :meth:`StepTable.log_terms`.
 
     Args:
         table: the steps.
-        human_model: ``effort`` or ``belief``.
+        human_model: one of :data:`HUMAN_MODELS`.
         beta: rationality (1/m), > 0.
         log_volume: ``log V`` (V in m^3).
     """
-    w, q = table.weights(human_model)
     if len(table) == 0:
         return np.zeros(0)
-    log_z = model.log_normalizer(table.distance, w, float(beta), table.radius)
+    log_z, log_q = table.log_terms(human_model, float(beta))
     log_denominator = np.logaddexp(log_volume, log_z)
-    return np.where(table.release, log_volume, -beta * q) - log_denominator
+    return np.where(table.release, log_volume, log_q) - log_denominator
+
+
+#: Gauss-Legendre nodes of the rebuttal normaliser's angular rule over pushes pointing away.
+_AWAY_NODES = 24
+
+
+def log_normalizer_rebuttal(
+    distances: FloatArray, rebuttal_weight: FloatArray, beta: float, radius: float
+) -> FloatArray:
+    """``log Z_a`` per step: the normaliser over the ball of the rebuttal cost.
+
+    ``Z_a = ∫_{|u| <= U} exp(-beta [d(s + u, theta) - d(s, theta) + |u| + g rebuttal(u)]) du``
+
+    with ``rebuttal(u) = max(0, -|u| c)`` (``c`` the cosine between ``u`` and ``theta - s``,
+    :func:`~robosuite_sa.assist.model.rebuttal`). In spherical coordinates about the direction
+    to the goal (``D = d(s, theta)``, ``r = |u|``, ``rho = sqrt(D^2 + r^2 - 2 D r c)``):
+
+    ``Z_a = ∫_0^U 2 pi r^2 e^{-beta r} [A+(r) + A-(r)] dr``
+
+    - pushes with a part toward the goal (``c >= 0``) carry no rebuttal, and their angular
+      integral is closed-form as in :func:`~robosuite_sa.assist.model.log_normalizer`, over
+      ``rho`` from ``|D - r|`` to ``m = sqrt(D^2 + r^2)``: ``A+ = e^{beta D} [h(beta |D - r|) -
+      h(beta m)] / (beta^2 D r)``, ``h(x) = e^{-x} (1 + x)``;
+    - pushes pointing away (``c = -t``, ``t`` in [0, 1]): ``A- = ∫_0^1 exp(-beta (rho - D) -
+      beta g r t) dt`` by a fixed Gauss-Legendre rule of :data:`_AWAY_NODES` nodes (a smooth
+      integrand that only falls with ``t``; where it falls steeply, ``beta r`` large, ``A-``
+      is below ``e^{-beta r}`` of ``A+`` and its error does not show).
+
+    The radial integral is :mod:`robosuite_sa.assist.model`'s rule (16 Gauss-Legendre nodes,
+    split at ``min(D, U)``), in log space. With ``g = 0`` it equals ``log_normalizer`` with the
+    effort weight 1 (tested), and Monte Carlo for ``g > 0`` (tested).
+
+    Args:
+        distances: ``(N,)`` ``D`` (m).
+        rebuttal_weight: ``(N,)`` ``g``, the belief shown in the goal.
+        beta: rationality, > 0.
+        radius: ``U`` (m).
+
+    Returns:
+        ``(N,)`` ``log Z_a``.
+    """
+    t, wq = model._gauss_legendre_unit(model.QUAD_NODES)
+    d = np.maximum(np.asarray(distances, dtype=np.float64), 1e-12)[:, None]
+    rw = np.asarray(rebuttal_weight, dtype=np.float64)[:, None]
+    split = np.minimum(d, radius)
+    r = np.concatenate([split * t, split + (radius - split) * t], axis=1)  # (N, 2n)
+    with np.errstate(divide="ignore"):  # a zero-width second panel has weight 0
+        log_w = np.log(np.concatenate([split * wq, (radius - split) * wq], axis=1))
+    # toward: closed form over rho in [|D - r|, sqrt(D^2 + r^2)]
+    xa = beta * np.abs(d - r)
+    xm = beta * np.sqrt(d * d + r * r)
+    log_ha = np.log1p(xa) - xa
+    log_hm = np.log1p(xm) - xm
+    log_diff = log_ha + np.log(-np.expm1(np.minimum(log_hm - log_ha, -1e-300)))
+    log_toward = beta * d - 2.0 * math.log(beta) - np.log(d * r) + log_diff
+    # away: Gauss-Legendre over t = -c in [0, 1]
+    ta, wa = model._gauss_legendre_unit(_AWAY_NODES)
+    rr = r[:, :, None]
+    rho = np.sqrt(d[:, :, None] ** 2 + rr * rr + 2.0 * d[:, :, None] * rr * ta)
+    expo = -beta * (rho - d[:, :, None]) - beta * rw[:, :, None] * rr * ta
+    top_a = expo.max(axis=2, keepdims=True)
+    log_away = (top_a + np.log(np.sum(wa * np.exp(expo - top_a), axis=2, keepdims=True)))[:, :, 0]
+    log_angular = np.logaddexp(log_toward, log_away)
+    terms = log_w + _LOG_2PI + 2.0 * np.log(r) - beta * r + log_angular
+    top = np.max(terms, axis=1, keepdims=True)
+    return (top + np.log(np.sum(np.exp(terms - top), axis=1, keepdims=True)))[:, 0]
 
 
 def sample_input(
@@ -215,6 +338,7 @@ def sample_input(
     log_volume: float,
     radius: float,
     *,
+    rebuttal_weight: float | None = None,
     batch: int = 256,
 ) -> FloatArray:
     """One draw ``u`` (m, ``(3,)``; zeros for letting go) from the model's distribution.
@@ -223,33 +347,43 @@ def sample_input(
     ball by rejection: proposals uniform in the ball, accepted with probability
     ``exp(-beta Q(u)) / M``, ``M = exp(beta (1 - w) U)`` bounding ``exp(-beta Q)`` there
     (``d(s + u) - d(s) >= -|u|``, so ``-beta Q <= beta (1 - w) |u|``). Exact for any ``w`` in
-    [0, 1].
+    [0, 1]. With ``rebuttal_weight`` ``g`` (the ``aligned`` model), ``w`` sets only
+    ``P(let go)`` and the push is drawn from ``exp(-beta Q_a)``, ``Q_a = Q(w = 1) + g
+    rebuttal(u) >= 0`` (``M = 1``).
 
     Args:
         rng: the generator.
         eef: ``(3,)`` end effector (m).
         target: ``(3,)`` the operator's goal (m).
-        effort_weight: ``w`` (1 for ``effort``, the shown belief for ``belief``), in [0, 1].
+        effort_weight: ``w`` (1 for ``effort``, the shown belief for ``belief`` and
+            ``aligned``), in [0, 1].
         beta: rationality (1/m).
         log_volume: ``log V``.
         radius: ``U`` (m).
+        rebuttal_weight: ``g`` in [0, 1] for the ``aligned`` model's pushes; None: the
+            pushes of ``effort`` or ``belief``.
         batch: proposals drawn at a time.
     """
     if not 0.0 <= effort_weight <= 1.0:
         raise InvalidConfig(f"`effort_weight` must be in [0, 1], got {effort_weight}")
+    if rebuttal_weight is not None and not 0.0 <= rebuttal_weight <= 1.0:
+        raise InvalidConfig(f"`rebuttal_weight` must be in [0, 1], got {rebuttal_weight}")
     offsets = model.goal_offsets(np.asarray(eef, float), np.asarray(target, float)[None, :])
     log_z = float(
         model.log_normalizer(offsets.distance, np.array([effort_weight]), beta, radius)[0]
     )
     if math.log(rng.uniform()) < log_volume - np.logaddexp(log_volume, log_z):
         return np.zeros(3)
-    log_bound = beta * (1.0 - effort_weight) * radius
+    push_weight = effort_weight if rebuttal_weight is None else 1.0
+    log_bound = beta * (1.0 - push_weight) * radius
     while True:
         v = rng.normal(size=(batch, 3))
         v /= np.linalg.norm(v, axis=1, keepdims=True)
         u = v * (radius * rng.uniform(size=batch) ** (1.0 / 3.0))[:, None]
         log_accept = np.log(rng.uniform(size=batch))
         for j in range(batch):  # Q by the assistance's own cost, no second copy of it
-            q = float(model.cost(offsets, u[j], effort_weight)[0])
+            q = float(model.cost(offsets, u[j], push_weight)[0])
+            if rebuttal_weight:
+                q += rebuttal_weight * float(model.rebuttal(offsets, u[j])[0])
             if log_accept[j] < -beta * q - log_bound:
                 return u[j]

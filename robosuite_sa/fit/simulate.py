@@ -36,7 +36,9 @@ class BoltzmannParticipant:
     Attributes:
         beta: rationality (1/m).
         log_volume: ``log V`` of the release atom (V in m^3).
-        human_model: ``effort`` (``w = 1``) or ``belief`` (``w = b(theta)`` shown).
+        human_model: ``effort`` (``w = 1``), ``belief`` (``w = b(theta)`` shown) or
+            ``aligned`` (lets go as ``belief`` does, pushes with the shown belief as the
+            rebuttal's weight, :func:`~robosuite_sa.fit.likelihood.sample_input`).
     """
 
     beta: float
@@ -95,6 +97,7 @@ def simulate_boltzmann(
                 participant.beta,
                 participant.log_volume,
                 cfg.k,
+                rebuttal_weight=b if participant.human_model == "aligned" else None,
             )
             a_h = u / cfg.k
             out = sa.step(s, a_h)

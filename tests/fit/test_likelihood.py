@@ -13,6 +13,7 @@ from robosuite_sa.fit.likelihood import (
     ball_volume,
     concat,
     log_likelihood_steps,
+    log_normalizer_rebuttal,
     sample_input,
     step_table,
 )
@@ -31,7 +32,9 @@ def _uniform_ball(rng: np.random.Generator, n: int) -> np.ndarray:
     return v * (K * rng.uniform(size=n) ** (1 / 3))[:, None]
 
 
-@pytest.mark.parametrize(("model_name", "belief"), [("effort", 0.3), ("belief", 0.8)])
+@pytest.mark.parametrize(
+    ("model_name", "belief"), [("effort", 0.3), ("belief", 0.8), ("aligned", 0.6)]
+)
 def test_letting_go_and_the_pushes_sum_to_one(model_name, belief) -> None:
     """P(let go) plus the pushes' density integrated over the ball (Monte Carlo, independent
     of assist.model's quadrature) is 1."""
@@ -50,6 +53,17 @@ def test_letting_go_and_the_pushes_sum_to_one(model_name, belief) -> None:
     ll = log_likelihood_steps(table, model_name, BETA, LOG_V)
     total = math.exp(ll[0]) + ball_volume(K) * np.exp(ll[1:]).mean()
     assert total == pytest.approx(1.0, abs=0.03)
+
+
+def test_the_rebuttal_normaliser_is_the_plain_one_without_rebuttal_and_falls_with_it() -> None:
+    """At ``g = 0`` the aligned model's normaliser is the effort model's (weight 1); a rebuttal
+    weight only removes mass (pushes away cost more), most where the goal is within a step
+    (where pushes past it point away too)."""
+    d = np.array([0.005, 0.02, 0.1, 0.4])
+    plain = model.log_normalizer(d, np.ones(4), BETA, K)
+    np.testing.assert_allclose(log_normalizer_rebuttal(d, np.zeros(4), BETA, K), plain, atol=1e-9)
+    heavy = log_normalizer_rebuttal(d, np.full(4, 0.9), BETA, K)
+    assert (heavy < plain).all() and (np.diff(plain - heavy) <= 1e-5).all()
 
 
 def test_the_sampler_draws_the_models_distribution() -> None:
@@ -73,7 +87,7 @@ def test_the_sampler_draws_the_models_distribution() -> None:
     assert cos.mean() == pytest.approx(expected, abs=0.04)
 
 
-@pytest.mark.parametrize("human_model", ["effort", "belief"])
+@pytest.mark.parametrize("human_model", ["effort", "belief", "aligned"])
 def test_beta_is_recovered_from_data_the_model_generated(human_model) -> None:
     """Within 20 % (the issue's target), and inside its profile interval."""
     rng = np.random.default_rng(4)

@@ -18,7 +18,9 @@ operator's goal or another. In modes without the interface nothing was shown: th
 (the robot's, unseen) is the control. The probabilities pool the steps of the participants;
 the intervals are percentile bootstraps over participants (participants resampled with
 replacement, their steps kept together). Steps whose own goal the interface did not show (the
-first step of a new phase) are left out and counted.
+first step of a new phase), and those in which the operator was not at work (a robot log's idle
+start and its arm standing at the goal, :meth:`~robosuite_sa.fit.data.EpisodeData.active_steps`)
+are left out and counted.
 """
 
 from __future__ import annotations
@@ -178,7 +180,7 @@ def communication_effect(
         p, m = participants.index(e.participant), modes.index(e.mode)
         own, top, _ = e.shown_own()
         action = classify_steps(e)
-        shown = np.isfinite(own)
+        shown = np.isfinite(own) & e.active_steps()
         left_out[e.mode] += int((~shown).sum())
         b = np.clip(np.digitize(own[shown], BINS[1:-1]), 0, nb - 1)
         split = np.where(top[shown], 0, 1)

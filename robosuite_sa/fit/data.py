@@ -133,6 +133,9 @@ class EpisodeData:
         controller_frame: ``(3, 3)`` world-from-controller rotation of the actions.
         operator_params: the simulated participant's parameters, when the file says
             (``--record``); None for people.
+        active: ``(T,)`` the steps in which the operator was at work (a robot log: from the
+            first input to the arm's arrival; before it people sit and watch, after it the arm
+            stands at the goal), or None: every step.
     """
 
     where: str
@@ -159,6 +162,7 @@ class EpisodeData:
     belief_after: FloatArray
     controller_frame: FloatArray = field(default_factory=lambda: np.eye(3))
     operator_params: dict[str, float] | None = None
+    active: NDArray[np.bool_] | None = None
 
     @property
     def steps(self) -> int:
@@ -169,6 +173,10 @@ class EpisodeData:
     def shows_belief(self) -> bool:
         """Whether the interface showed the belief (``communication``, ``aligned``)."""
         return self.mode in INTERFACE_MODES
+
+    def active_steps(self) -> NDArray[np.bool_]:
+        """``(T,)`` :attr:`active`, or every step where it is None."""
+        return np.ones(self.steps, dtype=bool) if self.active is None else self.active
 
     def shown_own(self) -> tuple[FloatArray, NDArray[np.bool_], FloatArray]:
         """Per step: the belief shown in the operator's own goal (NaN where the interface did
@@ -190,10 +198,18 @@ class EpisodeData:
 
 @dataclass
 class ReadResult:
-    """The episodes read, and those skipped with their reasons."""
+    """The episodes read, and those skipped with their reasons.
+
+    Attributes:
+        episodes: every episode, at its control rate (a robot log's resampled to 20 Hz).
+        skipped: what was left out, and why.
+        logs: the episodes of robot logs (:mod:`robosuite_sa.fit.logs`) at their own rate, in
+            the order of their entries in ``episodes`` (for the behaviour metrics).
+    """
 
     episodes: list[EpisodeData]
     skipped: list[Skipped]
+    logs: list[Any] = field(default_factory=list)
 
     @property
     def participants(self) -> list[str]:
@@ -571,12 +587,28 @@ def read_episodes(
             error) instead of raising.
         progress: a tqdm bar over the episodes.
 
+    A directory holding an ``episodes.json`` is a robot log directory
+    (:mod:`robosuite_sa.fit.logs`): its episodes carry no MuJoCo state and are read from their
+    CSVs, resampled to the model's control rate.
+
     Raises:
         FitDataError: for bad input (unless ``skip_bad``), and when no episode is left.
     """
-    refs, skipped = find_episodes(paths)
-    envs = _EnvCache()
+    from robosuite_sa.fit.logs import is_log_directory, read_log_directory
+
+    logs = [p for p in paths if Path(p).is_dir() and is_log_directory(p)]
     episodes: list[EpisodeData] = []
+    skipped: list[Skipped] = []
+    raw_logs = []
+    for path in logs:
+        found, bad = read_log_directory(path, skip_bad=skip_bad)
+        skipped += [Skipped(where, reason) for where, reason in bad]
+        raw_logs += found
+        episodes += [log.to_episode() for log in found]
+    rest = [p for p in paths if p not in logs]
+    refs, copies = find_episodes(rest) if rest else ([], [])
+    skipped += copies
+    envs = _EnvCache()
     try:
         for ref in _bar(refs, progress):
             if _practice(ref):
@@ -594,11 +626,12 @@ def read_episodes(
     if not episodes:
         reasons = "; ".join(f"{s.where}: {s.reason}" for s in skipped) or "none found"
         raise FitDataError(f"no episode to fit in {', '.join(map(str, paths))} ({reasons})")
-    return ReadResult(episodes, skipped)
+    return ReadResult(episodes, skipped, raw_logs)
 
 
 def _bar(items: Iterable[EpisodeRef], progress: bool) -> Iterator[EpisodeRef]:
-    if not progress:
+    items = list(items)
+    if not progress or not items:
         yield from items
         return
     from tqdm import tqdm

@@ -1,10 +1,13 @@
-"""The two human models fitted per participant and mode, compared, and the paper's hypothesis.
+"""The human models fitted per participant and mode, compared, and the paper's hypothesis.
 
 For every participant and mode: ``beta`` (and the release measure ``V``) by maximum likelihood
-under ``effort`` (``+|u|``) and ``belief`` (``+b(theta)|u|``) with profile-likelihood
+under ``effort`` (``+|u|``), ``belief`` (``+b(theta)|u|``) and ``aligned`` (the robot's
+reading: letting go through the normaliser, pushes as rebuttals) with profile-likelihood
 intervals (:mod:`~robosuite_sa.fit.beta`), the same pooled over participants, and the
-held-out log-likelihood of each episode under both (each fitted on the participant's other
-episodes of the mode).
+held-out log-likelihood of each episode under every model, fitted on the participant's other
+episodes of the mode (:func:`fit_human_models`) and, for data with few episodes per person
+(a real study's), on every other episode of the mode, whoever's
+(:func:`held_out_across_participants`).
 
 The paper's hypothesis, as a test on held-out data: ``b(theta)|u|`` explains the episodes *with*
 the interface (``communication``, ``aligned``) better than ``|u|``, and the episodes *without*
@@ -26,14 +29,23 @@ import numpy as np
 from robosuite_sa.assist.config import INTERFACE_MODES, MODES
 from robosuite_sa.fit.beta import BetaFit, HeldOut, fit_beta, held_out
 from robosuite_sa.fit.data import EpisodeData
-from robosuite_sa.fit.likelihood import HUMAN_MODELS, StepTable, concat, step_table
+from robosuite_sa.fit.likelihood import (
+    HUMAN_MODELS,
+    StepTable,
+    concat,
+    log_likelihood_steps,
+    step_table,
+)
 from robosuite_sa.study.stats import paired_ttest, wilcoxon_signed_rank
 
 __all__ = [
+    "AcrossHeldOut",
     "ModelFit",
     "episode_table",
     "fit_human_models",
+    "held_out_across_participants",
     "hypothesis_test",
+    "model_comparison",
 ]
 
 POOLED = "pooled"
@@ -42,9 +54,9 @@ POOLED = "pooled"
 
 def episode_table(episode: EpisodeData, index: int) -> tuple[StepTable, int]:
     """The episode's steps for the likelihood, and how many were left out (own goal unknown
-    or not among the shown goals)."""
+    or not among the shown goals, or the operator not at work: :meth:`EpisodeData.active_steps`)."""
     own_shown, _, _ = episode.shown_own()
-    keep = (episode.own >= 0) & np.isfinite(own_shown)
+    keep = (episode.own >= 0) & np.isfinite(own_shown) & episode.active_steps()
     t = np.flatnonzero(keep)
     target = episode.targets[t, episode.own[t]]
     table = step_table(
@@ -113,6 +125,7 @@ def fit_human_models(
     out = []
     for mode in MODES:
         keys = [(p, mode) for p in participants if (p, mode) in tables]
+        keys = [k for k in keys if _fittable(concat(tables[k]))]  # e.g. no goal known
         for key in keys:
             out.append(_fit(key[0], mode, concat(tables[key]), left[key], interval))
         if pooled and len(keys) > 1:
@@ -121,9 +134,103 @@ def fit_human_models(
     return out
 
 
+def _fittable(table: StepTable) -> bool:
+    """At least one push: a model of pushes has nothing to be fitted on otherwise."""
+    return len(table) > 0 and bool((~table.release).any())
+
+
 def _fit(participant: str, mode: str, table: StepTable, left: int, interval: bool) -> ModelFit:
     fits = {m: fit_beta(table, m, interval=interval) for m in HUMAN_MODELS}
-    return ModelFit(participant, mode, fits, held_out(table), left)
+    return ModelFit(participant, mode, fits, held_out(table, HUMAN_MODELS), left)
+
+
+@dataclass(frozen=True)
+class AcrossHeldOut:
+    """One episode held out from every other episode of its mode (any participant's).
+
+    Attributes:
+        where: the episode (file, group).
+        participant: whose it is.
+        mode: its mode.
+        steps: steps scored.
+        per_step: per human model, the held-out log-likelihood per step (nats).
+        fitted_on: episodes the models were fitted on.
+    """
+
+    where: str
+    participant: str
+    mode: str
+    steps: int
+    per_step: dict[str, float]
+    fitted_on: int
+
+
+def held_out_across_participants(
+    episodes: Sequence[EpisodeData], models: Sequence[str] = HUMAN_MODELS
+) -> list[AcrossHeldOut]:
+    """Leave each episode out in turn, fit every model on the other episodes of its mode
+    (every participant's) and score the held-out one.
+
+    For a study of few episodes per person (the paper's Study 1: one or two per condition),
+    the per-participant comparison of :func:`fit_human_models` has nothing to hold out; this
+    asks instead how well each model, fitted to the others, predicts a new episode.
+    """
+    tables = []
+    for i, e in enumerate(episodes):
+        table, _ = episode_table(e, i)
+        tables.append(table)
+    out = []
+    for mode in MODES:
+        idx = [i for i, e in enumerate(episodes) if e.mode == mode and _fittable(tables[i])]
+        if len(idx) < 2:
+            continue
+        for i in idx:
+            rest = [tables[j] for j in idx if j != i]
+            train = concat(rest)
+            held = tables[i]
+            per_step = {}
+            for name in models:
+                fit = fit_beta(train, name, interval=False)
+                ll = log_likelihood_steps(held, name, fit.beta, fit.log_volume)
+                per_step[name] = float(ll.mean())
+            e = episodes[i]
+            out.append(AcrossHeldOut(e.where, e.participant, mode, len(held), per_step, len(rest)))
+    return out
+
+
+def model_comparison(held: Sequence[AcrossHeldOut]) -> list[dict[str, Any]]:
+    """Per mode and per participant (and ``all``): each model's held-out log-likelihood per
+    step (step-weighted over the held-out episodes), its difference from ``effort``, and how
+    many episodes each model explained best."""
+    rows = []
+    for mode in MODES:
+        cells = [h for h in held if h.mode == mode]
+        if not cells:
+            continue
+        groups = [("all", cells)] + [
+            (p, [h for h in cells if h.participant == p])
+            for p in dict.fromkeys(h.participant for h in cells)
+        ]
+        for who, group in groups:
+            steps = np.array([h.steps for h in group], dtype=float)
+            row: dict[str, Any] = {
+                "mode": mode,
+                "participant": who,
+                "episodes": len(group),
+                "steps": int(steps.sum()),
+            }
+            names = list(group[0].per_step)
+            for name in names:
+                ll = np.array([h.per_step[name] for h in group])
+                row[f"{name}_per_step"] = float((ll * steps).sum() / steps.sum())
+            for name in names:
+                if name != "effort":
+                    row[f"{name}_minus_effort"] = row[f"{name}_per_step"] - row["effort_per_step"]
+            best = [max(h.per_step, key=h.per_step.__getitem__) for h in group]
+            for name in names:
+                row[f"{name}_best_episodes"] = best.count(name)
+            rows.append(row)
+    return rows
 
 
 def hypothesis_test(fits: Sequence[ModelFit]) -> dict[str, Any]:

@@ -68,6 +68,7 @@ from robosuite_sa.assist.config import INTERFACE_MODES
 from robosuite_sa.devices.sticks import DEFAULT_DEADZONE, PANDA_SPEED
 from robosuite_sa.fit.data import EpisodeData
 from robosuite_sa.fit.participants import FittedParticipant
+from robosuite_sa.fit.push_law import RIM_SHARE, fit_rim_pushes, rim_share
 from robosuite_sa.operators.participant_model import MIN_ROBOT_SPEED, OperatorParams
 from robosuite_sa.operators.simulated import SAFE_HEIGHT, SAFE_XY_HIGH, SAFE_XY_LOW
 
@@ -142,6 +143,9 @@ _RANGES = {
     "motion_margin": (0.0, 2.0),
     "motion_window_s": (0.05, 2.0),
     "motion_attribution": (0.0, 1.0),
+    "fine_effort": (0.1, 1.0),
+    "pause_rate": (0.0, 5.0),
+    "pause_s": (0.05, 10.0),
 }
 
 
@@ -278,8 +282,15 @@ class _Lagged:
     released: NDArray[np.bool_]  # the translation stick read exactly zero
     strong: NDArray[np.bool_]
     onset: NDArray[np.bool_]  # the step before was not strong (a strong push may start here)
-    settling: NDArray[np.bool_]  # the gripper button changed within SETTLE_STEPS
+    settling: NDArray[np.bool_]  # the gripper button changed within SETTLE_STEPS, or not at work
     stalled: NDArray[np.bool_]  # the arm, as seen, made no headway toward one's goal
+
+
+def _min_speed(e: EpisodeData) -> float:
+    """The operator model's MIN_ROBOT_SPEED (m/s, on the simulation's Panda), on this
+    episode's arm: the same share (8 %) of its speed under a full push (a real arm of 0.031 m/s
+    per unit of stick makes headway at 0.0025 m/s)."""
+    return MIN_ROBOT_SPEED * float(e.config["k"]) * float(e.control_freq) / PANDA_SPEED
 
 
 def _low_near(eef: FloatArray, goal: FloatArray) -> NDArray[np.bool_]:
@@ -311,7 +322,7 @@ def _stalled(e: EpisodeData, goal: FloatArray, d: int, w: int) -> NDArray[np.boo
     dist = np.linalg.norm(to_goal, axis=1)
     with np.errstate(invalid="ignore", divide="ignore"):
         toward = np.einsum("ij,ij->i", velocity, to_goal) / dist
-    return ok & (dist >= 1e-9) & (toward < MIN_ROBOT_SPEED)
+    return ok & (dist >= 1e-9) & (toward < _min_speed(e))
 
 
 def _lagged(episodes: Sequence[EpisodeData], d: int, steady: float, window: int = 7) -> _Lagged:
@@ -337,7 +348,7 @@ def _lagged(episodes: Sequence[EpisodeData], d: int, steady: float, window: int 
         parts["released"].append(stick == 0.0)
         parts["strong"].append(strong)
         parts["onset"].append(np.concatenate([[True], ~strong[:-1]]))
-        parts["settling"].append(_settling(e.gripper))
+        parts["settling"].append(_settling(e.gripper) | ~e.active_steps())
         parts["stalled"].append(_stalled(e, goal, d, window))
     return _Lagged(**{k: np.concatenate(v) for k, v in parts.items()})
 
@@ -511,7 +522,8 @@ def _motion_features(
         ok &= e.phase[s] == e.phase[p]
         pushes = np.cumsum(np.vstack([np.zeros(3), e.human_world]), axis=0)
         own_push = (pushes[s] - pushes[p]) / w  # mean stick over steps [past, seen)
-        velocity = (e.eef[s] - e.eef[p]) / (w * dt) - attribution * PANDA_SPEED * own_push
+        speed_per_unit = float(e.config["k"]) / dt  # the episode's arm: 0.256 m/s sim's Panda
+        velocity = (e.eef[s] - e.eef[p]) / (w * dt) - attribution * speed_per_unit * own_push
         speed = np.linalg.norm(velocity, axis=1)
         to_goals = e.goals[s] - e.eef[s][:, None, :]
         dist = np.linalg.norm(to_goals, axis=2)
@@ -525,8 +537,9 @@ def _motion_features(
         lead = np.where(np.isfinite(best_other), cos_own - best_other, 2.0)
         near = np.linalg.norm(goal[s] - e.eef[s], axis=1) <= tod
         low = _low_near(e.eef[s], goal[s]) & (e.phase[s] == "reach_item")
-        elig = ok & (speed >= MIN_ROBOT_SPEED) & ~near & ~low & (own >= 0)
-        scored = ~_settling(e.gripper)  # holding still to grasp or let go: not scored
+        elig = ok & (speed >= _min_speed(e)) & ~near & ~low & (own >= 0)
+        # holding still to grasp or let go, or not at work: not scored
+        scored = ~_settling(e.gripper) & e.active_steps()
         cos_all.append(cos_own[scored])
         lead_all.append(lead[scored])
         elig_all.append(elig[scored])
@@ -570,15 +583,18 @@ def _ll_2d(
 # ------------------------------------------------------------------------------ together
 
 
-def fit_operator(participant: str, episodes: Sequence[EpisodeData]) -> OperatorFit:
-    """Every identifiable parameter of one participant (module docstring)."""
+def fit_operator(
+    participant: str, episodes: Sequence[EpisodeData], logs: Sequence[Any] = ()
+) -> OperatorFit:
+    """Every identifiable parameter of one participant (module docstring); ``logs`` are the
+    participant's robot logs at their own rate, if any (the thumb's rise at the rim)."""
     fit = OperatorFit(participant, episodes=len(episodes), steps=sum(e.steps for e in episodes))
+    if rim_share(episodes) >= RIM_SHARE:  # the thumb is past the gate: no steady push to see
+        return _rim_fit(fit, episodes, logs)
     thumb = fit_thumb(episodes)
     fit.details["thumb"] = thumb
     if "lambda" not in thumb or not np.isfinite(thumb.get("steady_push", math.nan)):
-        for name in ("smoothing_s", "effort", "rationality"):
-            fit.notes[name] = "not fitted: too few consecutive pushes with a known thumb"
-        return _decisions(fit, episodes, steady=1.0, effort=math.nan, lam=1.0)
+        return _rim_fit(fit, episodes, logs)
     lam, c0 = thumb["lambda"], thumb["steady_push"]
     fit.fitted["smoothing_s"] = thumb["smoothing_s"]
     fit.notes["smoothing_s"] = (
@@ -604,9 +620,39 @@ def fit_operator(participant: str, episodes: Sequence[EpisodeData]) -> OperatorF
     return _decisions(fit, episodes, steady=c0, effort=effort, lam=lam)
 
 
+def _rim_fit(fit: OperatorFit, episodes: Sequence[EpisodeData], logs: Sequence[Any]) -> OperatorFit:
+    """The thumb hidden past the gate: the push law of rim pushes (:mod:`.push_law`), or
+    nothing of the thumb where the pushes are neither steady nor at the rim."""
+    law = fit_rim_pushes(episodes, logs)
+    fit.details["push_law"] = law
+    if "effort" not in law:
+        for name in ("smoothing_s", "effort", "rationality"):
+            fit.notes[name] = "not fitted: too few consecutive pushes with a known thumb"
+        return _decisions(fit, episodes, steady=1.0, effort=math.nan, lam=1.0)
+    rim = f"{100 * law['rim_share']:.0f} % of {law['pushes']:.0f} pushes at the rim"
+    fit.fitted["effort"] = 1.0
+    fit.notes["effort"] = f"{rim}: the thumb pushes past the gate (effort + 0.08 >= 1)"
+    near, dot = law.get("near_pushes", 0.0), law.get("mean_dot", math.nan)
+    for name, why in (
+        ("fine_effort", f"median push within 0.15 m of one's goal ({near:.0f} pushes)"),
+        ("rationality", f"mean cosine {dot:.4f} of successive rim pushes"),
+        ("smoothing_s", f"median rise to the rim {1000 * law.get('rise_s', math.nan):.0f} ms"),
+    ):
+        if name in law:
+            fit.fitted[name] = law[name]
+            fit.notes[name] = why
+        else:
+            fit.notes[name] = f"not fitted: too few pushes to show it ({rim})"
+    fit.notes["deadzone_compensation"] = "not identified past the gate: drawn"
+    for name in ("intervene_margin", "intervene_gain"):
+        fit.notes[name] = "not identifiable: every push is at the rim, none can be harder"
+    return _decisions(fit, episodes, steady=1.0, effort=math.nan, lam=1.0)
+
+
 def _decisions(
     fit: OperatorFit, episodes: Sequence[EpisodeData], *, steady: float, effort: float, lam: float
 ) -> OperatorFit:
+    episodes = [e for e in episodes if (e.own >= 0).any()]  # the decisions need one's goal
     shown = [e for e in episodes if e.mode in INTERFACE_MODES]
     d, tod = None, None
     if shown and any((np.linalg.norm(e.human[:, :3], axis=1) == 0).any() for e in shown):
@@ -675,6 +721,21 @@ def _decisions(
                 "not fitted: needs learning episodes with letting go, and the delay "
                 "(from the interface modes)"
             )
+    if d is not None:
+        pauses = fit_pauses(shown, learning, fit.fitted, steady)
+        fit.details["pauses"] = pauses
+        if pauses["pauses"] >= MIN_EVENTS:
+            fit.fitted["pause_rate"] = pauses["pause_rate"]
+            fit.fitted["pause_s"] = pauses["pause_s"]
+            fit.notes["pause_rate"] = fit.notes["pause_s"] = (
+                f"{pauses['pauses']:.0f} let-go bouts the rules do not explain, in "
+                f"{pauses['push_seconds']:.0f} s the rules say push"
+            )
+        else:
+            fit.notes["pause_rate"] = fit.notes["pause_s"] = (
+                f"not fitted: {pauses['pauses']:.0f} let-go bouts the rules do not explain "
+                f"(fewer than {MIN_EVENTS})"
+            )
     fit.notes["slow_radius"] = (
         "not identified (the waypoint a push slows for is not observed): drawn, with its "
         "stability floor under the fitted delay and lag"
@@ -682,9 +743,73 @@ def _decisions(
     return fit
 
 
-def fit_operators(episodes: Sequence[EpisodeData]) -> list[OperatorFit]:
-    """:func:`fit_operator` for every participant, in order of appearance."""
+def fit_pauses(
+    shown: Sequence[EpisodeData],
+    learning: Sequence[EpisodeData],
+    fitted: dict[str, float],
+    steady: float,
+) -> dict[str, float]:
+    """``pause_rate`` and ``pause_s``: the let-go bouts the fitted rules do not explain.
+
+    Under the fitted rules (the interface's release rule where the belief was shown, the motion
+    rule in learning, with the fitted delay, take-over distance and window), a bout of letting
+    go that starts at a step where the rules say push is a pause: its rate is the bouts per
+    second of such steps, its length the mean of theirs (the simulated operator's pauses are
+    exponential, so the mean is the maximum-likelihood estimate). Steps settling a grasp, not at
+    work, or within the take-over distance (where the operator steers itself) are not scored.
+    """
+    freq = float((shown or learning)[0].control_freq)
+    d = round(fitted.get("reaction_delay_s", 0.25) * freq)
+    tod = fitted.get("take_over_distance", 0.06)
+    window = max(1, round(fitted.get("motion_window_s", STALL_WINDOW / freq) * freq))
+    onsets, push_steps, lengths = 0, 0, []
+    for e in [*shown, *learning]:
+        lag = _lagged([e], d, steady, window)
+        if e.mode in INTERFACE_MODES:
+            rule = lag.top & ~lag.stalled & (lag.belief >= fitted.get("release_threshold", 2.0))
+        else:
+            rule = _motion_rule(e, d, window, tod, fitted)
+        free = ~lag.settling & ~lag.low_near & (lag.distance > tod)
+        say_push = free & ~rule
+        released = lag.released
+        push_steps += int((say_push & ~released).sum())
+        start = np.flatnonzero(released & ~np.concatenate([[True], released[:-1]]) & say_push)
+        for t in start:
+            rest = np.flatnonzero(~released[t:])
+            lengths.append(int(rest[0]) if rest.size else e.steps - int(t))
+        onsets += int(start.size)
+    seconds = push_steps / freq
+    return {
+        "pauses": float(onsets),
+        "push_seconds": seconds,
+        "pause_rate": float(min(onsets / seconds, 5.0)) if seconds > 0 else 0.0,
+        "pause_s": float(np.clip(np.mean(lengths) / freq, 0.05, 10.0)) if lengths else 1.0,
+    }
+
+
+def _motion_rule(
+    e: EpisodeData, d: int, window: int, tod: float, fitted: dict[str, float]
+) -> NDArray[np.bool_]:
+    """Per step (every step, not only the scored ones) where the fitted motion rule lets go."""
+    if "motion_trust" not in fitted:
+        return np.zeros(e.steps, dtype=bool)
+    attribution = fitted.get("motion_attribution", 0.8)
+    whole = EpisodeData(**{**e.__dict__, "active": None, "gripper": np.zeros(e.steps)})
+    cos_own, lead, eligible, _ = _motion_features([whole], d, window, attribution, tod)
+    with np.errstate(invalid="ignore"):
+        return (
+            eligible
+            & (cos_own >= fitted["motion_trust"])
+            & (lead >= fitted.get("motion_margin", 0.0))
+        )
+
+
+def fit_operators(episodes: Sequence[EpisodeData], logs: Sequence[Any] = ()) -> list[OperatorFit]:
+    """:func:`fit_operator` for every participant, in order of appearance (``logs``: robot
+    logs at their own rate, :attr:`~robosuite_sa.fit.data.ReadResult.logs`)."""
     by: dict[str, list[EpisodeData]] = {}
     for e in episodes:
         by.setdefault(e.participant, []).append(e)
-    return [fit_operator(p, eps) for p, eps in by.items()]
+    return [
+        fit_operator(p, eps, [log for log in logs if log.participant == p]) for p, eps in by.items()
+    ]

@@ -18,7 +18,11 @@ if TYPE_CHECKING:
 
 __all__ = ["plot_beta", "plot_held_out", "render_report"]
 
-_MODEL_STYLE = {"effort": ("#4c72b0", "o", "|u|"), "belief": ("#c44e52", "s", "b(θ)|u|")}
+_MODEL_STYLE = {
+    "effort": ("#4c72b0", "o", "|u|"),
+    "belief": ("#c44e52", "s", "b(θ)|u|"),
+    "aligned": ("#55a868", "^", "release + rebuttal"),
+}
 
 
 def _pyplot() -> Any:
@@ -57,14 +61,16 @@ def plot_beta(fits: Sequence[ModelFit], path: Path) -> Path:
     wide = bool(shown) and max(shown) / min(shown) > 4.0  # log scale only where it helps
 
     for ax, mode in zip(axes[0], modes, strict=True):
-        for k, name in enumerate(("effort", "belief")):
+        for k, name in enumerate(_MODEL_STYLE):
             color, marker, label = _MODEL_STYLE[name]
             for i, p in enumerate(people):
                 f = next((x for x in fits if x.mode == mode and x.participant == p), None)
                 if f is None:
                     continue
-                b = f.fits[name]
-                y = i + (k - 0.5) * 0.3
+                b = f.fits.get(name)
+                if b is None:
+                    continue
+                y = i + (k - 1.0) * 0.25
                 lo = b.beta_low if b.beta_low > 0 else b.beta / 100.0
                 hi = b.beta_high if math.isfinite(b.beta_high) else b.beta * 100.0
                 ax.plot([lo, hi], [y, y], color=color, lw=1.2)
@@ -81,7 +87,7 @@ def plot_beta(fits: Sequence[ModelFit], path: Path) -> Path:
     axes[0, 0].set_yticklabels([p.split("/")[-1] for p in people], fontsize=7)
     axes[0, 0].invert_yaxis()
     handles, labels = axes[0, 0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=7, frameon=False)
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7, frameon=False)
     fig.suptitle("β by maximum likelihood, 95 % profile-likelihood intervals", fontsize=9)
     fig.tight_layout(rect=(0, 0.08, 1, 1))
     fig.savefig(path)
@@ -149,6 +155,7 @@ def render_report(result: FitResult, doc: dict[str, Any]) -> str:
     lines += _communication_lines(result, doc)
     lines += _beta_lines(result)
     lines += _hypothesis_lines(doc["hypothesis"])
+    lines += _across_lines(doc["held_out_across_participants"]["comparison"])
     lines += _operator_lines(result)
     return "\n".join(lines) + "\n"
 
@@ -172,6 +179,38 @@ def _data_lines(result: FitResult, doc: dict[str, Any]) -> list[str]:
         ]
         lines.append(f"| {p} | " + " | ".join(row) + " |")
     lines.append("")
+    if data.logs:
+        sources = sorted({log.belief_source for log in data.logs})
+        said = {
+            "log": "from the log",
+            "replayed": "replayed by the project's assistance core on the log's positions "
+            "and commands",
+            "none": "none (the goals are not known)",
+        }
+        periods = sorted({log.period_s for log in data.logs})
+        no_goal = [log for log in data.logs if not log.goal_names]
+        lines += [
+            f"{len(data.logs)} episode(s) are robot logs without MuJoCo state "
+            f"(`robosuite_sa.fit.logs`), sampled every {', '.join(f'{p:g}' for p in periods)} s "
+            f"and resampled to 20 Hz, the model's control rate, for the fit (every "
+            f"{round(0.05 / periods[0])}th sample: the Boltzmann model takes each step as an "
+            "independent choice, a thumb holds its push for seconds). The belief shown: "
+            + "; ".join(
+                f"{said[s]} ({sum(log.belief_source == s for log in data.logs)} episodes)"
+                for s in sources
+            )
+            + ". The goals are where the log's belief was inferred over; k = the arm's speed "
+            "per unit of stick / 20 Hz "
+            f"({', '.join(sorted({f'{log.speed_per_unit:g}' for log in data.logs}))} m/s).",
+            "",
+        ]
+        if no_goal:
+            lines += [
+                f"Goals not known for {len(no_goal)} episode(s) "
+                f"({', '.join(sorted({log.participant for log in no_goal}))}): they count in "
+                "what needs no goal (the thumb's fit) and are left out of the rest.",
+                "",
+            ]
     if data.skipped:
         lines += [f"**{len(data.skipped)} episode(s) skipped**, each with its reason:", ""]
         lines += [f"- `{s.where}`: {s.reason}" for s in data.skipped]
@@ -228,22 +267,29 @@ def _beta_lines(result: FitResult) -> list[str]:
         "",
         "Maximum likelihood per participant and mode (and pooled over participants) of the "
         "paper's Boltzmann model with a release atom (docs/fit.md): `|u|` is the cost "
-        "without communication, `b(θ)|u|` with it. β in 1/m (the assistance uses 60); the "
-        "interval is the 95 % profile likelihood; P(let go) is the fitted atom at the median "
-        "step; *held-out* is the log-likelihood per step of `b(θ)|u|` minus `|u|` on episodes "
-        "left out of the fit (each episode in turn), > 0 where `b(θ)|u|` explains them better.",
+        "without communication, `b(θ)|u|` with it, *aligned* the robot's own reading in the "
+        "aligned mode (letting go through the normaliser of `b(θ)|u|`, a push by `|u|` plus the "
+        "belief shown times its part away from the goal). β in 1/m (the assistance uses 60); "
+        "the interval is the 95 % profile likelihood; P(let go) is the fitted atom of `|u|` at "
+        "the median step; *held-out* is the log-likelihood per step of `b(θ)|u|` minus `|u|` on "
+        "episodes left out of the fit (each episode in turn), > 0 where `b(θ)|u|` explains them "
+        "better.",
         "",
         "| participant | mode | steps (let go) | β, \\|u\\| [95 %] | β, b(θ)\\|u\\| [95 %] "
-        "| P(let go) | LL \\|u\\| | LL b(θ)\\|u\\| | held-out Δ (episodes) |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| β, aligned [95 %] | P(let go) | LL \\|u\\| | LL b(θ)\\|u\\| | LL aligned "
+        "| held-out Δ (episodes) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for f in result.human_models:
         e, b = f.fits["effort"], f.fits["belief"]
+        a = f.fits.get("aligned")
+        beta_a = "-" if a is None else f"{_f(a.beta)} {_interval(a.beta_low, a.beta_high)}"
+        ll_a = "-" if a is None else _f(a.log_likelihood, 1)
         lines.append(
             f"| {f.participant} | {f.mode} | {e.steps} ({e.releases}) | {_f(e.beta)} "
             f"{_interval(e.beta_low, e.beta_high)} | {_f(b.beta)} "
-            f"{_interval(b.beta_low, b.beta_high)} | {_f(e.release_probability)} | "
-            f"{_f(e.log_likelihood, 1)} | {_f(b.log_likelihood, 1)} | "
+            f"{_interval(b.beta_low, b.beta_high)} | {beta_a} | {_f(e.release_probability)} | "
+            f"{_f(e.log_likelihood, 1)} | {_f(b.log_likelihood, 1)} | {ll_a} | "
             f"{_f(f.held_out_difference(), 3)} ({len(f.held_out)}) |"
         )
     left = sum(f.left_out for f in result.human_models if f.participant != POOLED)
@@ -287,6 +333,34 @@ def _hypothesis_lines(h: dict[str, Any]) -> list[str]:
         "the hypothesis' direction, and d_with above d_without).",
         "",
     ]
+    return lines
+
+
+def _across_lines(rows: list[dict[str, Any]]) -> list[str]:
+    """The held-out comparison across participants (``human_model.model_comparison``)."""
+    if not rows:
+        return []
+    lines = [
+        "## The human models on episodes no fit has seen",
+        "",
+        "Each episode is held out in turn; every model is fitted (β and the release atom) on "
+        "every other episode of its mode, whoever's, and scores the held-out episode "
+        "(log-likelihood per step, nats, step-weighted over the held-out episodes; higher is "
+        "better). This needs no second episode of the same person in the same mode, which a "
+        "real study rarely has.",
+        "",
+        "| mode | participant | episodes (steps) | \\|u\\| | b(θ)\\|u\\| − \\|u\\| "
+        "| aligned − \\|u\\| | episodes best: \\|u\\| / b(θ)\\|u\\| / aligned |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['mode']} | {r['participant']} | {r['episodes']} ({r['steps']}) | "
+            f"{_f(r['effort_per_step'], 4)} | {_f(r.get('belief_minus_effort'), 4)} | "
+            f"{_f(r.get('aligned_minus_effort'), 4)} | {r.get('effort_best_episodes', 0)} / "
+            f"{r.get('belief_best_episodes', 0)} / {r.get('aligned_best_episodes', 0)} |"
+        )
+    lines.append("")
     return lines
 
 

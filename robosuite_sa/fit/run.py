@@ -20,7 +20,7 @@ import logging
 import math
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -32,9 +32,19 @@ from robosuite_sa.fit.communication import (
     plot_communication_effect,
 )
 from robosuite_sa.fit.data import ReadResult, read_episodes
-from robosuite_sa.fit.human_model import ModelFit, fit_human_models, hypothesis_test
-from robosuite_sa.fit.operator import OperatorFit, fit_operators
+from robosuite_sa.fit.human_model import (
+    AcrossHeldOut,
+    ModelFit,
+    fit_human_models,
+    held_out_across_participants,
+    hypothesis_test,
+    model_comparison,
+)
+from robosuite_sa.fit.operator import OperatorFit, fit_operator, fit_operators
 from robosuite_sa.fit.participants import write_participants
+from robosuite_sa.fit.population import fit_population
+from robosuite_sa.operators.participant_model import ParticipantDistribution
+from robosuite_sa.operators.populations import population_document, write_population
 
 __all__ = ["OUTPUTS", "FitResult", "analyse", "write_outputs"]
 
@@ -50,6 +60,7 @@ OUTPUTS = (
     "beta.png",
     "held_out.png",
     "operator_params.csv",
+    "population.json",
 )
 """What ``--out`` receives."""
 
@@ -65,6 +76,9 @@ class FitResult:
     operators: list[OperatorFit]
     sources: list[str]
     seconds: dict[str, float] = field(default_factory=dict)
+    across: list[AcrossHeldOut] = field(default_factory=list)
+    population: ParticipantDistribution = field(default_factory=ParticipantDistribution)
+    population_notes: dict[str, str] = field(default_factory=dict)
 
 
 def analyse(
@@ -84,17 +98,55 @@ def analyse(
     started = time.perf_counter()
     data = read_episodes(paths, skip_bad=skip_bad, progress=progress)
     seconds["read"] = time.perf_counter() - started
+    bar = _stages(progress)
     t = time.perf_counter()
     effect = communication_effect(data.episodes, resamples=resamples)
     seconds["communication"] = time.perf_counter() - t
+    bar.update()
     t = time.perf_counter()
     models = fit_human_models(data.episodes, interval=intervals)
     hypothesis = hypothesis_test(models)
+    bar.update()
+    across = held_out_across_participants(data.episodes)
     seconds["human_models"] = time.perf_counter() - t
+    bar.update()
     t = time.perf_counter()
-    operators = fit_operators(data.episodes)
+    operators = fit_operators(data.episodes, data.logs)
+    pooled = fit_operator("everyone", data.episodes, data.logs) if len(operators) > 1 else None
+    population, notes = fit_population(operators, pooled)
     seconds["operators"] = time.perf_counter() - t
-    return FitResult(data, effect, models, hypothesis, operators, [str(p) for p in paths], seconds)
+    bar.update()
+    bar.close()
+    return FitResult(
+        data,
+        effect,
+        models,
+        hypothesis,
+        operators,
+        [str(p) for p in paths],
+        seconds,
+        across,
+        population,
+        notes,
+    )
+
+
+class _NoBar:
+    def update(self) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
+def _stages(progress: bool) -> Any:
+    """A tqdm bar over the fit's four parts (the communication effect, the human models, the
+    held-out comparison across participants, the operators), or one that shows nothing."""
+    if not progress:
+        return _NoBar()
+    from tqdm import tqdm
+
+    return tqdm(total=4, desc="fit", unit="part")
 
 
 def _plain(value: Any) -> Any:
@@ -158,6 +210,10 @@ def summary(result: FitResult) -> dict[str, Any]:
             },
             "human_models": [m.row() for m in result.human_models],
             "hypothesis": result.hypothesis,
+            "held_out_across_participants": {
+                "episodes": [asdict(h) for h in result.across],
+                "comparison": model_comparison(result.across),
+            },
             "operators": [
                 {
                     "participant": f.participant,
@@ -200,6 +256,19 @@ def write_outputs(result: FitResult, out: Path) -> dict[str, Path]:
         out / "participants.json",
         [f.participant_entry() for f in result.operators],
         source={"fitted_from": result.sources, "episodes": len(result.data.episodes)},
+    )
+    paths["population.json"] = write_population(
+        out / "population.json",
+        population_document(
+            result.population,
+            name="fitted",
+            notes=result.population_notes,
+            source={
+                "fitted_from": result.sources,
+                "participants": [f.participant for f in result.operators],
+                "episodes": len(result.data.episodes),
+            },
+        ),
     )
     doc = summary(result)
     (out / "fit.json").write_text(json.dumps(doc, indent=1, default=_plain) + "\n")

@@ -95,6 +95,14 @@ class OperatorParams:
     """No interface: share of its own push the operator subtracts from the arm's motion before
     reading the rest as the robot's intent (1: knows its own contribution exactly; 0: takes
     all motion, its own included, for the robot's); [0, 1]."""
+    fine_effort: float = 0.5
+    """The share of ``effort`` pushed in the careful steps of a plan (coming down onto an item,
+    lowering it); 1: as hard as travelling, the paper's participants' full pushes; [0.1, 1]."""
+    pause_rate: float = 0.0
+    """Assisted: how often (per second) the operator lets go where its rules would push, to
+    watch what the robot does; 0: never (the default population); [0, 5]."""
+    pause_s: float = 1.0
+    """The mean length of such a pause (exponentially distributed), seconds; [0.05, 10]."""
 
     def __post_init__(self) -> None:
         check_number("rationality", self.rationality, 0.5, 1000.0)
@@ -111,6 +119,9 @@ class OperatorParams:
         check_number("motion_margin", self.motion_margin, 0.0, 2.0)
         check_number("motion_window_s", self.motion_window_s, 0.05, 2.0)
         check_number("motion_attribution", self.motion_attribution, 0.0, 1.0)
+        check_number("fine_effort", self.fine_effort, 0.1, 1.0)
+        check_number("pause_rate", self.pause_rate, 0.0, 5.0)
+        check_number("pause_s", self.pause_s, 0.05, 10.0)
 
     def to_dict(self) -> dict[str, float]:
         """Every field as a plain dict (JSON-serialisable)."""
@@ -177,17 +188,31 @@ class ParticipantDistribution:
     ============================ ========================== ===================================
 
     ``fixed`` pins fields to one value for every participant (the sensitivity sweep).
+    ``ranges`` replaces a field's draw by ``U(low, high)`` (a population fitted to people,
+    :mod:`robosuite_sa.operators.populations`); a field without a draw above (``fine_effort``)
+    is drawn after all the others, so that the draws above keep what a seed gives them; a field
+    neither drawn nor in ``ranges`` keeps its :class:`OperatorParams` default.
     """
 
     fixed: tuple[tuple[str, float], ...] = ()
+    ranges: tuple[tuple[str, float, float], ...] = ()
 
     def __post_init__(self) -> None:
         names = {f.name for f in fields(OperatorParams)}
-        for name, _ in self.fixed:
+        for name in [n for n, _ in self.fixed] + [r[0] for r in self.ranges]:
             if name not in names:
                 raise InvalidConfig(
                     f"unknown OperatorParams field {name!r}; allowed: {', '.join(sorted(names))}"
                 )
+        for name, lo, hi in self.ranges:
+            if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
+                raise InvalidConfig(
+                    f"the range of {name!r} must be two finite numbers, low <= high; got "
+                    f"[{lo}, {hi}]"
+                )
+            for end in (lo, hi):  # both ends must be values the field takes
+                OperatorParams().replace(**{name: float(end)})
+        _refuse_twice("ranges", [r[0] for r in self.ranges])
 
     @classmethod
     def with_fixed(cls, **values: float) -> ParticipantDistribution:
@@ -196,10 +221,18 @@ class ParticipantDistribution:
 
     def sample(self, rng: np.random.Generator) -> OperatorParams:
         """Draw one participant. Draws happen in a fixed order, so a seed fixes them all."""
-        kappa = float(np.clip(math.exp(rng.normal(math.log(20.0), 0.4)), 4.0, 100.0))
+        ranges = {name: (lo, hi) for name, lo, hi in self.ranges}
+        if "rationality" in ranges:
+            kappa = float(rng.uniform(*ranges["rationality"]))
+        else:
+            kappa = float(np.clip(math.exp(rng.normal(math.log(20.0), 0.4)), 4.0, 100.0))
         drawn: dict[str, float] = {"rationality": kappa}
         for name, (lo, hi) in _UNIFORM_DRAWS.items():
+            lo, hi = ranges.get(name, (lo, hi))
             drawn[name] = float(rng.uniform(lo, hi))
+        for name, (lo, hi) in ranges.items():  # fields the default does not draw, after all
+            if name not in drawn:
+                drawn[name] = float(rng.uniform(lo, hi))
         drawn.update(dict(self.fixed))
         if "slow_radius" not in dict(self.fixed):
             # People with a long reaction delay and a slow thumb steer more gently: no one
@@ -207,6 +240,12 @@ class ParticipantDistribution:
             stable = stable_slow_radius(drawn["reaction_delay_s"], drawn["smoothing_s"])
             drawn["slow_radius"] = float(min(max(drawn["slow_radius"], stable), 0.3))
         return OperatorParams(**drawn)
+
+
+def _refuse_twice(field_name: str, names: list[str]) -> None:
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise InvalidConfig(f"`{field_name}` gives {', '.join(twice)} more than once")
 
 
 #: Phase margin (rad) the operator's position loop keeps under its delay and thumb lag.

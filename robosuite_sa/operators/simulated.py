@@ -19,7 +19,8 @@ One model serves every mode; only what it perceives changes. Each control step
    with ``intervene_gain`` times the push when a wrong goal leads; without the interface, in an
    assisted mode, it judges the robot's intent from the arm's motion
    (:func:`~robosuite_sa.operators.participant_model.motion_decision`); in ``teleop`` it always
-   steers.
+   steers. Assisted, it may also pause where it would push (``pause_rate``, ``pause_s``): let
+   go for a while to watch the robot, as the paper's participants did.
 4. **Aim.** The intended push has magnitude ``m = min(effort, |p - s| / slow_radius)`` and a
    direction drawn from the Boltzmann distribution over directions about ``p - s`` with
    rationality ``kappa`` (:func:`~robosuite_sa.operators.participant_model.sample_direction`).
@@ -62,9 +63,9 @@ __all__ = ["SimulatedOperator"]
 
 logger = logging.getLogger(__name__)
 
-#: Plan steps done carefully (descending onto an item, lowering it) at FINE_EFFORT x effort.
+#: Plan steps done carefully (descending onto an item, lowering it), at ``fine_effort`` x the
+#: effort (OperatorParams; 0.5 by default).
 FINE_MODES = ("descend", "close", "lower", "release")
-FINE_EFFORT = 0.5
 #: Grasping: between SAFE_XY_LOW and SAFE_XY_HIGH m sideways of the item and lower than
 #: SAFE_HEIGHT above its grasp point, the gripper could knock the item over: a person steers.
 SAFE_XY_LOW = 0.015
@@ -170,6 +171,7 @@ class SimulatedOperator:
         self._percept: _Percept | None = None
         self._planner: OperatorPlanner | None = None
         self._thumb = np.zeros(3)
+        self._pause_left = 0  # control steps of a pause still to come
         self.last_decision: Decision = "steer"
         self.decisions: Counter[str] = Counter()
 
@@ -183,6 +185,7 @@ class SimulatedOperator:
         self._percept = _Percept(self.env, snap)
         self._planner = OperatorPlanner(self._percept)
         self._thumb = np.zeros(3)
+        self._pause_left = 0
         self.last_decision = "steer"
         self.decisions = Counter()
 
@@ -204,7 +207,7 @@ class SimulatedOperator:
         # The plan's orientation correction: the operator's second stick.
         rotation = self._planner.action(waypoint, grip)[3:6]
 
-        decision = self._decide(seen)
+        decision = self._paused(self._decide(seen))
         self.last_decision = decision
         self.decisions[decision] += 1
 
@@ -215,7 +218,7 @@ class SimulatedOperator:
             push = (waypoint - seen.eef) / self.params.slow_radius
             effort = self.params.effort
             if self._planner.mode in FINE_MODES:
-                effort *= FINE_EFFORT  # the careful part: slower, so the noise moves less
+                effort *= self.params.fine_effort  # the careful part: the noise moves less
             m = min(effort, float(np.linalg.norm(push)))
             if decision == "intervene":
                 m *= self.params.intervene_gain
@@ -257,6 +260,21 @@ class SimulatedOperator:
         """Whether the gripper is near an item sideways but below a safe approach height."""
         xy = float(np.linalg.norm(eef[:2] - goal[:2]))
         return SAFE_XY_LOW < xy < SAFE_XY_HIGH and eef[2] < goal[2] + SAFE_HEIGHT
+
+    def _paused(self, decision: Decision) -> Decision:
+        """``release`` during a pause (``pause_rate``, ``pause_s``): an assisted operator who
+        would push lets go now and then, for an exponentially distributed while, to watch the
+        robot. Nothing is drawn at ``pause_rate = 0``, so the aiming noise is as without."""
+        if self._pause_left > 0:
+            self._pause_left -= 1
+            return "release"
+        p = self.params
+        if p.pause_rate <= 0.0 or not self.assisted or decision not in ("steer", "intervene"):
+            return decision
+        if self.rng.uniform() < p.pause_rate * self.dt:
+            self._pause_left = max(1, round(self.rng.exponential(p.pause_s) / self.dt)) - 1
+            return "release"
+        return decision
 
     def _seen(self, ago: int) -> _Snapshot:
         """The snapshot of ``ago`` steps back (the oldest one while the buffer fills)."""

@@ -66,11 +66,22 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
             parser.error(f"{path}: no such file or directory")
     if (args.out / "fit.json").exists() and not args.force:
         parser.error(f"--out {args.out} holds a fit already (fit.json); give --force to replace it")
+    args.created_out = not args.out.exists()
     try:
         check_output_dir(args.out)
     except RobosuiteSAError as exc:
         parser.error(str(exc))
     return args
+
+
+def _forget_out(args: argparse.Namespace) -> None:
+    """Remove ``--out`` if this run created it and nothing was written into it: bad input
+    leaves no trace (an existing directory is left as it was)."""
+    if args.created_out:
+        try:
+            args.out.rmdir()  # only an empty directory
+        except OSError:
+            pass
 
 
 def _as_interrupt(signum: int, frame: object) -> None:
@@ -101,9 +112,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         paths = write_outputs(result, args.out)
     except RobosuiteSAError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
+        _forget_out(args)
         return 2
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted; nothing complete was written", file=sys.stderr)
+        _forget_out(args)
         return 130
     finally:
         signal.signal(signal.SIGTERM, previous)

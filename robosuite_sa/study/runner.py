@@ -14,7 +14,7 @@ import logging
 import time
 import zlib
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -162,7 +162,7 @@ def participant_params(spec: StudySpec, p: int) -> OperatorParams:
     if not spec.participants_fixed:
         return spec.distribution.sample(rng)
     pinned = {**dict(spec.distribution.fixed), **dict(spec.participants_fixed[p])}
-    return ParticipantDistribution(fixed=tuple(sorted(pinned.items()))).sample(rng)
+    return replace(spec.distribution, fixed=tuple(sorted(pinned.items()))).sample(rng)
 
 
 def study_preset(

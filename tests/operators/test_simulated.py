@@ -180,3 +180,28 @@ def test_the_hud_is_only_read_in_modes_that_show_it(mode: str, shown: bool, monk
     assert seen[0][0] == ("red", "blue", "green")
     np.testing.assert_allclose(seen[0][1], 1 / 3)  # the prior, before any step
     assert not np.allclose(seen[-1][1], 1 / 3)  # the belief the wrapper updated since
+
+
+def _decisions(env: Any, params: OperatorParams, assisted: bool, steps: int) -> list[str]:
+    env.reset()
+    op = SimulatedOperator(env, params, np.random.default_rng(3), assisted=assisted)
+    op.reset()
+    out = []
+    for _ in range(steps):  # no interface: the operator pushes throughout, pauses aside
+        env.step(op.act(None))
+        out.append(op.last_decision)
+    return out
+
+
+def test_pauses_let_go_now_and_then_only_when_assisted(reach_env: Any) -> None:
+    """``pause_rate`` (fitted to people who let go to watch the robot): an assisted operator
+    who would push lets go in bouts about ``pause_s`` long; under teleop nothing changes."""
+    base = OperatorParams(take_over_distance=0.0, motion_trust=1.0)
+    pausing = OperatorParams(take_over_distance=0.0, motion_trust=1.0, pause_rate=2.0, pause_s=0.5)
+    steady = _decisions(reach_env, base, True, 100)
+    paused = _decisions(reach_env, pausing, True, 100)
+    assert "release" not in steady
+    bouts = "".join("r" if d == "release" else "." for d in paused).split(".")
+    lengths = [len(b) for b in bouts if b]
+    assert len(lengths) >= 2 and 3 <= np.mean(lengths) <= 25  # 0.5 s is 10 steps at 20 Hz
+    assert _decisions(reach_env, base, False, 30) == _decisions(reach_env, pausing, False, 30)

@@ -1,0 +1,209 @@
+"""Real people against simulated ones: the behaviour metrics, the push law fitted back from logs
+whose truth is known, the population built from the fits and the files that hold one."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from robosuite_sa.devices.sticks import saturate, scaled_deadzone
+from robosuite_sa.errors import InvalidConfig, UnknownName
+from robosuite_sa.fit.logs import read_log_directory
+from robosuite_sa.fit.operator import OperatorFit, fit_operator
+from robosuite_sa.fit.people import BehaviourTrace, behaviour_rows, comparison_rows
+from robosuite_sa.fit.population import fit_population
+from robosuite_sa.operators.participant_model import (
+    OperatorParams,
+    ParticipantDistribution,
+    sample_direction,
+)
+from robosuite_sa.operators.populations import (
+    load_population,
+    population,
+    population_document,
+    write_population,
+)
+
+from .test_logs import GOALS, PERIOD, SPEED, START, _write_csv
+
+DEADZONE = 0.1
+
+
+def _trace(stick, eef, own, condition="without_interface", speed=0.25, period=0.05):
+    return BehaviourTrace(
+        participant="x",
+        condition=condition,
+        period_s=period,
+        speed_per_unit=speed,
+        stick=np.asarray(stick, dtype=float),
+        eef=np.asarray(eef, dtype=float),
+        own_leads=np.asarray(own, dtype=float),
+    )
+
+
+def test_the_metrics_count_what_the_trace_shows() -> None:
+    """Ten samples idle, then 20 at full push along x (1.2 m/s: the norm caps at 1 for the push
+    size), 10 let go while the arm coasts, 10 pushes at half; the arm ends at x = 1."""
+    stick = np.zeros((50, 3))
+    stick[10:30, 0] = 1.2
+    stick[40:50, 0] = 0.5
+    eef = np.zeros((50, 3))
+    eef[:, 0] = np.concatenate([np.zeros(10), np.linspace(0, 0.8, 30), np.linspace(0.8, 1, 10)])
+    own = np.where(np.arange(50) < 35, 1.0, 0.0)  # one's own goal leads, then another
+    rows = behaviour_rows([_trace(stick, eef, own)])
+    get = {k[0]: v for k, v in rows.items() if k[1] == "without_interface"}
+    assert get["idle_start_s"] == pytest.approx(0.5)
+    assert get["push_size"] == pytest.approx((20 * 1.0 + 10 * 0.5) / 30)
+    assert get["push_norm"] == pytest.approx((20 * 1.2 + 10 * 0.5) / 30)
+    assert get["push_full_share"] == pytest.approx(20 / 30)
+    # active: the first input (10) to the first sample within 0.1 m of the end (x >= 0.9: 45)
+    active = 45 - 10
+    assert get["let_go_share"] == pytest.approx(10 / active)
+    assert get["p_let_go_own"] == pytest.approx(5 / 25)  # 30..34 let go while one's own led
+    assert get["p_let_go_other"] == pytest.approx(5 / 10)
+    # 35 samples x 0.05 s at 0.25 m/s per unit over the straight line from sample 10 to 45
+    straight = eef[45, 0] - eef[10, 0]
+    assert get["active_time_norm"] == pytest.approx(active * 0.05 * 0.25 / straight)
+    assert get["inputs_0.02s"] == pytest.approx(30 * 0.05 / 0.02)  # the stick held each 0.05 s
+
+
+def test_the_closest_population_is_named_and_near_misses_tie() -> None:
+    stick = np.zeros((40, 3))
+    stick[5:35, 0] = 1.0
+    eef = np.zeros((40, 3))
+    eef[:, 0] = np.linspace(0, 1, 40)
+    real = [_trace(stick, eef, np.ones(40))]
+    half = stick.copy()
+    half[5:35, 0] = 0.5
+    rows = comparison_rows(
+        real, {"far": [_trace(half, eef, np.ones(40))], "same": real, "same2": real}
+    )
+    size = next(r for r in rows if r["metric"] == "push_size")
+    assert size["real"] == 1.0 and size["far"] == 0.5 and size["closest"] == "tie"
+    rows = comparison_rows(real, {"far": [_trace(half, eef, np.ones(40))], "same": real})
+    assert next(r for r in rows if r["metric"] == "push_size")["closest"] == "same"
+    assert not next(r for r in rows if r["metric"] == "push_norm")["compared"]  # the gate's
+
+
+def _rim_episode(rng: np.random.Generator, tau: float, samples: int) -> dict[str, np.ndarray]:
+    """A person at 200 Hz: bouts of pushes toward green whose thumb rises as a first-order lag
+    of ``tau`` to 1.08 of the gate (the simulated thumb's law), read through the pad's
+    deadzone; 0.4 s let go between bouts; the arm moves at the log's slow speed."""
+    goal = np.array(GOALS["green"])
+    eef = np.empty((samples, 3))
+    stick = np.zeros((samples, 3))
+    s = START.copy()
+    thumb = np.zeros(3)
+    lag = 1.0 - math.exp(-PERIOD / tau)
+    for i in range(samples):
+        eef[i] = s
+        phase = i % 240  # 1.2 s: 0.8 s pushing, 0.4 s let go
+        if phase < 160 and i >= 40:
+            if phase % 10 == 0:  # a new aim every 20 Hz step
+                aim = 1.08 * sample_direction(goal - s, 600.0, rng)
+            thumb += lag * (aim - thumb)
+            stick[i] = np.round(scaled_deadzone(saturate(thumb), DEADZONE), 4)
+        else:
+            thumb[:] = 0.0
+        s = s + PERIOD * SPEED * stick[i]
+    human_v = SPEED * stick
+    return {"eef": eef, "stick": stick, "human_v": human_v, "robot_v": np.zeros_like(stick)}
+
+
+def _write_rim_logs(root: Path, taus: dict[str, float]) -> Path:
+    root.mkdir(parents=True)
+    rng = np.random.default_rng(7)
+    entries = []
+    for who, tau in taus.items():
+        for condition in ("with_interface", "without_interface"):
+            name = f"{who}_{condition}.csv"
+            ep = _rim_episode(rng, tau, 1600)
+            _write_csv(root / name, ep, None)
+            entries.append(
+                {
+                    "file": name,
+                    "participant": who,
+                    "condition": condition,
+                    "goals": GOALS,
+                    "true_goal": "green",
+                    "samples": 1600,
+                    "sample_period_s": PERIOD,
+                }
+            )
+    (root / "episodes.json").write_text(json.dumps(entries))
+    return root
+
+
+def test_the_push_law_is_fitted_back_from_logs_whose_truth_is_known(tmp_path: Path) -> None:
+    """Two people at the rim with thumbs of 20 and 50 ms: effort 1, each thumb's time constant
+    within 25 %, the direction noise seen as steady aim, and the population spans both."""
+    taus = {"fast": 0.02, "slow": 0.05}
+    logs, _ = read_log_directory(_write_rim_logs(tmp_path / "logs", taus))
+    fits = []
+    for who, tau in taus.items():
+        mine = [log for log in logs if log.participant == who]
+        fit = fit_operator(who, [log.to_episode() for log in mine], mine)
+        assert fit.fitted["effort"] == 1.0, fit.notes
+        assert fit.fitted["smoothing_s"] == pytest.approx(tau, rel=0.25), fit.details
+        assert fit.fitted["rationality"] > 100
+        fits.append(fit)
+    dist, notes = fit_population(fits)
+    ranges = {n: (lo, hi) for n, lo, hi in dist.ranges}
+    lo, hi = ranges["smoothing_s"]
+    assert lo == pytest.approx(fits[0].fitted["smoothing_s"]) and hi > 1.5 * lo
+    assert dict(dist.fixed)["effort"] == 1.0 and "2 participants" in notes["smoothing_s"]
+    drawn = dist.sample(np.random.default_rng(0))
+    assert drawn.effort == 1.0 and lo <= drawn.smoothing_s <= hi
+
+
+def test_a_field_only_one_participant_shows_comes_from_the_pooled_fit() -> None:
+    one = OperatorFit("a", fitted={"pause_rate": 0.3, "effort": 0.8})
+    two = OperatorFit("b", fitted={"effort": 0.9})
+    pooled = OperatorFit("everyone", fitted={"pause_rate": 0.12}, notes={"pause_rate": "why"})
+    dist, notes = fit_population([one, two], pooled)
+    assert dict(dist.fixed)["pause_rate"] == 0.12 and "pooled" in notes["pause_rate"]
+    assert ("effort", 0.8, 0.9) in dist.ranges
+    assert "default population's draw" in notes["release_threshold"]
+    # with no pooled fit the one participant's value is everyone's
+    alone, _ = fit_population([one, two])
+    assert dict(alone.fixed)["pause_rate"] == 0.3
+
+
+def test_a_population_file_round_trips_and_a_bad_one_is_named(tmp_path: Path) -> None:
+    dist = ParticipantDistribution(
+        fixed=(("effort", 1.0),), ranges=(("release_threshold", 0.5, 0.6),)
+    )
+    path = write_population(tmp_path / "p.json", population_document(dist, name="mine"))
+    assert load_population(path) == dist
+    doc = json.loads(path.read_text())
+    for change, words in [
+        (lambda d: d.update(format="other"), "not a population file"),
+        (lambda d: d["ranges"].update(release_threshold=[0.5]), "ranges.release_threshold"),
+        (lambda d: d["ranges"].update(release_threshold=[0.7, 0.6]), "release_threshold"),
+        (lambda d: d["fixed"].update(effort=float("nan")), "fixed.effort"),
+        (lambda d: d["fixed"].update(grip=1.0), "grip"),
+    ]:
+        bad = json.loads(json.dumps(doc))
+        change(bad)
+        (tmp_path / "bad.json").write_text(json.dumps(bad))
+        with pytest.raises(InvalidConfig, match=words):
+            load_population(tmp_path / "bad.json")
+    (tmp_path / "bad.json").write_text("{")
+    with pytest.raises(InvalidConfig, match="not a readable JSON"):
+        load_population(tmp_path / "bad.json")
+
+
+def test_the_named_people_population_pushes_at_the_rim() -> None:
+    people = population("people")
+    drawn = [people.sample(np.random.default_rng(i)) for i in range(5)]
+    assert all(p.effort == 1.0 and p.fine_effort == 1.0 for p in drawn)
+    assert all(p.pause_rate > 0 for p in drawn)  # people let go to watch the robot
+    assert population("default") == ParticipantDistribution()
+    assert population("default").sample(np.random.default_rng(0)).effort < 1.0
+    with pytest.raises(UnknownName, match="default, people"):
+        population("robots")
+    assert isinstance(drawn[0], OperatorParams)

@@ -146,6 +146,14 @@ def _add_fit_arguments(parser: argparse.ArgumentParser) -> None:
         help="run the participants of FILE (robosuite-sa-fit's participants.json) instead of "
         "drawing them",
     )
+    parser.add_argument(
+        "--population",
+        default=None,
+        metavar="NAME|FILE",
+        help="draw the participants from this population: default (the package's draws), "
+        "people (fitted to the paper's Study 1 participants, docs/people.md) or a population "
+        "file (robosuite-sa-fit's population.json)",
+    )
 
 
 class _Where:
@@ -303,13 +311,25 @@ def _take_fit_options(where: _Where, args: argparse.Namespace) -> None:
     as the other options are (a hand-edited field fails naming it)."""
     from robosuite_sa.study.journal import read_run
 
-    if args.record is not None or args.participants_from is not None:
+    if args.record is not None or args.participants_from is not None or args.population:
         where.parser.error(
             f"--resume takes the study's options from {args.resume}/run.json; do not give "
-            "--record or --participants-from"
+            "--record, --participants-from or --population"
         )
     run = read_run(args.resume)
     args.record = run.get("record")
+    population = run.get("population")
+    if population is not None:
+        if not (isinstance(population, dict) and isinstance(population.get("name"), str)):
+            where.error(
+                f"`population` must be an object with the string `name`, got {population!r}"
+            )
+        args.population = population.get("path") or population["name"]
+        if "sha256" in population and _file_digest(Path(args.population)) != population["sha256"]:
+            where.error(
+                f"{args.population} changed or went since the run started (its participants "
+                "would differ); restore it or start a new --out"
+            )
     if args.record is not None and not isinstance(args.record, bool):
         where.error(f"`record` must be true or false, got {args.record!r}")
     fitted = run.get("participants_from")
@@ -336,10 +356,14 @@ def _fit_run_options(where: _Where, args: argparse.Namespace) -> dict:
     """The run options of ``--record`` and ``--participants-from``, when given (a run.json
     without them is an older run's, which resumes as before)."""
     extra: dict = {}
-    if (args.record or args.participants_from is not None) and args.study == "sweep":
-        where.error("--record and --participants-from are for study1 and study2")
+    if (args.record or args.participants_from is not None or args.population) and (
+        args.study == "sweep"
+    ):
+        where.error("--record, --participants-from and --population are for study1 and study2")
     if args.record:
         extra["record"] = True
+    if args.population:
+        extra["population"] = _population_option(where, args)
     if args.participants_from is not None:
         from robosuite_sa.fit.participants import load_participants
 
@@ -355,6 +379,24 @@ def _fit_run_options(where: _Where, args: argparse.Namespace) -> dict:
             "sha256": _file_digest(args.participants_from),
         }
     return extra
+
+
+def _population_option(where: _Where, args: argparse.Namespace) -> dict:
+    """``--population NAME|FILE``: ``args.distribution`` and what run.json records of it."""
+    from robosuite_sa.operators.populations import POPULATIONS, load_population, population
+
+    value = str(args.population)
+    try:
+        if value.lower() in POPULATIONS:
+            args.distribution = population(value)
+            return {"name": value.lower()}
+        if not (value.endswith(".json") or Path(value).exists()):
+            raise unknown_name("population", value, (*POPULATIONS, "a population file"))
+        args.distribution = load_population(value)
+    except RobosuiteSAError as exc:
+        where.error(f"{where('population')} {value}: {exc}")
+    path = Path(value).resolve()
+    return {"name": path.stem, "path": str(path), "sha256": _file_digest(path)}
 
 
 def _file_digest(path: Path) -> str:
@@ -492,6 +534,8 @@ def _fit_spec_options(args: argparse.Namespace) -> dict:
         options["record_dir"] = str(args.out / RECORD_DIR)
     if getattr(args, "fitted", None):
         options["participants_fixed"] = tuple(p.pinned() for p in args.fitted)
+    if getattr(args, "distribution", None) is not None:
+        options["distribution"] = args.distribution
     return options
 
 

@@ -649,6 +649,32 @@ def _rim_fit(fit: OperatorFit, episodes: Sequence[EpisodeData], logs: Sequence[A
     return _decisions(fit, episodes, steady=1.0, effort=math.nan, lam=1.0)
 
 
+def _nearest_push(episodes: Sequence[EpisodeData]) -> float:
+    """The smallest distance to one's goal at which any step pushed (inf without pushes)."""
+    out = math.inf
+    for e in episodes:
+        known = e.own >= 0
+        pushing = known & (np.abs(e.human[:, :3]).max(axis=1) > 0.0)
+        if pushing.any():
+            goal = e.goals[np.arange(e.steps), np.maximum(e.own, 0)]
+            out = min(out, float(np.linalg.norm(goal - e.eef, axis=1)[pushing].min()))
+    return out
+
+
+def _no_take_over(fit: OperatorFit, episodes: Sequence[EpisodeData]) -> float:
+    """The fitted take-over distance, 0 where no step pushed closer to one's goal than it (the
+    likelihood is flat below the nearest push, and its plateau's middle would be a distance at
+    which no one took over: the robot finished every reach)."""
+    nearest = _nearest_push(episodes)
+    if nearest > fit.fitted["take_over_distance"]:
+        fit.fitted["take_over_distance"] = 0.0
+        fit.notes["take_over_distance"] = (
+            f"no push closer than {nearest:.3f} m to one's goal: the robot finished every "
+            "reach (0: no take-over)"
+        )
+    return float(fit.fitted["take_over_distance"])
+
+
 def _decisions(
     fit: OperatorFit, episodes: Sequence[EpisodeData], *, steady: float, effort: float, lam: float
 ) -> OperatorFit:
@@ -667,6 +693,7 @@ def _decisions(
         )
         fit.notes["release_threshold"] = f"from {rel['releases']:.0f} steps let go, interface shown"
         fit.notes["take_over_distance"] = "where letting go stops near one's goal"
+        tod = _no_take_over(fit, episodes)
         if np.isfinite(effort):
             inter = fit_intervene(shown, d, tod, steady, effort, lam)
             fit.details["intervene"] = inter
@@ -715,6 +742,7 @@ def _decisions(
             fit.details["release"] = rel
             for name in ("reaction_delay_s", "release_threshold", "take_over_distance"):
                 fit.fitted[name] = rel[name]
+            _no_take_over(fit, episodes)
     else:
         for name in ("motion_trust", "motion_margin", "motion_window_s", "motion_attribution"):
             fit.notes[name] = (

@@ -1,13 +1,16 @@
 """Simulated people against recorded people: every behaviour metric, real beside simulated.
 
 Run: ``python benchmarks/bench_people.py --logs ../shared/people/paper_study1
-[--population NAME] [--participants 6] [--workers 2] [--leave-one-out]
+[--population NAME] [--participants 6] [--workers 2] [--arm log|sim] [--leave-one-out]
 [--figure PATH]`` (prints figures; no assertions).
 
 Reads a log directory (``episodes.json`` and one CSV per episode, docs/people.md), computes
 every metric of :mod:`robosuite_sa.fit.people` on the real episodes, and simulates a Study 1
 on the logs' layouts (the goals of ``episodes.json`` as ReachCube layouts) in the paper's two
-conditions, on the same seeds, for two populations:
+conditions, on the same seeds, on the log's arm (``--arm log``, the default: the simulated
+Panda slowed to the log's speed per unit of stick, its robot as fast as the log's at the top,
+:func:`robosuite_sa.fit.people_sim.log_arm`) or on the package's own (``--arm sim``), for two
+populations:
 
 - ``default``: the package's default draws;
 - ``fitted``: ``--population NAME`` (a named population, ``default`` or ``people``, or a
@@ -91,12 +94,19 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--leave-one-out", action="store_true")
     parser.add_argument("--figure", type=Path, default=None, help="also draw the comparison")
+    parser.add_argument(
+        "--arm",
+        choices=("log", "sim"),
+        default="log",
+        help="log: the simulated arm at the log's speed and its robot's top speed (default); "
+        "sim: robosuite's Panda at its own speed, the robot no faster than the person",
+    )
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.WARNING)
 
     from robosuite_sa.errors import RobosuiteSAError
     from robosuite_sa.fit.logs import read_log_directory
-    from robosuite_sa.fit.people_sim import compare, leave_one_participant_out
+    from robosuite_sa.fit.people_sim import compare, leave_one_participant_out, log_arm
     from robosuite_sa.operators.participant_model import ParticipantDistribution
 
     started = time.perf_counter()
@@ -106,12 +116,14 @@ def main(argv: list[str] | None = None) -> int:
     except RobosuiteSAError as exc:
         print(f"bench_people: {exc}", file=sys.stderr)
         return 2
+    arm = log_arm(logs) if args.arm == "log" else (1.0, 1.0, 1.0)
     rows, studies = compare(
         logs,
         {"default": ParticipantDistribution(), "fitted": fitted},
         participants=args.participants,
         seed=args.seed,
         workers=args.workers,
+        arm=arm,
     )
     if args.figure is not None:
         from robosuite_sa.fit.people import from_log, plot_comparison
@@ -126,7 +138,7 @@ def main(argv: list[str] | None = None) -> int:
             closest[row["closest"]] += 1
     if args.leave_one_out:
         lopo = leave_one_participant_out(
-            logs, participants=args.participants, seed=args.seed, workers=args.workers
+            logs, participants=args.participants, seed=args.seed, workers=args.workers, arm=arm
         )
         for row in lopo:
             print(json.dumps({k: _plain(v) for k, v in row.items()}), flush=True)
@@ -136,6 +148,12 @@ def main(argv: list[str] | None = None) -> int:
         "episodes": len(logs),
         "fitted": how,
         "simulated_participants": args.participants,
+        "arm": {
+            "which": args.arm,
+            "arm_scale": arm[0],
+            "robot_speed": arm[1],
+            "inference_scale": arm[2],
+        },
         "compared_rows": sum(1 for r in rows if r["compared"]),
         "closest": closest,
         "wall_s": round(time.perf_counter() - started, 1),

@@ -51,6 +51,7 @@ _NUMBER_FIELDS = (
     "input_threshold",
     "confidence_margin",
     "alpha_unconfident",
+    "robot_speed",
 )
 
 
@@ -97,6 +98,12 @@ class AssistConfig:
     """`expected`: belief-weighted robot action (paper); `argmax`: most likely goal (ref. code)."""
     gain: float = 0.5
     """Robot action gain on (goal - s) / k, before clipping to the action limits; (0, 10]."""
+    robot_speed: float = 1.0
+    """The robot's top speed in units of the operator's full push: the norm its action is
+    scaled down to; (0, 10]. 1: never faster than the operator's full stick (the presets). The
+    paper's real robot reached 3.4 times its participants' full push (docs/people.md); above
+    1 it needs an arm driven below its own top speed
+    (:class:`~robosuite_sa.wrappers.SharedAutonomyWrapper`'s ``arm_scale``)."""
     alpha_min: float = 0.25
     """Lowest arbitration weight, reached while the operator keeps giving input; [0, 1]."""
     alpha_max: float = 1.0
@@ -134,6 +141,7 @@ class AssistConfig:
         check_number("k", self.k, 0.0, 1.0, lo_open=True)
         check_number("max_belief", self.max_belief, 0.5, 1.0, lo_open=True)
         check_number("gain", self.gain, 0.0, 10.0, lo_open=True)
+        check_number("robot_speed", self.robot_speed, 0.0, 10.0, lo_open=True)
         check_number("alpha_min", self.alpha_min, 0.0, 1.0)
         check_number("alpha_max", self.alpha_max, self.alpha_min, 1.0)
         check_number("alpha_start", self.alpha_start, self.alpha_min, self.alpha_max)

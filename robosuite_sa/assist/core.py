@@ -192,7 +192,9 @@ class SharedAutonomy:
         pushed = norm >= cfg.input_threshold
         offsets = model.goal_offsets(s, self._goals.positions)
         self._belief = self._infer(offsets, a_h, norm, pushed)
-        a_r = model.robot_action(offsets, self._belief, cfg.k, cfg.gain, cfg.target)
+        a_r = model.robot_action(
+            offsets, self._belief, cfg.k, cfg.gain, cfg.target, cfg.robot_speed
+        )
         self._engaged = self._engaged or pushed
         waiting = self.waiting
         if cfg.assists and not waiting:

@@ -371,16 +371,21 @@ def update_belief(belief: FloatArray, log_lik: FloatArray, max_belief: float) ->
 
 
 def robot_action(
-    offsets: GoalOffsets, belief: FloatArray, k: float, gain: float, target: str
+    offsets: GoalOffsets,
+    belief: FloatArray,
+    k: float,
+    gain: float,
+    target: str,
+    limit: float = 1.0,
 ) -> FloatArray:
     """The robot's translation command, in the operator's units (unit action = k m/step).
 
     ``a_R = gain * sum_i b(theta_i) * (theta_i - s) / k``  (``target="expected"``, the paper)
     ``a_R = gain * (theta_argmax - s) / k``                (``target="argmax"``, ref. code)
 
-    then scaled down, direction kept, so that its norm is at most 1: never faster than the
-    operator's full stick in any direction (a per-component clip would let a diagonal reach
-    ``sqrt(3)`` times that).
+    then scaled down, direction kept, so that its norm is at most ``limit`` (1: never faster
+    than the operator's full stick in any direction; a per-component clip would let a diagonal
+    reach ``sqrt(3)`` times that).
 
     Args:
         offsets: the goals seen from ``s`` (:func:`goal_offsets`).
@@ -388,13 +393,16 @@ def robot_action(
         k: metres per unit of action per step.
         gain: the assistance gain.
         target: ``"expected"`` or ``"argmax"``.
+        limit: the norm the action is scaled down to (``AssistConfig.robot_speed``).
     """
     diff = offsets.diff
     delta = diff[int(belief.argmax())] if target == "argmax" else np.dot(belief, diff)
     a = delta * (gain / k)
     x, y, z = a.tolist()  # three entries: cheaper than numpy's norm
     norm = math.sqrt(x * x + y * y + z * z)
-    return a / norm if norm > 1.0 else a
+    if norm <= limit:
+        return a
+    return a / norm if limit == 1.0 else a * (limit / norm)  # the first: bit for bit as ever
 
 
 def blend(human: FloatArray, robot: FloatArray, alpha: float) -> FloatArray:

@@ -18,16 +18,22 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from robosuite_sa.fit.people import BehaviourTrace, from_simulated
+
+FloatArray = NDArray[np.float64]
 
 __all__ = [
     "PEOPLE_MODES",
     "SimulatedStudy",
     "compare",
+    "fit_inference_scale",
     "fit_logs_population",
     "leave_one_participant_out",
+    "log_arm",
     "log_layouts",
+    "replay_belief",
     "simulate",
 ]
 
@@ -100,6 +106,7 @@ def simulate(
     horizon: int = 1000,
     progress: bool = False,
     participants_fixed: tuple[tuple[tuple[str, float], ...], ...] = (),
+    arm: tuple[float, float, float] = (1.0, 1.0, 1.0),
 ) -> SimulatedStudy:
     """Run ``participants`` drawn from ``distribution`` (a
     :class:`~robosuite_sa.operators.ParticipantDistribution`) on every layout in every mode.
@@ -114,6 +121,9 @@ def simulate(
         horizon: control steps per episode at most.
         progress: a tqdm bar.
         participants_fixed: pinned parameters per participant (a participants file's).
+        arm: ``(arm_scale, robot_speed, inference_scale)``: the simulated arm's speed as a
+            share of its own, the robot's top speed per unit of the person's full push, and its
+            evidence per full push as a share of the preset's (:func:`log_arm`).
     """
     from robosuite_sa.assist.config import AssistConfig
     from robosuite_sa.study.runner import Condition, StudySpec, run_study
@@ -131,11 +141,14 @@ def simulate(
         horizon=horizon,
         distribution=distribution,
         participants_fixed=participants_fixed,
+        arm_scale=float(arm[0]),
+        robot_speed=float(arm[1]),
+        inference_scale=float(arm[2]),
     )
     result = run_study(spec, workers=workers, progress=progress)
     traces = []
     for row, trace in zip(result.rows, result.traces, strict=True):
-        k = AssistConfig.preset(spec.preset, row["mode"]).k
+        k = AssistConfig.preset(spec.preset, row["mode"]).k * spec.arm_scale
         freq = row["steps"] / row["task_time_s"] if row["task_time_s"] > 0 else 20.0
         traces.append(
             from_simulated(
@@ -149,6 +162,70 @@ def simulate(
             )
         )
     return SimulatedStudy(traces, result.rows, result.wall_time_s)
+
+
+ROBOT_SPEED_QUANTILE = 99.0
+"""The robot's top speed in a log: this percentile of its command's norm while it moves (the
+maximum is a few samples of a controller's transient)."""
+
+
+def log_arm(logs: Sequence[Any]) -> tuple[float, float, float]:
+    """``(arm_scale, robot_speed, inference_scale)`` of the robot in ``logs``.
+
+    - ``arm_scale``: the median arm speed per unit of stick over robosuite's Panda's
+      (:data:`~robosuite_sa.devices.sticks.PANDA_SPEED`), at most 1;
+    - ``robot_speed``: the robot's top speed (:data:`ROBOT_SPEED_QUANTILE` of its command's
+      norm) in units of a full push, at least 1;
+    - ``inference_scale``: :func:`fit_inference_scale` on the logs with a belief (1 if none).
+    """
+    from robosuite_sa.devices.sticks import PANDA_SPEED
+
+    speed = float(np.median([log.speed_per_unit for log in logs]))
+    robot = np.concatenate([np.linalg.norm(log.robot_velocity, axis=1) for log in logs])
+    moving = robot[robot > 1e-4]
+    top = float(np.percentile(moving, ROBOT_SPEED_QUANTILE)) if moving.size else speed
+    scale = min(speed / PANDA_SPEED, 1.0)
+    robot_speed = min(max(top / speed, 1.0), 1.0 / scale, 10.0) if speed > 0 else 1.0
+    return round(scale, 4), round(robot_speed, 3), fit_inference_scale(logs)
+
+
+def replay_belief(log: Any, inference_scale: float) -> tuple[FloatArray, FloatArray]:
+    """``(replayed, logged)`` beliefs of ``log`` at the fit's 20 Hz: this package's core
+    (``AssistConfig.paper`` in the log's mode, ``k`` of the log's arm, ``beta k`` at
+    ``inference_scale`` of the preset's) stepped on the log's positions and commands."""
+    from robosuite_sa.assist import AssistConfig, GoalSet, SharedAutonomy
+    from robosuite_sa.fit.logs import FIT_RATE_HZ
+
+    idx = log.step_indices(FIT_RATE_HZ)
+    every = int(idx[1] - idx[0]) if len(idx) > 1 else 1
+    k = min(log.speed_per_unit * every * log.period_s, 1.0)
+    preset = AssistConfig.paper(log.mode)
+    beta = preset.beta * preset.k / k * inference_scale
+    core = SharedAutonomy(AssistConfig.paper(log.mode, k=k, beta=beta))
+    core.reset(GoalSet(log.goal_names, log.goals))
+    command = np.clip(log.human_velocity / log.speed_per_unit, -1.0, 1.0)
+    out = np.array([core.step(log.eef[i], command[i]).belief for i in idx])
+    return out, np.asarray(log.belief)[idx]
+
+
+def fit_inference_scale(logs: Sequence[Any]) -> float:
+    """The ``inference_scale`` whose replayed belief is closest to the logged one (least mean
+    absolute difference over every step of every log with a logged belief), searched on a
+    log grid from 0.01 to 3 and refined; 1 without such logs. The paper's robot: 0.075
+    (docs/people.md): its belief rose thirteen times slower per push than this package's."""
+    shown = [log for log in logs if log.belief_source == "log" and log.goal_names]
+    if not shown:
+        return 1.0
+
+    def error(scale: float) -> float:
+        gaps = [np.abs(a - b).mean() for a, b in (replay_belief(log, scale) for log in shown)]
+        return float(np.mean(gaps))
+
+    grid = np.exp(np.linspace(np.log(0.01), np.log(3.0), 13))
+    best = int(np.argmin([error(float(g)) for g in grid]))
+    lo, hi = grid[max(best - 1, 0)], grid[min(best + 1, len(grid) - 1)]
+    fine = np.exp(np.linspace(np.log(lo), np.log(hi), 9))
+    return round(float(fine[int(np.argmin([error(float(g)) for g in fine]))]), 3)
 
 
 def fit_logs_population(logs: Sequence[Any]) -> tuple[Any, dict[str, str]]:
@@ -172,6 +249,7 @@ def compare(
     seed: int = 0,
     workers: int = 1,
     progress: bool = False,
+    arm: tuple[float, float, float] = (1.0, 1.0, 1.0),
 ) -> tuple[list[dict[str, Any]], dict[str, SimulatedStudy]]:
     """The rows of :func:`robosuite_sa.fit.people.comparison_rows`: the real people of ``logs``
     against a simulated Study 1 on their layouts for each of ``populations`` (name ->
@@ -189,6 +267,7 @@ def compare(
             seed=seed,
             workers=workers,
             progress=progress,
+            arm=arm,
         )
         for name, dist in populations.items()
     }
@@ -203,6 +282,7 @@ def leave_one_participant_out(
     seed: int = 0,
     workers: int = 1,
     progress: bool = False,
+    arm: tuple[float, float, float] = (1.0, 1.0, 1.0),
 ) -> list[dict[str, Any]]:
     """For each participant of ``logs``: the population fitted on the others, simulated on the
     left-out participant's layouts, against what the left-out participant did. One row per
@@ -226,6 +306,7 @@ def leave_one_participant_out(
                 seed=seed,
                 workers=workers,
                 progress=progress,
+                arm=arm,
             ).traces
         )
         default = behaviour_rows(
@@ -236,6 +317,7 @@ def leave_one_participant_out(
                 seed=seed,
                 workers=workers,
                 progress=progress,
+                arm=arm,
             ).traces
         )
         actual = behaviour_rows([from_log(log) for log in mine])

@@ -219,8 +219,11 @@ class ParticipantDistribution:
         """The default distribution with ``values`` pinned for everyone."""
         return cls(fixed=tuple(sorted(values.items())))
 
-    def sample(self, rng: np.random.Generator) -> OperatorParams:
-        """Draw one participant. Draws happen in a fixed order, so a seed fixes them all."""
+    def sample(self, rng: np.random.Generator, *, arm_speed: float = PANDA_SPEED) -> OperatorParams:
+        """Draw one participant. Draws happen in a fixed order, so a seed fixes them all.
+
+        ``arm_speed`` (m/s per unit of stick) is the arm the participant will steer, for the
+        stability floor of ``slow_radius`` (a slower arm lets a person keep a higher gain)."""
         ranges = {name: (lo, hi) for name, lo, hi in self.ranges}
         if "rationality" in ranges:
             kappa = float(rng.uniform(*ranges["rationality"]))
@@ -237,7 +240,9 @@ class ParticipantDistribution:
         if "slow_radius" not in dict(self.fixed):
             # People with a long reaction delay and a slow thumb steer more gently: no one
             # keeps a gain that makes them oscillate about a waypoint under plain teleop.
-            stable = stable_slow_radius(drawn["reaction_delay_s"], drawn["smoothing_s"])
+            stable = stable_slow_radius(
+                drawn["reaction_delay_s"], drawn["smoothing_s"], speed=arm_speed
+            )
             drawn["slow_radius"] = float(min(max(drawn["slow_radius"], stable), 0.3))
         return OperatorParams(**drawn)
 
@@ -253,12 +258,17 @@ STABILITY_MARGIN = math.radians(20.0)
 
 
 def stable_slow_radius(
-    delay_s: float, smoothing_s: float, margin: float = STABILITY_MARGIN
+    delay_s: float,
+    smoothing_s: float,
+    margin: float = STABILITY_MARGIN,
+    *,
+    speed: float = PANDA_SPEED,
 ) -> float:
     """The smallest ``slow_radius`` (m) whose position loop keeps ``margin`` of phase.
 
-    Pushing ``(waypoint - s) / slow_radius`` moves the arm at ``v = PANDA_SPEED`` (0.256 m/s)
-    per unit of stick: an integrator with gain ``omega = v / slow_radius`` (1/s), seen through the
+    Pushing ``(waypoint - s) / slow_radius`` moves the arm at ``v = speed`` (``PANDA_SPEED``,
+    0.256 m/s, by default) per unit of stick: an integrator with gain ``omega = v /
+    slow_radius`` (1/s), seen through the
     reaction delay ``tau_d`` and the thumb's first-order lag ``tau_s``. Its phase at the
     crossover ``omega`` is ``-pi/2 - omega tau_d - atan(omega tau_s)``; keeping ``margin`` from
     ``-pi`` needs ``omega tau_d + atan(omega tau_s) <= pi/2 - margin``, solved for the largest
@@ -273,7 +283,7 @@ def stable_slow_radius(
             lo = mid
         else:
             hi = mid
-    return PANDA_SPEED / max(lo, 1e-9)
+    return speed / max(lo, 1e-9)
 
 
 # ------------------------------------------------------------------------------ aiming

@@ -48,6 +48,7 @@ from numpy.typing import NDArray
 from robosuite_sa.assist.goals import GoalSet
 from robosuite_sa.devices.sticks import DEFAULT_DEADZONE, PANDA_SPEED, saturate, scaled_deadzone
 from robosuite_sa.operators.participant_model import (
+    MIN_ROBOT_SPEED,
     Decision,
     OperatorParams,
     interface_decision,
@@ -139,6 +140,10 @@ class SimulatedOperator:
             knows the study condition, not the assistance's state: with ``False`` it never
             lets go.
         deadzone: the pad's radial deadzone (GamepadConfig's default, 0.1).
+        arm_speed: how fast the arm moves per unit of stick (m/s; robosuite's Panda at its
+            own speed by default): what the operator has practised, which its motion reading
+            subtracts for its own pushes and scales its "the arm is moving" speed by (a
+            slower arm: the wrapper's ``arm_scale``).
 
     Attributes:
         last_decision: what it did with the stick at the last :meth:`act`.
@@ -153,8 +158,13 @@ class SimulatedOperator:
         *,
         assisted: bool = True,
         deadzone: float = DEFAULT_DEADZONE,
+        arm_speed: float = PANDA_SPEED,
     ) -> None:
         self.env = env
+        self.arm_speed = float(arm_speed)
+        # the speed below which the arm "does not move", scaled as the arm is (MIN_ROBOT_SPEED
+        # is the simulated Panda's at its own speed)
+        self._min_speed = MIN_ROBOT_SPEED * self.arm_speed / PANDA_SPEED
         self.params = params if params is not None else OperatorParams()
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.assisted = assisted
@@ -290,7 +300,7 @@ class SimulatedOperator:
         if past.phase != seen.phase:
             return False
         velocity = (seen.eef - past.eef) / (self.window_steps * self.dt)
-        return stalled(velocity, seen.eef, own)
+        return stalled(velocity, seen.eef, own, min_speed=self._min_speed)
 
     def _decide(self, seen: _Snapshot) -> Decision:
         p = self.params
@@ -316,9 +326,16 @@ class SimulatedOperator:
             return "steer"
         observed = (seen.eef - past.eef) / (w * self.dt)
         # The operator knows what it pushed and how fast the arm answers a push (as practised,
-        # PANDA_SPEED per unit of stick): beyond that the arm moves by the robot's doing.
+        # arm_speed per unit of stick): beyond that the arm moves by the robot's doing.
         pushed = list(self._pushed)[len(self._pushed) - d - w : len(self._pushed) - d]
-        own = p.motion_attribution * PANDA_SPEED * np.mean(pushed, axis=0)
+        own = p.motion_attribution * self.arm_speed * np.mean(pushed, axis=0)
         robot_velocity = observed - own
         own_index = seen.goals.index(seen.intended)
-        return motion_decision(robot_velocity, seen.eef, seen.goals.positions, own_index, p)
+        return motion_decision(
+            robot_velocity,
+            seen.eef,
+            seen.goals.positions,
+            own_index,
+            p,
+            min_speed=self._min_speed,
+        )

@@ -64,7 +64,17 @@ _STUDY_OUTPUTS = (
 )
 _SWEEP_OUTPUTS = ("sweep.csv", "sweep.json", "sweep.png", "sweep.md")
 #: Options that define what runs; with --resume they come from OUT/run.json.
-_RUN_OPTIONS = ("study", "participants", "tasks", "modes", "seed", "horizon", "preset", "grid")
+_RUN_OPTIONS = (
+    "study",
+    "participants",
+    "tasks",
+    "modes",
+    "seed",
+    "horizon",
+    "preset",
+    "grid",
+    "arm",
+)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -115,6 +125,13 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--force-workers", action="store_true", help="allow more workers than CPUs")
     parser.add_argument("--horizon", type=int, default=None, help="control steps at most")
     parser.add_argument("--preset", default=None, help=f"one of {', '.join(PRESETS)}")
+    parser.add_argument(
+        "--arm",
+        default=None,
+        help="sim (robosuite's Panda at its own speed; default) or paper (the paper's real "
+        "robot as its logs show it: 0.031 m/s per unit of stick, the robot up to 3.3 times a "
+        "full push, its belief rising as the logged one; docs/people.md)",
+    )
     parser.add_argument("--no-progress", action="store_true", help="no tqdm bar")
     parser.add_argument(
         "--grid",
@@ -194,6 +211,11 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
         parser.error("give the study (study1, study2 or sweep), or --resume OUT")
     _check_numbers(where, args)
     args.preset = _resolve(where, "preset", args.preset or "paper", PRESETS)
+    from robosuite_sa.study.runner import ARMS
+
+    args.arm = _resolve(where, "arm", args.arm or "sim", tuple(ARMS))
+    if args.study == "sweep" and args.arm != "sim":
+        where.error(f"{where('arm')} is for study1 and study2")
     if args.modes:
         args.modes = [_resolve(where, "mode", m, MODES) for m in args.modes]
         _refuse_twice(where, "modes", args.modes)
@@ -268,6 +290,7 @@ _RUN_KINDS = {
     "horizon": "int",
     "preset": "str",
     "grid": "list",
+    "arm": "str",
 }
 
 
@@ -475,7 +498,7 @@ def _grid(spec: Sequence[str]) -> dict[str, list[float]]:
 
 def _specs(args: argparse.Namespace) -> list:
     """The studies the run consists of (a sweep: one per cell), checked."""
-    from robosuite_sa.study.runner import build_episodes, study_preset
+    from robosuite_sa.study.runner import ARMS, build_episodes, study_preset
 
     if args.study != "sweep":
         spec = study_preset(
@@ -486,6 +509,9 @@ def _specs(args: argparse.Namespace) -> list:
             seed=args.seed,
             horizon=args.horizon,
             preset=args.preset,
+            arm_scale=ARMS[args.arm][0],
+            robot_speed=ARMS[args.arm][1],
+            inference_scale=ARMS[args.arm][2],
             **_fit_spec_options(args),
         )
         build_episodes(spec)  # draws every participant: a bad parameter fails here

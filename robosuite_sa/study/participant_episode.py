@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from robosuite_sa import loop as episode_loop
 from robosuite_sa.assist import AssistConfig
+from robosuite_sa.devices.sticks import PANDA_SPEED
 from robosuite_sa.operators.participant_model import OperatorParams
 from robosuite_sa.operators.simulated import SimulatedOperator
 from robosuite_sa.sources import SimSource
@@ -62,6 +63,11 @@ class EpisodeSpec:
         record_to: write the episode in the collection format to this file (the study's
             ``--record``; :mod:`robosuite_sa.study.record`); None: nothing is written.
         study: the study's name, recorded in that file.
+        arm_scale: the arm's speed as a share of its own (the wrapper's ``arm_scale``).
+        robot_speed: the robot's top speed per the person's full push
+            (``AssistConfig.robot_speed``).
+        inference_scale: the robot's evidence per full push (``beta k``) as a share of the
+            preset's.
     """
 
     participant: int
@@ -77,6 +83,9 @@ class EpisodeSpec:
     preset: str = "paper"
     record_to: str | None = None
     study: str = ""
+    arm_scale: float = 1.0
+    robot_speed: float = 1.0
+    inference_scale: float = 1.0
 
 
 @dataclass
@@ -129,6 +138,21 @@ def make_env(task: str, env_options: tuple[tuple[str, Any], ...], horizon: int) 
     return env
 
 
+def episode_config(spec: EpisodeSpec) -> AssistConfig:
+    """The assistance of ``spec``: its preset in its mode, on its arm: ``k`` scaled by the
+    arm's ``arm_scale`` and ``beta`` by ``inference_scale / arm_scale`` (``beta k``, the
+    evidence of one full push per step, is what the preset calibrates), the robot's top speed
+    ``robot_speed``; the preset as it is when all three are 1."""
+    if spec.arm_scale == 1.0 and spec.robot_speed == 1.0 and spec.inference_scale == 1.0:
+        return AssistConfig.preset(spec.preset, spec.mode)
+    base = AssistConfig.preset(spec.preset, spec.mode)
+    return base.replace(
+        k=base.k * spec.arm_scale,
+        beta=base.beta * spec.inference_scale / spec.arm_scale,
+        robot_speed=spec.robot_speed,
+    )
+
+
 def run_episode(spec: EpisodeSpec) -> tuple[dict[str, Any], EpisodeTrace]:
     """Run ``spec`` and return its CSV row and its trace.
 
@@ -138,12 +162,16 @@ def run_episode(spec: EpisodeSpec) -> tuple[dict[str, Any], EpisodeTrace]:
     """
     started = time.perf_counter()
     env = make_env(spec.task, spec.env_options, spec.horizon)
-    config = AssistConfig.preset(spec.preset, spec.mode)
-    wrapper = SharedAutonomyWrapper(env, config)
+    config = episode_config(spec)
+    wrapper = SharedAutonomyWrapper(env, config, arm_scale=spec.arm_scale)
     env.reseed(spec.env_seed)
     wrapper.reset()  # here, not in the loop: the target and first position are read first
     operator = SimulatedOperator(
-        env, spec.params, np.random.default_rng(spec.operator_seed), assisted=config.assists
+        env,
+        spec.params,
+        np.random.default_rng(spec.operator_seed),
+        assisted=config.assists,
+        arm_speed=PANDA_SPEED * spec.arm_scale,
     )
     trace = EpisodeTrace()
     target = str(getattr(env, "target", env.intended_goal))

@@ -128,10 +128,34 @@ def _setup_lines(result: StudyResult) -> list[str]:
         f"x {len(spec.modes)} modes ({', '.join(spec.modes)}), paired, in randomised order; "
         f"seed {spec.seed}, horizon {spec.horizon} steps, preset `{spec.preset}`; "
         f"{when} with {result.workers} worker(s). Operator model and its assumptions: "
-        "docs/study.md.",
+        "docs/study.md." + _arm_words(spec) + _population_words(spec),
         "",
         _where_line(environment()),
     ]
+
+
+def _arm_words(spec: Any) -> str:
+    """What the arm was, when it was not robosuite's Panda at its own speed."""
+    scale, robot = getattr(spec, "arm_scale", 1.0), getattr(spec, "robot_speed", 1.0)
+    if scale == 1.0 and robot == 1.0:
+        return ""
+    return (
+        f" The arm ran at {scale:g} of its own speed ({0.256 * scale:.3f} m/s per unit of "
+        f"stick) and the robot up to {robot:g} times a full push (`--arm`, docs/people.md)."
+    )
+
+
+def _population_words(spec: Any) -> str:
+    """Where the participants came from, when not the default population."""
+    from robosuite_sa.operators.participant_model import ParticipantDistribution
+
+    distribution = getattr(spec, "distribution", None)
+    if distribution is None or distribution == ParticipantDistribution():
+        return ""
+    from robosuite_sa.operators.populations import population
+
+    named = "`people`" if distribution == population("people") else "a population file's"
+    return f" Participants drawn from the {named} population (`--population`, docs/people.md)."
 
 
 def _where_line(env: dict[str, str]) -> str:

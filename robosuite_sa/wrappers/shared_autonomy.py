@@ -12,7 +12,7 @@ from robosuite.utils import transform_utils as T
 from robosuite.wrappers import Wrapper
 
 from robosuite_sa.assist import AssistConfig, AssistStep, SharedAutonomy
-from robosuite_sa.checks import check_array
+from robosuite_sa.checks import check_array, check_number
 from robosuite_sa.envs.robots import arm_action_indexes
 from robosuite_sa.errors import InvalidConfig
 from robosuite_sa.render import BeliefOverlay, EnvCamera, HudState
@@ -91,6 +91,13 @@ class SharedAutonomyWrapper(Wrapper):
         hold_orientation: hold the orientation while the operator gives no rotation; None:
             on in every mode but ``teleop``.
         belief_listeners: called with the belief after every step.
+        arm_scale: the env's translation action per unit of the operator's (and the robot's)
+            command, in (0, 1]: 1 (the default) drives the arm at its own speed; below 1 the
+            arm is that much slower under a full push, as the paper's real Panda was
+            (0.031 m/s per unit of stick, ``arm_scale = 0.122`` on robosuite's Panda), which
+            leaves room for a robot faster than the person (``AssistConfig.robot_speed`` up to
+            ``1 / arm_scale``). ``config.k`` must then be the slower arm's (``arm_scale`` times
+            the measured one); docs/people.md.
 
     Raises:
         InvalidConfig: for a robot other than one single arm under an OSC_POSE delta
@@ -106,6 +113,7 @@ class SharedAutonomyWrapper(Wrapper):
         *,
         hold_orientation: bool | None = None,
         belief_listeners: Sequence[BeliefListener] = (),
+        arm_scale: float = 1.0,
     ) -> None:
         gym_layer = _gymnasium_layer(env)
         if gym_layer is not None:
@@ -117,6 +125,8 @@ class SharedAutonomyWrapper(Wrapper):
             )
         super().__init__(env)
         self.config = config if config is not None else AssistConfig.paper("aligned")
+        check_number("arm_scale", arm_scale, 0.0, 1.0, lo_open=True)
+        self.arm_scale = float(arm_scale)
         self.assist = SharedAutonomy(self.config)
         self.hold_orientation = (
             self.config.mode != "teleop" if hold_orientation is None else hold_orientation
@@ -220,6 +230,8 @@ class SharedAutonomyWrapper(Wrapper):
         # (in teleop, without the hold, it stays the operator's, untouched).
         if self.config.assists:
             a[self._pos] = r_base.T @ out.blended_action
+        if self.arm_scale != 1.0:  # a slower arm: the command in the env's units, clipped
+            a[self._pos] = np.clip(self.arm_scale * a[self._pos], -1.0, 1.0)
         if self.hold_orientation and self._needs_hold:
             self._apply_orientation_hold(a, r_base)
         executed = a

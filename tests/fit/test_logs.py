@@ -289,4 +289,4 @@ def test_the_fit_runs_on_a_log_directory(logs: Path, tmp_path: Path) -> None:
     doc = json.loads((out / "fit.json").read_text())
     assert doc["episodes"] == 4 and set(doc["participants"]) == {"a", "b"}
     report = (out / "report.md").read_text()
-    assert "resampled to 20 Hz" in report and "belief: from the log" in report
+    assert "resampled to 20 Hz" in report and "The belief shown: from the log" in report

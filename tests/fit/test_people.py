@@ -207,3 +207,37 @@ def test_the_named_people_population_pushes_at_the_rim() -> None:
     with pytest.raises(UnknownName, match="default, people"):
         population("robots")
     assert isinstance(drawn[0], OperatorParams)
+
+
+def test_no_push_near_the_goal_means_no_take_over(tmp_path: Path) -> None:
+    """People who stop pushing well short of their goal and let the robot finish (the logs
+    of test_logs: pushes for the first half, the robot carrying the arm after) take over at 0,
+    not at the middle of the flat likelihood below their nearest push."""
+    from .test_logs import write_logs
+
+    logs, _ = read_log_directory(write_logs(tmp_path / "logs"))
+    mine = [log for log in logs if log.participant == "a"]
+    fit = fit_operator("a", [log.to_episode() for log in mine], mine)
+    assert fit.fitted["take_over_distance"] == 0.0
+    assert "the robot finished every reach" in fit.notes["take_over_distance"]
+
+
+def test_the_robots_inference_rate_is_recovered_from_its_logged_belief(tmp_path: Path) -> None:
+    """Belief columns made by this package's core at a known share of the preset's evidence
+    per push: the fit finds that share again."""
+    from dataclasses import replace
+
+    from robosuite_sa.fit.logs import FIT_RATE_HZ
+    from robosuite_sa.fit.people_sim import fit_inference_scale, replay_belief
+
+    from .test_logs import write_logs
+
+    logs, _ = read_log_directory(write_logs(tmp_path / "logs"))
+    made = []
+    for log in logs:
+        belief, _ = replay_belief(log, 0.2)
+        held = np.repeat(belief, round(0.05 / log.period_s), axis=0)[: log.samples]
+        assert len(log.step_indices(FIT_RATE_HZ)) == len(belief)
+        made.append(replace(log, belief=held))
+    assert fit_inference_scale(made) == pytest.approx(0.2, rel=0.15)
+    assert fit_inference_scale(logs) != pytest.approx(0.2, rel=0.15)  # the logs' own belief

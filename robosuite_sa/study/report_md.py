@@ -137,11 +137,13 @@ def _setup_lines(result: StudyResult) -> list[str]:
 def _arm_words(spec: Any) -> str:
     """What the arm was, when it was not robosuite's Panda at its own speed."""
     scale, robot = getattr(spec, "arm_scale", 1.0), getattr(spec, "robot_speed", 1.0)
-    if scale == 1.0 and robot == 1.0:
+    inference = getattr(spec, "inference_scale", 1.0)
+    if scale == 1.0 and robot == 1.0 and inference == 1.0:
         return ""
     return (
         f" The arm ran at {scale:g} of its own speed ({0.256 * scale:.3f} m/s per unit of "
-        f"stick) and the robot up to {robot:g} times a full push (`--arm`, docs/people.md)."
+        f"stick), the robot up to {robot:g} times a full push, its evidence per push "
+        f"{inference:g} of the preset's (`--arm`, docs/people.md)."
     )
 
 

@@ -69,7 +69,9 @@ robosuite's Panda at its own speed, 0.256 m/s per unit of stick, the robot never
 the person and inferring as the preset does; ``paper`` the paper's real robot as its Study 1
 logs show it (``../shared/people``, :func:`robosuite_sa.fit.people_sim.log_arm`): 0.031 m/s
 per unit of stick, the robot up to 3.3 times a full push, and its belief rising as the logged
-one did, with 0.075 of the preset's evidence per full push."""
+one did, with 0.075 of the preset's evidence per full push (measured by
+``python benchmarks/bench_people.py --logs ../shared/people/paper_study1``, whose summary line
+prints ``log_arm``'s three numbers)."""
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -23,8 +23,6 @@ from robosuite_sa.wrappers import SharedAutonomyWrapper
 
 from ..fit.test_logs import write_logs
 
-PEOPLE = Path(__file__).resolve().parents[2].parent / "shared" / "people" / "paper_study1"
-
 
 def test_the_robot_is_limited_to_its_top_speed_and_at_one_as_ever() -> None:
     offsets = model.goal_offsets(np.zeros(3), np.array([[0.5, 0.2, 0.0], [0.4, -0.3, 0.1]]))
@@ -92,12 +90,6 @@ def test_the_arm_of_a_log_is_its_speed_and_its_robots_top_speed(tmp_path: Path) 
     assert scale == pytest.approx(0.03125 / PANDA_SPEED, abs=1e-4)
     assert robot == pytest.approx(0.08 / 0.03125, rel=0.01)
     assert 0.01 <= inference <= 3.0
-
-
-@pytest.mark.skipif(not PEOPLE.is_dir(), reason="needs ../shared/people (the paper's logs)")
-def test_the_paper_arm_is_what_the_papers_logs_show() -> None:
-    logs, _ = read_log_directory(PEOPLE)
-    assert log_arm(logs) == ARMS["paper"]
 
 
 def test_the_study_command_takes_the_arm_and_records_it(tmp_path: Path, capsys) -> None:

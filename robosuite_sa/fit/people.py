@@ -27,7 +27,8 @@ push_axis_share         pushing samples whose largest axis reads at least 0.95 (
 push_norm               mean ``|stick|`` uncapped while pushing (the gate again)
 p_let_go_own            P(let go) while active, the robot's leading goal (before the
                         sample; shown with the interface, unseen without) one's own
-p_let_go_other          P(let go) while active, another goal leading
+p_let_go_other          P(let go) while active, another goal leading (both P: NaN over
+                        fewer than :data:`MIN_SAMPLES` samples)
 active_time_norm        active time x the arm's speed per unit of stick / the straight
                         distance from where the first input was to the arrival: 1 is a
                         straight full push all the way
@@ -64,6 +65,7 @@ __all__ = [
     "CONDITION_NAMES",
     "FULL_PUSH",
     "METRICS",
+    "MIN_SAMPLES",
     "TIE",
     "BehaviourTrace",
     "active_window",
@@ -73,6 +75,7 @@ __all__ = [
     "from_log",
     "from_simulated",
     "plot_comparison",
+    "push_aim",
     "push_size_histogram",
 ]
 
@@ -84,6 +87,9 @@ the episode ended (the paper's data README's definition, usable where the goals 
 FULL_PUSH = 0.95
 """A stick reading (or axis) at least this is at full deflection."""
 CONDITION_NAMES = ("with_interface", "without_interface")
+MIN_SAMPLES = 20
+"""A P(let go | who leads) over fewer active samples than this is not given (NaN): the
+simulated people hardly ever see another goal lead (docs/people.md)."""
 TIE = 0.02
 """Populations whose distances to the real value differ by less than this share of it tie."""
 METRICS: tuple[str, ...] = (
@@ -284,6 +290,11 @@ def _ratio(num: float, den: float) -> float:
     return num / den if den > 0 else math.nan
 
 
+def _share(num: float, den: float) -> float:
+    """``num / den``, NaN below :data:`MIN_SAMPLES` samples (a probability of nothing)."""
+    return num / den if den >= MIN_SAMPLES else math.nan
+
+
 def _mean(values: list[float]) -> float:
     finite = [v for v in values if math.isfinite(v)]
     return float(np.mean(finite)) if finite else math.nan
@@ -305,8 +316,8 @@ def condition_metrics(per_episode: Sequence[dict[str, float]]) -> dict[str, floa
         "push_full_share": _ratio(total("push_full"), total("push_n")),
         "push_axis_share": _ratio(total("push_axis"), total("push_n")),
         "push_norm": _ratio(total("push_norm_sum"), total("push_n")),
-        "p_let_go_own": _ratio(total("own_let_go"), total("own_n")),
-        "p_let_go_other": _ratio(total("other_let_go"), total("other_n")),
+        "p_let_go_own": _share(total("own_let_go"), total("own_n")),
+        "p_let_go_other": _share(total("other_let_go"), total("other_n")),
         "active_time_norm": _mean([e["active_time_norm"] for e in per_episode]),
         "active_time_s": _mean([e["active_time_s"] for e in per_episode]),
         "idle_start_s": _mean([e["idle_start_s"] for e in per_episode]),
@@ -337,8 +348,8 @@ def comparison_rows(
     real: Sequence[BehaviourTrace], populations: dict[str, Sequence[BehaviourTrace]]
 ) -> list[dict[str, Any]]:
     """One row per metric and condition: the real value, each population's, which population
-    is closest where the metric is :data:`COMPARED` (``tie`` where the distances differ by
-    less than :data:`TIE` of the real value)."""
+    is closest where the metric is :data:`COMPARED` and every source gives it (``tie`` where
+    the distances differ by less than :data:`TIE` of the real value)."""
     truth = behaviour_rows(real)
     sims = {name: behaviour_rows(traces) for name, traces in populations.items()}
     rows = []
@@ -354,7 +365,11 @@ def comparison_rows(
             }
             for name, values in sims.items():
                 row[name] = values.get(key, math.nan)
-            row["compared"] = metric in COMPARED and math.isfinite(row["real"])
+            row["compared"] = (
+                metric in COMPARED
+                and math.isfinite(row["real"])
+                and all(math.isfinite(row[n]) for n in sims)
+            )
             if row["compared"]:
                 gaps = {n: abs(row[n] - row["real"]) for n in sims if math.isfinite(row[n])}
                 best = min(gaps.values()) if gaps else math.nan
@@ -437,3 +452,49 @@ def plot_comparison(
     fig.savefig(path)
     plt.close(fig)
     return path
+
+
+def push_aim(logs: Sequence[Any]) -> dict[str, float]:
+    """How the pushes of robot logs (:class:`~robosuite_sa.fit.logs.LogEpisode`, goals known)
+    point relative to one's own goal, over every pushing sample:
+
+    - ``cos_3d``: mean cosine between the stick's Cartesian command and the direction to the
+      goal;
+    - ``cos_xy``: the same in the horizontal plane (samples with a horizontal command);
+    - ``z_agrees``: mean of ``sign(command z) x sign(goal z - arm z)``: 1 when every push moves
+      toward the goal's height, 0 when pushes leave the height alone;
+    - ``consistency``: mean cosine of successive commands at 20 Hz (what the rim fit's
+      rationality reads: persistence, not aim).
+
+    The paper's participants: ``cos_3d`` 0.61, ``cos_xy`` 0.82, ``z_agrees`` 0.27: they travel
+    over the goals and then down, where the simulated operator aims at the goal in 3-D.
+    """
+    cos3, cosxy, z, cons = [], [], [], []
+    for log in logs:
+        if log.own < 0:
+            continue
+        push = np.abs(np.asarray(log.stick)).max(axis=1) > 0.0
+        v = np.asarray(log.human_velocity)[push]
+        to = (log.goals[log.own] - np.asarray(log.eef))[push]
+        nv, nt = np.linalg.norm(v, axis=1), np.linalg.norm(to, axis=1)
+        ok = (nv > 1e-9) & (nt > 1e-9)
+        cos3.append((v[ok] * to[ok]).sum(axis=1) / (nv[ok] * nt[ok]))
+        hv, ht = np.linalg.norm(v[:, :2], axis=1), np.linalg.norm(to[:, :2], axis=1)
+        okh = (hv > 1e-9) & (ht > 1e-9)
+        cosxy.append((v[okh, :2] * to[okh, :2]).sum(axis=1) / (hv[okh] * ht[okh]))
+        z.append(np.sign(v[:, 2]) * np.sign(to[:, 2]))
+        every = max(1, round(0.05 / float(log.period_s)))
+        w = np.asarray(log.human_velocity)[np.flatnonzero(push)[::every]]
+        w = w / np.maximum(np.linalg.norm(w, axis=1), 1e-12)[:, None]
+        cons.append((w[1:] * w[:-1]).sum(axis=1))
+
+    def mean(parts: list[FloatArray]) -> float:
+        joined = np.concatenate(parts) if parts else np.zeros(0)
+        return float(joined.mean()) if joined.size else math.nan
+
+    return {
+        "cos_3d": mean(cos3),
+        "cos_xy": mean(cosxy),
+        "z_agrees": mean(z),
+        "consistency": mean(cons),
+    }

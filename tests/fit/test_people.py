@@ -64,7 +64,8 @@ def test_the_metrics_count_what_the_trace_shows() -> None:
     active = 45 - 10
     assert get["let_go_share"] == pytest.approx(10 / active)
     assert get["p_let_go_own"] == pytest.approx(5 / 25)  # 30..34 let go while one's own led
-    assert get["p_let_go_other"] == pytest.approx(5 / 10)
+    # another goal led for 10 active samples only: too few for a probability (MIN_SAMPLES)
+    assert math.isnan(get["p_let_go_other"])
     # 35 samples x 0.05 s at 0.25 m/s per unit over the straight line from sample 10 to 45
     straight = eef[45, 0] - eef[10, 0]
     assert get["active_time_norm"] == pytest.approx(active * 0.05 * 0.25 / straight)
@@ -241,3 +242,40 @@ def test_the_robots_inference_rate_is_recovered_from_its_logged_belief(tmp_path:
         made.append(replace(log, belief=held))
     assert fit_inference_scale(made) == pytest.approx(0.2, rel=0.15)
     assert fit_inference_scale(logs) != pytest.approx(0.2, rel=0.15)  # the logs' own belief
+
+
+def test_push_aim_tells_over_then_down_from_straight_at_the_goal(tmp_path: Path) -> None:
+    """test_logs' people push straight at the goal (with noise): aim near 1. The same logs with
+    every push's height part removed (over the goal first, as the paper's people went): the
+    horizontal aim stays, the 3-D aim and the height agreement fall."""
+    from dataclasses import replace
+
+    from robosuite_sa.fit.people import push_aim
+
+    from .test_logs import write_logs
+
+    logs, _ = read_log_directory(write_logs(tmp_path / "logs"))
+    straight = push_aim(logs)
+    assert straight["cos_3d"] > 0.95 and straight["z_agrees"] > 0.9
+    assert straight["consistency"] > 0.95
+    flat = []
+    for log in logs:
+        stick, velocity = log.stick.copy(), log.human_velocity.copy()
+        stick[:, 2] = 0.0
+        velocity[:, 2] = 0.0
+        flat.append(replace(log, stick=stick, human_velocity=velocity))
+    over = push_aim(flat)
+    assert over["cos_xy"] == pytest.approx(straight["cos_xy"], abs=0.02)
+    assert over["cos_3d"] < straight["cos_3d"] - 0.1 and over["z_agrees"] == 0.0
+
+
+def test_a_row_a_population_cannot_give_is_not_compared() -> None:
+    stick = np.zeros((40, 3))
+    stick[5:35, 0] = 1.0
+    eef = np.zeros((40, 3))
+    eef[:, 0] = np.linspace(0, 1, 40)
+    real = [_trace(stick, eef, np.zeros(40))]  # another goal leads throughout
+    unseen = [_trace(stick, eef, np.ones(40))]  # one's own goal leads throughout
+    rows = comparison_rows(real, {"a": real, "b": unseen})
+    other = next(r for r in rows if r["metric"] == "p_let_go_other")
+    assert math.isnan(other["b"]) and not other["compared"] and "closest" not in other

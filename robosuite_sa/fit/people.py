@@ -466,8 +466,9 @@ def push_aim(logs: Sequence[Any]) -> dict[str, float]:
     - ``consistency``: mean cosine of successive commands at 20 Hz (what the rim fit's
       rationality reads: persistence, not aim).
 
-    The paper's participants: ``cos_3d`` 0.61, ``cos_xy`` 0.82, ``z_agrees`` 0.27: they travel
-    over the goals and then down, where the simulated operator aims at the goal in 3-D.
+    The paper's participants: ``cos_3d`` 0.61, ``cos_xy`` 0.82, ``z_agrees`` 0.27,
+    ``consistency`` 0.987: they travel over the goals and then down, pushing in persistent
+    directions about 35 degrees off their goal in the plane (docs/people.md).
     """
     cos3, cosxy, z, cons = [], [], [], []
     for log in logs:

@@ -29,15 +29,19 @@ __all__ = [
     "blend",
     "clip_belief",
     "cost",
+    "gauss_legendre_unit",
     "goal_offsets",
+    "log_angular_toward",
     "log_likelihood",
     "log_normalizer",
     "log_normalizer_far",
+    "logsumexp_rows",
     "opposes",
     "push_log_likelihood",
     "rebuttal",
     "release_log_likelihood",
     "robot_action",
+    "two_panel_nodes",
     "update_alpha",
     "update_belief",
 ]
@@ -53,7 +57,7 @@ _LOG_2PI = math.log(2.0 * math.pi)
 
 
 @lru_cache(maxsize=8)
-def _gauss_legendre_unit(n: int) -> tuple[FloatArray, FloatArray]:
+def gauss_legendre_unit(n: int) -> tuple[FloatArray, FloatArray]:
     """Nodes and weights of n-point Gauss-Legendre on [0, 1]."""
     x, w = np.polynomial.legendre.leggauss(n)
     return 0.5 * (x + 1.0), 0.5 * w
@@ -149,7 +153,7 @@ def _direct_weights(beta: float, radius: float, n: int) -> tuple[FloatArray, Flo
     With ``c_j = U w_j 2 pi r_j / beta^2``, ``A_j = 1 - e^{-2 beta r_j}`` and
     ``B_j = beta r_j (1 + e^{-2 beta r_j})``, the columns are ``c_j A_j`` and ``c_j B_j``.
     """
-    t, wq = _gauss_legendre_unit(n)
+    t, wq = gauss_legendre_unit(n)
     r = radius * t
     br = beta * r
     c = radius * wq * 2.0 * math.pi * r / beta**2
@@ -175,26 +179,50 @@ def _log_normalizer_direct(
     return np.log(((1.0 + beta * distances) * sums[:, 0] - sums[:, 1]) / distances)
 
 
-def _log_normalizer_two_panels(
-    distances: FloatArray, effort_weight: FloatArray, beta: float, radius: float
-) -> FloatArray:
-    """:func:`log_normalizer` split at ``r = min(D, U)``, for goals within reach of one step."""
-    t, wq = _gauss_legendre_unit(QUAD_NODES)
-    d = np.maximum(distances, 1e-12)[:, None]  # D = 0 is the limit of the same formula
+def two_panel_nodes(
+    distances: FloatArray, radius: float
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The radial rule of :func:`log_normalizer` for goals within reach of one step:
+    :data:`QUAD_NODES` Gauss-Legendre nodes on each of ``[0, min(D, U)]`` and ``[min(D, U),
+    U]``. Returns ``(d, r, log_w)``: ``d`` ``(N, 1)`` the distances (floored at 1e-12, the limit
+    of the same formulas at ``D = 0``), ``r`` ``(N, 2n)`` the nodes, ``log_w`` their log weights
+    (-inf for a zero-width second panel)."""
+    t, wq = gauss_legendre_unit(QUAD_NODES)
+    d = np.maximum(distances, 1e-12)[:, None]
     split = np.minimum(d, radius)
     r = np.concatenate([split * t, split + (radius - split) * t], axis=1)
     with np.errstate(divide="ignore"):  # a zero-width second panel has weight 0
         log_w = np.log(np.concatenate([split * wq, (radius - split) * wq], axis=1))
+    return d, r, log_w
+
+
+def log_angular_toward(d: FloatArray, r: FloatArray, beta: float, outer: FloatArray) -> FloatArray:
+    """``log`` of the angular integral ``e^{beta D} [h(beta |D - r|) - h(beta outer)] / (beta^2
+    D r)``, ``h(x) = e^{-x} (1 + x)``: the directions whose distance to the goal after the push
+    runs from ``|D - r|`` to ``outer`` (``D + r``: every direction, :func:`log_normalizer`)."""
     xa = beta * np.abs(d - r)
-    xb = beta * (d + r)
+    xb = beta * outer
     log_ha = np.log1p(xa) - xa
     log_hb = np.log1p(xb) - xb
     # log[h(xa) - h(xb)] = log h(xa) + log(1 - h(xb)/h(xa)), with h(xb) < h(xa).
     log_diff = log_ha + np.log(-np.expm1(np.minimum(log_hb - log_ha, -1e-300)))
-    log_angular = beta * d - 2.0 * math.log(beta) - np.log(d * r) + log_diff
-    terms = log_w + _LOG_2PI + 2.0 * np.log(r) - beta * effort_weight[:, None] * r + log_angular
+    return beta * d - 2.0 * math.log(beta) - np.log(d * r) + log_diff
+
+
+def logsumexp_rows(terms: FloatArray) -> FloatArray:
+    """``log sum exp`` of each row of ``terms``, computed safely."""
     top = np.max(terms, axis=1, keepdims=True)
     return (top + np.log(np.sum(np.exp(terms - top), axis=1, keepdims=True)))[:, 0]
+
+
+def _log_normalizer_two_panels(
+    distances: FloatArray, effort_weight: FloatArray, beta: float, radius: float
+) -> FloatArray:
+    """:func:`log_normalizer` split at ``r = min(D, U)``, for goals within reach of one step."""
+    d, r, log_w = two_panel_nodes(distances, radius)
+    log_angular = log_angular_toward(d, r, beta, d + r)
+    terms = log_w + _LOG_2PI + 2.0 * np.log(r) - beta * effort_weight[:, None] * r + log_angular
+    return logsumexp_rows(terms)
 
 
 def log_likelihood(
@@ -258,7 +286,7 @@ def log_normalizer_far(effort_weight: FloatArray, beta: float, radius: float) ->
     Returns:
         ``(G,)`` ``log Z(w_i)``.
     """
-    t, wq = _gauss_legendre_unit(QUAD_NODES)
+    t, wq = gauss_legendre_unit(QUAD_NODES)
     r = radius * t
     br = beta * r
     base = np.log(radius * wq * r) + np.log(-np.expm1(-2.0 * br)) + br

@@ -33,7 +33,6 @@ from robosuite_sa.fit.likelihood import (
     HUMAN_MODELS,
     StepTable,
     concat,
-    log_likelihood_steps,
     step_table,
 )
 from robosuite_sa.study.stats import paired_ttest, wilcoxon_signed_rank
@@ -175,26 +174,17 @@ def held_out_across_participants(
     the per-participant comparison of :func:`fit_human_models` has nothing to hold out; this
     asks instead how well each model, fitted to the others, predicts a new episode.
     """
-    tables = []
-    for i, e in enumerate(episodes):
-        table, _ = episode_table(e, i)
-        tables.append(table)
+    tables = [episode_table(e, i)[0] for i, e in enumerate(episodes)]  # episode index = i
     out = []
     for mode in MODES:
         idx = [i for i, e in enumerate(episodes) if e.mode == mode and _fittable(tables[i])]
         if len(idx) < 2:
             continue
-        for i in idx:
-            rest = [tables[j] for j in idx if j != i]
-            train = concat(rest)
-            held = tables[i]
-            per_step = {}
-            for name in models:
-                fit = fit_beta(train, name, interval=False)
-                ll = log_likelihood_steps(held, name, fit.beta, fit.log_volume)
-                per_step[name] = float(ll.mean())
-            e = episodes[i]
-            out.append(AcrossHeldOut(e.where, e.participant, mode, len(held), per_step, len(rest)))
+        for h in held_out(concat([tables[i] for i in idx]), tuple(models)):
+            e = episodes[h.episode]
+            out.append(
+                AcrossHeldOut(e.where, e.participant, mode, h.steps, h.per_step, len(idx) - 1)
+            )
     return out
 
 

@@ -302,31 +302,18 @@ def log_normalizer_rebuttal(
     Returns:
         ``(N,)`` ``log Z_a``.
     """
-    t, wq = model._gauss_legendre_unit(model.QUAD_NODES)
-    d = np.maximum(np.asarray(distances, dtype=np.float64), 1e-12)[:, None]
+    d, r, log_w = model.two_panel_nodes(np.asarray(distances, dtype=np.float64), radius)
     rw = np.asarray(rebuttal_weight, dtype=np.float64)[:, None]
-    split = np.minimum(d, radius)
-    r = np.concatenate([split * t, split + (radius - split) * t], axis=1)  # (N, 2n)
-    with np.errstate(divide="ignore"):  # a zero-width second panel has weight 0
-        log_w = np.log(np.concatenate([split * wq, (radius - split) * wq], axis=1))
-    # toward: closed form over rho in [|D - r|, sqrt(D^2 + r^2)]
-    xa = beta * np.abs(d - r)
-    xm = beta * np.sqrt(d * d + r * r)
-    log_ha = np.log1p(xa) - xa
-    log_hm = np.log1p(xm) - xm
-    log_diff = log_ha + np.log(-np.expm1(np.minimum(log_hm - log_ha, -1e-300)))
-    log_toward = beta * d - 2.0 * math.log(beta) - np.log(d * r) + log_diff
+    # toward: the closed form over rho in [|D - r|, sqrt(D^2 + r^2)]
+    log_toward = model.log_angular_toward(d, r, beta, np.sqrt(d * d + r * r))
     # away: Gauss-Legendre over t = -c in [0, 1]
-    ta, wa = model._gauss_legendre_unit(_AWAY_NODES)
+    ta, wa = model.gauss_legendre_unit(_AWAY_NODES)
     rr = r[:, :, None]
     rho = np.sqrt(d[:, :, None] ** 2 + rr * rr + 2.0 * d[:, :, None] * rr * ta)
     expo = -beta * (rho - d[:, :, None]) - beta * rw[:, :, None] * rr * ta
-    top_a = expo.max(axis=2, keepdims=True)
-    log_away = (top_a + np.log(np.sum(wa * np.exp(expo - top_a), axis=2, keepdims=True)))[:, :, 0]
+    log_away = model.logsumexp_rows((expo + np.log(wa)).reshape(-1, len(ta))).reshape(r.shape)
     log_angular = np.logaddexp(log_toward, log_away)
-    terms = log_w + _LOG_2PI + 2.0 * np.log(r) - beta * r + log_angular
-    top = np.max(terms, axis=1, keepdims=True)
-    return (top + np.log(np.sum(np.exp(terms - top), axis=1, keepdims=True)))[:, 0]
+    return model.logsumexp_rows(log_w + _LOG_2PI + 2.0 * np.log(r) - beta * r + log_angular)
 
 
 def sample_input(

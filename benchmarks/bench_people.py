@@ -43,13 +43,14 @@ os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 
 def _population(name: str | None, logs: list) -> tuple[object, str]:
     from robosuite_sa.fit.people_sim import fit_logs_population
-    from robosuite_sa.operators.populations import POPULATIONS, load_population, population
+    from robosuite_sa.operators.populations import population_from
 
     if name is None:
         return fit_logs_population(logs)[0], "fitted to these logs"
-    if name.lower() in POPULATIONS:
-        return population(name), f"the named population {name!r}"
-    return load_population(name), f"the population file {name}"
+    distribution, path = population_from(name)
+    return distribution, (
+        f"the population file {name}" if path else f"the named population {name!r}"
+    )
 
 
 def _plain(value: object) -> object:

@@ -44,7 +44,25 @@ __all__ = [
     "check_seed",
     "has_display",
     "is_number",
+    "read_json_file",
 ]
+
+
+def read_json_file(path: str | Path, what: str) -> object:
+    """The JSON document in ``path``.
+
+    Raises:
+        InvalidConfig: ``PATH: no such WHAT`` for a missing file, ``PATH is not a readable
+            JSON file: ...`` for one that cannot be read or parsed.
+    """
+    import json
+
+    try:
+        return json.loads(Path(path).read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise InvalidConfig(f"{path}: no such {what}") from None
+    except (OSError, ValueError) as exc:
+        raise InvalidConfig(f"{path} is not a readable JSON file: {exc}") from exc
 
 
 def is_number(value: object) -> bool:

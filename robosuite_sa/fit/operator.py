@@ -72,7 +72,7 @@ from robosuite_sa.fit.push_law import RIM_SHARE, fit_rim_pushes, rim_share
 from robosuite_sa.operators.participant_model import MIN_ROBOT_SPEED, OperatorParams
 from robosuite_sa.operators.simulated import SAFE_HEIGHT, SAFE_XY_HIGH, SAFE_XY_LOW
 
-__all__ = ["OperatorFit", "fit_operator", "fit_operators"]
+__all__ = ["OperatorFit", "clip_to_range", "fit_operator", "fit_operators"]
 
 FloatArray = NDArray[np.float64]
 
@@ -116,7 +116,7 @@ class OperatorFit:
         """The ``participants.json`` entry (values clipped into OperatorParams' ranges)."""
         clipped = {}
         for name, value in self.fitted.items():
-            clipped[name] = _clip_to_range(name, value)
+            clipped[name] = clip_to_range(name, value)
         notes = dict(self.notes)
         for name in OperatorParams.__dataclass_fields__:
             if name not in clipped and name not in notes:
@@ -149,7 +149,8 @@ _RANGES = {
 }
 
 
-def _clip_to_range(name: str, value: float) -> float:
+def clip_to_range(name: str, value: float) -> float:
+    """``value`` clipped into the range OperatorParams allows the field ``name``."""
     lo, hi = _RANGES.get(name, (-math.inf, math.inf))
     return float(min(max(value, lo), hi))
 

@@ -24,12 +24,13 @@ field describes its participants completely (the truth of a recovery study).
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
+from robosuite_sa.checks import read_json_file
+from robosuite_sa.durable import write_json
 from robosuite_sa.errors import InvalidConfig
 from robosuite_sa.operators.participant_model import OperatorParams
 
@@ -94,9 +95,7 @@ def write_participants(
         "participants": [p.to_dict() for p in participants],
     }
     path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
-    tmp.replace(path)
+    write_json(path, doc, indent=1, trailing_newline=True, what=str(path))
     return path
 
 
@@ -109,12 +108,7 @@ def load_participants(path: str | Path) -> list[FittedParticipant]:
             field's range.
     """
     path = Path(path)
-    try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise InvalidConfig(f"{path}: no such participants file") from None
-    except (OSError, ValueError) as exc:
-        raise InvalidConfig(f"{path} is not a readable JSON file: {exc}") from exc
+    doc = read_json_file(path, "participants file")
     if not isinstance(doc, dict) or doc.get("format") != PARTICIPANTS_FORMAT:
         raise InvalidConfig(
             f"{path} is not a participants file (its `format` must be {PARTICIPANTS_FORMAT!r}; "

@@ -232,13 +232,10 @@ def fit_logs_population(logs: Sequence[Any]) -> tuple[Any, dict[str, str]]:
     """The population fitted to ``logs`` (robot logs, :mod:`robosuite_sa.fit.logs`): every
     participant's operator fit and the pooled one through
     :func:`robosuite_sa.fit.population.fit_population`, as ``robosuite-sa-fit`` writes it."""
-    from robosuite_sa.fit.operator import fit_operator, fit_operators
-    from robosuite_sa.fit.population import fit_population
+    from robosuite_sa.fit.population import fit_population_of
 
-    episodes = [log.to_episode() for log in logs]
-    operators = fit_operators(episodes, logs)
-    pooled = fit_operator("everyone", episodes, logs) if len(operators) > 1 else None
-    return fit_population(operators, pooled)
+    _, distribution, notes = fit_population_of([log.to_episode() for log in logs], logs)
+    return distribution, notes
 
 
 def compare(

@@ -22,10 +22,11 @@ from collections.abc import Sequence
 from dataclasses import fields
 from typing import Any
 
-from robosuite_sa.fit.operator import OperatorFit, _clip_to_range
+from robosuite_sa.fit.data import EpisodeData
+from robosuite_sa.fit.operator import OperatorFit, clip_to_range, fit_operator, fit_operators
 from robosuite_sa.operators.participant_model import OperatorParams, ParticipantDistribution
 
-__all__ = ["fit_population"]
+__all__ = ["fit_population", "fit_population_of"]
 
 
 def fit_population(
@@ -37,7 +38,7 @@ def fit_population(
     notes: dict[str, str] = {}
     for f in fields(OperatorParams):
         name = f.name
-        values = [_clip_to_range(name, op.fitted[name]) for op in operators if name in op.fitted]
+        values = [clip_to_range(name, op.fitted[name]) for op in operators if name in op.fitted]
         who = [op.participant for op in operators if name in op.fitted]
         if len(values) >= 2:
             lo, hi = min(values), max(values)
@@ -47,7 +48,7 @@ def fit_population(
                 ranges.append((name, lo, hi))
             notes[name] = f"U over {len(values)} participants' fits ({', '.join(who)})"
         elif pooled is not None and name in pooled.fitted:
-            fixed.append((name, _clip_to_range(name, pooled.fitted[name])))
+            fixed.append((name, clip_to_range(name, pooled.fitted[name])))
             notes[name] = (
                 f"the pooled fit (fitted for {len(values)} participant(s) alone): "
                 f"{pooled.notes.get(name, '')}"
@@ -61,8 +62,13 @@ def fit_population(
     return ParticipantDistribution(fixed=tuple(sorted(fixed)), ranges=tuple(sorted(ranges))), notes
 
 
-def describe(distribution: ParticipantDistribution) -> dict[str, Any]:
-    """Field -> ``[low, high]`` or the pinned value, for reports."""
-    out: dict[str, Any] = {n: [lo, hi] for n, lo, hi in distribution.ranges}
-    out.update(dict(distribution.fixed))
-    return out
+def fit_population_of(
+    episodes: Sequence[EpisodeData], logs: Sequence[Any] = ()
+) -> tuple[list[OperatorFit], ParticipantDistribution, dict[str, str]]:
+    """Every participant's operator fit (:func:`~robosuite_sa.fit.operator.fit_operators`,
+    ``logs`` at their own rate), and the population of them with the pooled fit of everyone's
+    episodes (:func:`fit_population`): what ``robosuite-sa-fit`` writes."""
+    operators = fit_operators(episodes, logs)
+    pooled = fit_operator("everyone", episodes, logs) if len(operators) > 1 else None
+    distribution, notes = fit_population(operators, pooled)
+    return operators, distribution, notes

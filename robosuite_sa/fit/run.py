@@ -40,9 +40,9 @@ from robosuite_sa.fit.human_model import (
     hypothesis_test,
     model_comparison,
 )
-from robosuite_sa.fit.operator import OperatorFit, fit_operator, fit_operators
+from robosuite_sa.fit.operator import OperatorFit
 from robosuite_sa.fit.participants import write_participants
-from robosuite_sa.fit.population import fit_population
+from robosuite_sa.fit.population import fit_population_of
 from robosuite_sa.operators.participant_model import ParticipantDistribution
 from robosuite_sa.operators.populations import population_document, write_population
 
@@ -111,9 +111,7 @@ def analyse(
     seconds["human_models"] = time.perf_counter() - t
     bar.update()
     t = time.perf_counter()
-    operators = fit_operators(data.episodes, data.logs)
-    pooled = fit_operator("everyone", data.episodes, data.logs) if len(operators) > 1 else None
-    population, notes = fit_population(operators, pooled)
+    operators, population, notes = fit_population_of(data.episodes, data.logs)
     seconds["operators"] = time.perf_counter() - t
     bar.update()
     bar.close()
@@ -131,22 +129,13 @@ def analyse(
     )
 
 
-class _NoBar:
-    def update(self) -> None:
-        pass
-
-    def close(self) -> None:
-        pass
-
-
 def _stages(progress: bool) -> Any:
     """A tqdm bar over the fit's four parts (the communication effect, the human models, the
-    held-out comparison across participants, the operators), or one that shows nothing."""
-    if not progress:
-        return _NoBar()
+    held-out comparison across participants, the operators); it shows nothing without
+    ``progress``."""
     from tqdm import tqdm
 
-    return tqdm(total=4, desc="fit", unit="part")
+    return tqdm(total=4, desc="fit", unit="part", disable=not progress)
 
 
 def _plain(value: Any) -> Any:

@@ -24,12 +24,13 @@ not draw, its :class:`~robosuite_sa.operators.participant_model.OperatorParams` 
 
 from __future__ import annotations
 
-import json
 import math
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from robosuite_sa.checks import read_json_file
+from robosuite_sa.durable import write_json
 from robosuite_sa.errors import InvalidConfig, unknown_name
 from robosuite_sa.operators.participant_model import ParticipantDistribution
 
@@ -40,6 +41,7 @@ __all__ = [
     "load_population",
     "population",
     "population_document",
+    "population_from",
     "write_population",
 ]
 
@@ -66,6 +68,22 @@ def population(name: str) -> ParticipantDistribution:
         return load_population(real)
 
 
+def population_from(value: str | Path) -> tuple[ParticipantDistribution, Path | None]:
+    """A named population (:data:`POPULATIONS`, any case) or a population file, and the
+    file's path (None for a name).
+
+    Raises:
+        UnknownName: for a value that is neither a name nor a ``.json`` or existing file.
+        InvalidConfig: for a file that is not a good population file.
+    """
+    text = str(value)
+    if text.lower() in POPULATIONS:
+        return population(text), None
+    if not (text.endswith(".json") or Path(text).exists()):
+        raise unknown_name("population", text, (*POPULATIONS, "a population file"))
+    return load_population(text), Path(text)
+
+
 def population_document(
     distribution: ParticipantDistribution,
     *,
@@ -89,9 +107,7 @@ def write_population(path: str | Path, document: dict[str, Any]) -> Path:
     """Write a population file (checked first, as :func:`load_population` reads it)."""
     _distribution(document, str(path))
     path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(json.dumps(document, indent=1) + "\n", encoding="utf-8")
-    tmp.replace(path)
+    write_json(path, document, indent=1, trailing_newline=True, what=str(path))
     return path
 
 
@@ -102,14 +118,7 @@ def load_population(path: str | Path) -> ParticipantDistribution:
         InvalidConfig: naming the file and what is wrong (not JSON, another format, an unknown
             field, a range that is not two numbers in the field's range, low above high).
     """
-    path = Path(path)
-    try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise InvalidConfig(f"{path}: no such population file") from None
-    except (OSError, ValueError) as exc:
-        raise InvalidConfig(f"{path} is not a readable JSON file: {exc}") from exc
-    return _distribution(doc, str(path))
+    return _distribution(read_json_file(path, "population file"), str(path))
 
 
 def _distribution(doc: Any, where: str) -> ParticipantDistribution:

@@ -406,19 +406,16 @@ def _fit_run_options(where: _Where, args: argparse.Namespace) -> dict:
 
 def _population_option(where: _Where, args: argparse.Namespace) -> dict:
     """``--population NAME|FILE``: ``args.distribution`` and what run.json records of it."""
-    from robosuite_sa.operators.populations import POPULATIONS, load_population, population
+    from robosuite_sa.operators.populations import population_from
 
     value = str(args.population)
     try:
-        if value.lower() in POPULATIONS:
-            args.distribution = population(value)
-            return {"name": value.lower()}
-        if not (value.endswith(".json") or Path(value).exists()):
-            raise unknown_name("population", value, (*POPULATIONS, "a population file"))
-        args.distribution = load_population(value)
+        args.distribution, path = population_from(value)
     except RobosuiteSAError as exc:
         where.error(f"{where('population')} {value}: {exc}")
-    path = Path(value).resolve()
+    if path is None:
+        return {"name": value.lower()}
+    path = path.resolve()
     return {"name": path.stem, "path": str(path), "sha256": _file_digest(path)}
 
 

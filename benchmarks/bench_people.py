@@ -117,7 +117,9 @@ def main(argv: list[str] | None = None) -> int:
     except RobosuiteSAError as exc:
         print(f"bench_people: {exc}", file=sys.stderr)
         return 2
-    arm = log_arm(logs) if args.arm == "log" else (1.0, 1.0, 1.0)
+    from robosuite_sa.study.runner import Arm
+
+    arm = log_arm(logs) if args.arm == "log" else Arm()
     rows, studies = compare(
         logs,
         {"default": ParticipantDistribution(), "fitted": fitted},
@@ -151,9 +153,9 @@ def main(argv: list[str] | None = None) -> int:
         "simulated_participants": args.participants,
         "arm": {
             "which": args.arm,
-            "arm_scale": arm[0],
-            "robot_speed": arm[1],
-            "inference_scale": arm[2],
+            "arm_scale": arm.scale,
+            "robot_speed": arm.robot_speed,
+            "inference_scale": arm.inference_scale,
         },
         "compared_rows": sum(1 for r in rows if r["compared"]),
         "closest": closest,

@@ -77,6 +77,7 @@ __all__ = [
     "LogEpisode",
     "is_log_directory",
     "read_log_directory",
+    "replayed_belief",
 ]
 
 logger = logging.getLogger(__name__)
@@ -203,10 +204,13 @@ class LogEpisode:
         held = (np.arange(self.samples) // every) * every
         return before[held]
 
+    def samples_per_step(self, rate_hz: float) -> int:
+        """Samples per control step at ``rate_hz``: ``round(1 / (rate_hz * period))``, >= 1."""
+        return max(1, round(1.0 / (rate_hz * self.period_s)))
+
     def step_indices(self, rate_hz: float) -> NDArray[np.int64]:
-        """The samples read at ``rate_hz``: every ``round(1 / (rate_hz * period))``-th."""
-        every = max(1, round(1.0 / (rate_hz * self.period_s)))
-        return np.arange(0, self.samples, every)
+        """The samples read at ``rate_hz``: every :meth:`samples_per_step`-th."""
+        return np.arange(0, self.samples, self.samples_per_step(rate_hz))
 
     def to_episode(self, rate_hz: float = FIT_RATE_HZ) -> EpisodeData:
         """The episode as the fit reads every episode, at ``rate_hz`` (module docstring).
@@ -220,7 +224,7 @@ class LogEpisode:
         first input to the arm's arrival are ``active`` (:meth:`active`).
         """
         idx = self.step_indices(rate_hz)
-        every = int(idx[1] - idx[0]) if len(idx) > 1 else 1
+        every = self.samples_per_step(rate_hz)
         steps = len(idx)
         g = len(self.goal_names)
         stick = self.stick[idx]
@@ -597,17 +601,17 @@ def _speed(
     return speed
 
 
-def _replayed(episode: LogEpisode) -> LogEpisode:
-    """``episode`` with the belief the project's core infers from its positions and commands,
-    replayed at :data:`FIT_RATE_HZ` and held between the control steps."""
-    from dataclasses import replace
-
+def replayed_belief(episode: LogEpisode, beta: float | None = None) -> FloatArray:
+    """``(N, G)`` the belief the project's core infers from ``episode``'s positions and
+    commands, stepped at :data:`FIT_RATE_HZ` and held between the control steps:
+    ``AssistConfig.paper`` in the episode's mode with the log's ``k`` (and ``beta``, the
+    preset's if None)."""
     from robosuite_sa.assist import AssistConfig, GoalSet, SharedAutonomy
 
-    idx = episode.step_indices(FIT_RATE_HZ)
-    every = int(idx[1] - idx[0]) if len(idx) > 1 else 1
-    k = episode.speed_per_unit * every * episode.period_s
-    core = SharedAutonomy(AssistConfig.paper(episode.mode, k=min(k, 1.0)))
+    every = episode.samples_per_step(FIT_RATE_HZ)
+    k = min(episode.speed_per_unit * every * episode.period_s, 1.0)
+    options = {"k": k} if beta is None else {"k": k, "beta": beta}
+    core = SharedAutonomy(AssistConfig.paper(episode.mode, **options))
     core.reset(GoalSet(episode.goal_names, episode.goals))
     command = np.clip(episode.human_velocity / episode.speed_per_unit, -1.0, 1.0)
     belief = np.empty((episode.samples, len(episode.goal_names)))
@@ -616,5 +620,13 @@ def _replayed(episode: LogEpisode) -> LogEpisode:
         if i % every == 0:
             current = core.step(episode.eef[i], command[i]).belief
         belief[i] = current
+    return belief
+
+
+def _replayed(episode: LogEpisode) -> LogEpisode:
+    """``episode`` with the belief the project's core infers from its positions and commands
+    (:func:`replayed_belief`)."""
+    from dataclasses import replace
+
     logger.info("%s: no belief columns; the belief is replayed by the core", episode.where)
-    return replace(episode, belief=belief, belief_source="replayed")
+    return replace(episode, belief=replayed_belief(episode), belief_source="replayed")

@@ -15,12 +15,15 @@ import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from robosuite_sa.fit.people import BehaviourTrace, from_simulated
+
+if TYPE_CHECKING:
+    from robosuite_sa.study.runner import Arm
 
 FloatArray = NDArray[np.float64]
 
@@ -106,7 +109,7 @@ def simulate(
     horizon: int = 1000,
     progress: bool = False,
     participants_fixed: tuple[tuple[tuple[str, float], ...], ...] = (),
-    arm: tuple[float, float, float] = (1.0, 1.0, 1.0),
+    arm: Arm | None = None,
 ) -> SimulatedStudy:
     """Run ``participants`` drawn from ``distribution`` (a
     :class:`~robosuite_sa.operators.ParticipantDistribution`) on every layout in every mode.
@@ -121,12 +124,10 @@ def simulate(
         horizon: control steps per episode at most.
         progress: a tqdm bar.
         participants_fixed: pinned parameters per participant (a participants file's).
-        arm: ``(arm_scale, robot_speed, inference_scale)``: the simulated arm's speed as a
-            share of its own, the robot's top speed per unit of the person's full push, and its
-            evidence per full push as a share of the preset's (:func:`log_arm`).
+        arm: the arm and robot (:class:`~robosuite_sa.study.runner.Arm`; :func:`log_arm`
+            gives a log's); None: robosuite's Panda at its own speed.
     """
-    from robosuite_sa.assist.config import AssistConfig
-    from robosuite_sa.study.runner import Condition, StudySpec, run_study
+    from robosuite_sa.study.runner import Arm, Condition, StudySpec, run_study
 
     conditions = tuple(
         Condition(f"ReachCube/{label}", "ReachCube", (("layout", layout),))
@@ -141,14 +142,12 @@ def simulate(
         horizon=horizon,
         distribution=distribution,
         participants_fixed=participants_fixed,
-        arm_scale=float(arm[0]),
-        robot_speed=float(arm[1]),
-        inference_scale=float(arm[2]),
+        arm=arm if arm is not None else Arm(),
     )
     result = run_study(spec, workers=workers, progress=progress)
     traces = []
     for row, trace in zip(result.rows, result.traces, strict=True):
-        k = AssistConfig.preset(spec.preset, row["mode"]).k * spec.arm_scale
+        k = spec.arm.config(spec.preset, str(row["mode"])).k
         freq = row["steps"] / row["task_time_s"] if row["task_time_s"] > 0 else 20.0
         traces.append(
             from_simulated(
@@ -169,16 +168,17 @@ ROBOT_SPEED_QUANTILE = 99.0
 maximum is a few samples of a controller's transient)."""
 
 
-def log_arm(logs: Sequence[Any]) -> tuple[float, float, float]:
-    """``(arm_scale, robot_speed, inference_scale)`` of the robot in ``logs``.
+def log_arm(logs: Sequence[Any]) -> Arm:
+    """The arm and robot of ``logs`` (:class:`~robosuite_sa.study.runner.Arm`):
 
-    - ``arm_scale``: the median arm speed per unit of stick over robosuite's Panda's
+    - ``scale``: the median arm speed per unit of stick over robosuite's Panda's
       (:data:`~robosuite_sa.devices.sticks.PANDA_SPEED`), at most 1;
     - ``robot_speed``: the robot's top speed (:data:`ROBOT_SPEED_QUANTILE` of its command's
       norm) in units of a full push, at least 1;
     - ``inference_scale``: :func:`fit_inference_scale` on the logs with a belief (1 if none).
     """
     from robosuite_sa.devices.sticks import PANDA_SPEED
+    from robosuite_sa.study.runner import Arm
 
     speed = float(np.median([log.speed_per_unit for log in logs]))
     robot = np.concatenate([np.linalg.norm(log.robot_velocity, axis=1) for log in logs])
@@ -186,26 +186,21 @@ def log_arm(logs: Sequence[Any]) -> tuple[float, float, float]:
     top = float(np.percentile(moving, ROBOT_SPEED_QUANTILE)) if moving.size else speed
     scale = min(speed / PANDA_SPEED, 1.0)
     robot_speed = min(max(top / speed, 1.0), 1.0 / scale, 10.0) if speed > 0 else 1.0
-    return round(scale, 4), round(robot_speed, 3), fit_inference_scale(logs)
+    return Arm(round(scale, 4), round(robot_speed, 3), fit_inference_scale(logs))
 
 
 def replay_belief(log: Any, inference_scale: float) -> tuple[FloatArray, FloatArray]:
-    """``(replayed, logged)`` beliefs of ``log`` at the fit's 20 Hz: this package's core
-    (``AssistConfig.paper`` in the log's mode, ``k`` of the log's arm, ``beta k`` at
-    ``inference_scale`` of the preset's) stepped on the log's positions and commands."""
-    from robosuite_sa.assist import AssistConfig, GoalSet, SharedAutonomy
-    from robosuite_sa.fit.logs import FIT_RATE_HZ
+    """``(replayed, logged)`` beliefs of ``log`` at the fit's 20 Hz steps: the package's core
+    on the log's positions and commands (:func:`robosuite_sa.fit.logs.replayed_belief`) with
+    ``beta k`` at ``inference_scale`` of the preset's."""
+    from robosuite_sa.assist import AssistConfig
+    from robosuite_sa.fit.logs import FIT_RATE_HZ, replayed_belief
 
     idx = log.step_indices(FIT_RATE_HZ)
-    every = int(idx[1] - idx[0]) if len(idx) > 1 else 1
-    k = min(log.speed_per_unit * every * log.period_s, 1.0)
+    k = min(log.speed_per_unit * log.samples_per_step(FIT_RATE_HZ) * log.period_s, 1.0)
     preset = AssistConfig.paper(log.mode)
-    beta = preset.beta * preset.k / k * inference_scale
-    core = SharedAutonomy(AssistConfig.paper(log.mode, k=k, beta=beta))
-    core.reset(GoalSet(log.goal_names, log.goals))
-    command = np.clip(log.human_velocity / log.speed_per_unit, -1.0, 1.0)
-    out = np.array([core.step(log.eef[i], command[i]).belief for i in idx])
-    return out, np.asarray(log.belief)[idx]
+    replayed = replayed_belief(log, beta=preset.beta * preset.k / k * inference_scale)
+    return replayed[idx], np.asarray(log.belief)[idx]
 
 
 def fit_inference_scale(logs: Sequence[Any]) -> float:
@@ -246,7 +241,7 @@ def compare(
     seed: int = 0,
     workers: int = 1,
     progress: bool = False,
-    arm: tuple[float, float, float] = (1.0, 1.0, 1.0),
+    arm: Arm | None = None,
 ) -> tuple[list[dict[str, Any]], dict[str, SimulatedStudy]]:
     """The rows of :func:`robosuite_sa.fit.people.comparison_rows`: the real people of ``logs``
     against a simulated Study 1 on their layouts for each of ``populations`` (name ->
@@ -279,7 +274,7 @@ def leave_one_participant_out(
     seed: int = 0,
     workers: int = 1,
     progress: bool = False,
-    arm: tuple[float, float, float] = (1.0, 1.0, 1.0),
+    arm: Arm | None = None,
 ) -> list[dict[str, Any]]:
     """For each participant of ``logs``: the population fitted on the others, simulated on the
     left-out participant's layouts, against what the left-out participant did. One row per
@@ -295,27 +290,19 @@ def leave_one_participant_out(
         others = [log for log in logs if log.participant != who]
         layouts = log_layouts(mine) or log_layouts(others)
         fitted, _ = fit_logs_population(others)
-        predicted = behaviour_rows(
-            simulate(
-                layouts,
-                fitted,
-                participants=participants,
-                seed=seed,
-                workers=workers,
-                progress=progress,
-                arm=arm,
-            ).traces
-        )
-        default = behaviour_rows(
-            simulate(
-                layouts,
-                ParticipantDistribution(),
-                participants=participants,
-                seed=seed,
-                workers=workers,
-                progress=progress,
-                arm=arm,
-            ).traces
+        predicted, default = (
+            behaviour_rows(
+                simulate(
+                    layouts,
+                    distribution,
+                    participants=participants,
+                    seed=seed,
+                    workers=workers,
+                    progress=progress,
+                    arm=arm,
+                ).traces
+            )
+            for distribution in (fitted, ParticipantDistribution())
         )
         actual = behaviour_rows([from_log(log) for log in mine])
         for key in sorted(set(actual) | set(predicted)):

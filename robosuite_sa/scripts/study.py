@@ -506,9 +506,7 @@ def _specs(args: argparse.Namespace) -> list:
             seed=args.seed,
             horizon=args.horizon,
             preset=args.preset,
-            arm_scale=ARMS[args.arm][0],
-            robot_speed=ARMS[args.arm][1],
-            inference_scale=ARMS[args.arm][2],
+            arm=ARMS[args.arm],
             **_fit_spec_options(args),
         )
         build_episodes(spec)  # draws every participant: a bad parameter fails here

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from robosuite_sa import loop as episode_loop
 from robosuite_sa.assist import AssistConfig
+from robosuite_sa.checks import check_number
 from robosuite_sa.devices.sticks import PANDA_SPEED
 from robosuite_sa.operators.participant_model import OperatorParams
 from robosuite_sa.operators.simulated import SimulatedOperator
@@ -28,7 +29,16 @@ from robosuite_sa.sources import SimSource
 from robosuite_sa.study import metrics
 from robosuite_sa.wrappers import SharedAutonomyWrapper
 
-__all__ = ["ENV_CACHE_SIZE", "EpisodeSpec", "EpisodeTrace", "make_env", "run_episode", "summarise"]
+__all__ = [
+    "ARMS",
+    "ENV_CACHE_SIZE",
+    "Arm",
+    "EpisodeSpec",
+    "EpisodeTrace",
+    "make_env",
+    "run_episode",
+    "summarise",
+]
 
 logger = logging.getLogger(__name__)
 
@@ -41,6 +51,58 @@ A study's process meets at most the three kitchen tasks and ReachCube; a sweep o
 env options would otherwise keep one env for every cell it ran."""
 
 _ENV_CACHE: OrderedDict[tuple[str, tuple[tuple[str, Any], ...], int], Any] = OrderedDict()
+
+
+@dataclass(frozen=True)
+class Arm:
+    """The arm and robot a simulated participant steers.
+
+    Attributes:
+        scale: the arm's speed as a share of robosuite's Panda at its own, 0.256 m/s per unit
+            of stick (the wrapper's ``arm_scale``), in (0, 1].
+        robot_speed: the robot's top speed in units of the person's full push
+            (``AssistConfig.robot_speed``), in (0, 10].
+        inference_scale: the evidence one full push gives the robot per step (``beta k``) as
+            a share of the preset's, in (0, 10].
+    """
+
+    scale: float = 1.0
+    robot_speed: float = 1.0
+    inference_scale: float = 1.0
+
+    def __post_init__(self) -> None:
+        check_number("Arm.scale", self.scale, 0.0, 1.0, lo_open=True)
+        check_number("robot_speed", self.robot_speed, 0.0, 10.0, lo_open=True)
+        check_number("inference_scale", self.inference_scale, 0.0, 10.0, lo_open=True)
+
+    @property
+    def speed(self) -> float:
+        """m/s per unit of stick."""
+        return PANDA_SPEED * self.scale
+
+    def config(self, preset: str, mode: str) -> AssistConfig:
+        """The assistance of ``preset`` in ``mode`` on this arm: ``k`` scaled by ``scale`` and
+        ``beta`` by ``inference_scale / scale`` (``beta k``, the evidence of one full push per
+        step, is what the preset calibrates), the robot's top speed ``robot_speed``; the
+        preset as it is on the default arm."""
+        base = AssistConfig.preset(preset, mode)
+        if self == Arm():
+            return base
+        return base.replace(
+            k=base.k * self.scale,
+            beta=base.beta * self.inference_scale / self.scale,
+            robot_speed=self.robot_speed,
+        )
+
+
+ARMS: dict[str, Arm] = {"sim": Arm(), "paper": Arm(0.1221, 3.321, 0.075)}
+"""Named arms: ``sim`` robosuite's Panda at its own speed, 0.256 m/s per unit of stick, the
+robot never faster than the person and inferring as the preset does; ``paper`` the paper's real
+robot as its Study 1 logs show it (``../shared/people``,
+:func:`robosuite_sa.fit.people_sim.log_arm`): 0.031 m/s per unit of stick, the robot up to 3.3
+times a full push, and its belief rising as the logged one did, with 0.075 of the preset's
+evidence per full push (measured by ``python benchmarks/bench_people.py --logs
+../shared/people/paper_study1``, whose summary line prints ``log_arm``'s three numbers)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -63,11 +125,7 @@ class EpisodeSpec:
         record_to: write the episode in the collection format to this file (the study's
             ``--record``; :mod:`robosuite_sa.study.record`); None: nothing is written.
         study: the study's name, recorded in that file.
-        arm_scale: the arm's speed as a share of its own (the wrapper's ``arm_scale``).
-        robot_speed: the robot's top speed per the person's full push
-            (``AssistConfig.robot_speed``).
-        inference_scale: the robot's evidence per full push (``beta k``) as a share of the
-            preset's.
+        arm: the arm and robot the participant steers (:class:`Arm`).
     """
 
     participant: int
@@ -83,9 +141,7 @@ class EpisodeSpec:
     preset: str = "paper"
     record_to: str | None = None
     study: str = ""
-    arm_scale: float = 1.0
-    robot_speed: float = 1.0
-    inference_scale: float = 1.0
+    arm: Arm = field(default_factory=Arm)
 
 
 @dataclass
@@ -138,21 +194,6 @@ def make_env(task: str, env_options: tuple[tuple[str, Any], ...], horizon: int) 
     return env
 
 
-def episode_config(spec: EpisodeSpec) -> AssistConfig:
-    """The assistance of ``spec``: its preset in its mode, on its arm: ``k`` scaled by the
-    arm's ``arm_scale`` and ``beta`` by ``inference_scale / arm_scale`` (``beta k``, the
-    evidence of one full push per step, is what the preset calibrates), the robot's top speed
-    ``robot_speed``; the preset as it is when all three are 1."""
-    if spec.arm_scale == 1.0 and spec.robot_speed == 1.0 and spec.inference_scale == 1.0:
-        return AssistConfig.preset(spec.preset, spec.mode)
-    base = AssistConfig.preset(spec.preset, spec.mode)
-    return base.replace(
-        k=base.k * spec.arm_scale,
-        beta=base.beta * spec.inference_scale / spec.arm_scale,
-        robot_speed=spec.robot_speed,
-    )
-
-
 def run_episode(spec: EpisodeSpec) -> tuple[dict[str, Any], EpisodeTrace]:
     """Run ``spec`` and return its CSV row and its trace.
 
@@ -162,8 +203,8 @@ def run_episode(spec: EpisodeSpec) -> tuple[dict[str, Any], EpisodeTrace]:
     """
     started = time.perf_counter()
     env = make_env(spec.task, spec.env_options, spec.horizon)
-    config = episode_config(spec)
-    wrapper = SharedAutonomyWrapper(env, config, arm_scale=spec.arm_scale)
+    config = spec.arm.config(spec.preset, spec.mode)
+    wrapper = SharedAutonomyWrapper(env, config, arm_scale=spec.arm.scale)
     env.reseed(spec.env_seed)
     wrapper.reset()  # here, not in the loop: the target and first position are read first
     operator = SimulatedOperator(
@@ -171,7 +212,7 @@ def run_episode(spec: EpisodeSpec) -> tuple[dict[str, Any], EpisodeTrace]:
         spec.params,
         np.random.default_rng(spec.operator_seed),
         assisted=config.assists,
-        arm_speed=PANDA_SPEED * spec.arm_scale,
+        arm_speed=spec.arm.speed,
     )
     trace = EpisodeTrace()
     target = str(getattr(env, "target", env.intended_goal))

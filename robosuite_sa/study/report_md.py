@@ -136,27 +136,24 @@ def _setup_lines(result: StudyResult) -> list[str]:
 
 def _arm_words(spec: Any) -> str:
     """What the arm was, when it was not robosuite's Panda at its own speed."""
-    scale, robot = getattr(spec, "arm_scale", 1.0), getattr(spec, "robot_speed", 1.0)
-    inference = getattr(spec, "inference_scale", 1.0)
-    if scale == 1.0 and robot == 1.0 and inference == 1.0:
+    arm = spec.arm
+    if arm == type(arm)():
         return ""
     return (
-        f" The arm ran at {scale:g} of its own speed ({0.256 * scale:.3f} m/s per unit of "
-        f"stick), the robot up to {robot:g} times a full push, its evidence per push "
-        f"{inference:g} of the preset's (`--arm`, docs/people.md)."
+        f" The arm ran at {arm.scale:g} of its own speed ({arm.speed:.3f} m/s per unit of "
+        f"stick), the robot up to {arm.robot_speed:g} times a full push, its evidence per push "
+        f"{arm.inference_scale:g} of the preset's (`--arm`, docs/people.md)."
     )
 
 
 def _population_words(spec: Any) -> str:
     """Where the participants came from, when not the default population."""
     from robosuite_sa.operators.participant_model import ParticipantDistribution
-
-    distribution = getattr(spec, "distribution", None)
-    if distribution is None or distribution == ParticipantDistribution():
-        return ""
     from robosuite_sa.operators.populations import population
 
-    named = "`people`" if distribution == population("people") else "a population file's"
+    if spec.distribution == ParticipantDistribution():
+        return ""
+    named = "`people`" if spec.distribution == population("people") else "a population file's"
     return f" Participants drawn from the {named} population (`--population`, docs/people.md)."
 
 

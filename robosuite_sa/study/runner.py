@@ -20,18 +20,19 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from robosuite_sa.assist.config import MODES
-from robosuite_sa.checks import check_number, check_seed
-from robosuite_sa.devices.sticks import PANDA_SPEED
+from robosuite_sa.checks import check_seed
 from robosuite_sa.errors import DiskFull, InvalidConfig, RobosuiteSAError, unknown_name
 from robosuite_sa.operators.participant_model import OperatorParams, ParticipantDistribution
 from robosuite_sa.study.executor import Executor, LocalExecutor, WorkerDied
-from robosuite_sa.study.participant_episode import EpisodeSpec, EpisodeTrace
+from robosuite_sa.study.participant_episode import ARMS, Arm, EpisodeSpec, EpisodeTrace
 
 if TYPE_CHECKING:
     from robosuite_sa.study.journal import StudyJournal
 
 __all__ = [
+    "ARMS",
     "STUDIES",
+    "Arm",
     "Condition",
     "StudyInterrupted",
     "StudyResult",
@@ -60,20 +61,6 @@ class Condition:
     env_options: tuple[tuple[str, Any], ...] = ()
 
 
-ARMS: dict[str, tuple[float, float, float]] = {
-    "sim": (1.0, 1.0, 1.0),
-    "paper": (0.1221, 3.321, 0.075),
-}
-"""Named arms, ``(arm_scale, robot_speed, inference_scale)`` (:class:`StudySpec`): ``sim``
-robosuite's Panda at its own speed, 0.256 m/s per unit of stick, the robot never faster than
-the person and inferring as the preset does; ``paper`` the paper's real robot as its Study 1
-logs show it (``../shared/people``, :func:`robosuite_sa.fit.people_sim.log_arm`): 0.031 m/s
-per unit of stick, the robot up to 3.3 times a full push, and its belief rising as the logged
-one did, with 0.075 of the preset's evidence per full push (measured by
-``python benchmarks/bench_people.py --logs ../shared/people/paper_study1``, whose summary line
-prints ``log_arm``'s three numbers)."""
-
-
 @dataclass(frozen=True, kw_only=True)
 class StudySpec:
     """A study: conditions, modes, participants and how they are drawn.
@@ -92,12 +79,7 @@ class StudySpec:
             from ``distribution`` as before (:func:`participant_params`).
         record_dir: write every episode in the collection format under this directory
             (``--record``; :mod:`robosuite_sa.study.record`); None: nothing is recorded.
-        arm_scale: the arm's speed as a share of robosuite's Panda at its own (1; the
-            wrapper's ``arm_scale``: 0.122 is the paper's real arm, docs/people.md).
-        robot_speed: the robot's top speed in units of the person's full push
-            (``AssistConfig.robot_speed``; 1).
-        inference_scale: the evidence one full push gives the robot per step (``beta k``)
-            as a share of the preset's (1).
+        arm: the arm and robot every participant steers (:class:`Arm`; :data:`ARMS`).
     """
 
     name: str
@@ -110,9 +92,7 @@ class StudySpec:
     distribution: ParticipantDistribution = field(default_factory=ParticipantDistribution)
     participants_fixed: tuple[tuple[tuple[str, float], ...], ...] = ()
     record_dir: str | None = None
-    arm_scale: float = 1.0
-    robot_speed: float = 1.0
-    inference_scale: float = 1.0
+    arm: Arm = field(default_factory=Arm)
 
     def __post_init__(self) -> None:
         for name in ("participants", "horizon"):
@@ -120,9 +100,6 @@ class StudySpec:
             if isinstance(value, bool) or not isinstance(value, int) or value < 1:
                 raise InvalidConfig(f"`{name}` must be an integer of at least 1, got {value!r}")
         check_seed(self.seed)
-        check_number("arm_scale", self.arm_scale, 0.0, 1.0, lo_open=True)
-        check_number("robot_speed", self.robot_speed, 0.0, 10.0, lo_open=True)
-        check_number("inference_scale", self.inference_scale, 0.0, 10.0, lo_open=True)
         if not self.conditions or not self.modes:
             raise InvalidConfig("a study needs at least one condition and one mode")
         for mode in self.modes:
@@ -186,7 +163,7 @@ def participant_params(spec: StudySpec, p: int) -> OperatorParams:
     and the slow radius its stability floor under the pinned delay and thumb lag).
     """
     rng = np.random.default_rng(participant_seed(spec.seed, p, 0))
-    speed = PANDA_SPEED * spec.arm_scale
+    speed = spec.arm.speed
     if not spec.participants_fixed:
         return spec.distribution.sample(rng, arm_speed=speed)
     pinned = {**dict(spec.distribution.fixed), **dict(spec.participants_fixed[p])}
@@ -298,9 +275,7 @@ def build_episodes(spec: StudySpec) -> list[EpisodeSpec]:
                     params=params,
                     horizon=spec.horizon,
                     preset=spec.preset,
-                    arm_scale=spec.arm_scale,
-                    robot_speed=spec.robot_speed,
-                    inference_scale=spec.inference_scale,
+                    arm=spec.arm,
                 )
             )
     return [_with_record(spec, ep) for ep in episodes] if spec.record_dir else episodes

@@ -3,7 +3,6 @@ arm with a robot faster than the person (``--arm paper``, docs/people.md)."""
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -17,8 +16,8 @@ from robosuite_sa.fit.people_sim import log_arm
 from robosuite_sa.operators import OperatorParams, SimulatedOperator
 from robosuite_sa.operators.participant_model import stable_slow_radius
 from robosuite_sa.scripts import study
-from robosuite_sa.study.participant_episode import episode_config, make_env
-from robosuite_sa.study.runner import ARMS, build_episodes, study_preset
+from robosuite_sa.study.participant_episode import make_env
+from robosuite_sa.study.runner import ARMS, Arm, build_episodes, study_preset
 from robosuite_sa.wrappers import SharedAutonomyWrapper
 
 from ..fit.test_logs import write_logs
@@ -41,16 +40,17 @@ def test_the_robot_is_limited_to_its_top_speed_and_at_one_as_ever() -> None:
 
 def test_the_paper_arm_scales_k_and_beta_together() -> None:
     """``beta k`` is what the preset calibrates: the evidence of one full push per step."""
-    spec = build_episodes(study_preset("study1", participants=1, arm_scale=0.1221))[1]
-    config = episode_config(dataclasses.replace(spec, robot_speed=3.3))
+    spec = build_episodes(study_preset("study1", participants=1, arm=Arm(0.1221)))[1]
+    assert spec.arm == Arm(0.1221)  # every episode runs on the study's arm
+    config = Arm(0.1221, robot_speed=3.3).config(spec.preset, spec.mode)
     base = AssistConfig.paper(spec.mode)
     assert config.k == pytest.approx(base.k * 0.1221) and config.robot_speed == 3.3
     assert config.beta * config.k == pytest.approx(base.beta * base.k)  # one push's evidence
-    slow = episode_config(dataclasses.replace(spec, inference_scale=0.075))
+    slow = Arm(0.1221, inference_scale=0.075).config(spec.preset, spec.mode)
     assert slow.beta * slow.k == pytest.approx(0.075 * base.beta * base.k)
-    assert episode_config(dataclasses.replace(spec, arm_scale=1.0)) == base
-    with pytest.raises(InvalidConfig, match="arm_scale"):
-        study_preset("study1", arm_scale=1.5)
+    assert Arm().config(spec.preset, spec.mode) == base
+    with pytest.raises(InvalidConfig, match=r"`Arm\.scale`"):
+        study_preset("study1", arm=Arm(1.5))
 
 
 def test_a_slower_arm_lets_a_person_keep_a_higher_gain() -> None:
@@ -86,18 +86,18 @@ def test_a_full_push_moves_the_slowed_arm_at_the_paper_arms_speed() -> None:
 
 def test_the_arm_of_a_log_is_its_speed_and_its_robots_top_speed(tmp_path: Path) -> None:
     logs, _ = read_log_directory(write_logs(tmp_path / "logs"))
-    scale, robot, inference = log_arm(logs)  # 0.03125 m/s per unit, the robot at 0.08 m/s
-    assert scale == pytest.approx(0.03125 / PANDA_SPEED, abs=1e-4)
-    assert robot == pytest.approx(0.08 / 0.03125, rel=0.01)
-    assert 0.01 <= inference <= 3.0
+    arm = log_arm(logs)  # 0.03125 m/s per unit of stick, the robot at 0.08 m/s
+    assert arm.scale == pytest.approx(0.03125 / PANDA_SPEED, abs=1e-4)
+    assert arm.robot_speed == pytest.approx(0.08 / 0.03125, rel=0.01)
+    assert 0.01 <= arm.inference_scale <= 3.0
 
 
 def test_the_study_command_takes_the_arm_and_records_it(tmp_path: Path, capsys) -> None:
     args = study.parse_args(["study1", "--arm", "paper", "--out", str(tmp_path / "o")])
     spec = args.specs[0]
-    assert (spec.arm_scale, spec.robot_speed, spec.inference_scale) == ARMS["paper"]
+    assert spec.arm == ARMS["paper"] == Arm(0.1221, 3.321, 0.075)
     assert args.run["arm"] == "paper"
-    assert study.parse_args(["study2", "--out", str(tmp_path / "p")]).specs[0].arm_scale == 1.0
+    assert study.parse_args(["study2", "--out", str(tmp_path / "p")]).specs[0].arm == Arm()
     with pytest.raises(SystemExit):
         study.parse_args(["study1", "--arm", "turbo", "--out", str(tmp_path / "q")])
     assert "unknown arm 'turbo'" in capsys.readouterr().err.lower()

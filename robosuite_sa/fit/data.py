@@ -174,6 +174,12 @@ class EpisodeData:
         """Whether the interface showed the belief (``communication``, ``aligned``)."""
         return self.mode in INTERFACE_MODES
 
+    def own_goals(self) -> FloatArray:
+        """``(T, 3)`` where the operator's own goal is at each step (NaN where not known)."""
+        pos = self.goals[np.arange(self.steps), np.maximum(self.own, 0)]
+        pos[self.own < 0] = np.nan
+        return pos
+
     def active_steps(self) -> NDArray[np.bool_]:
         """``(T,)`` :attr:`active`, or every step where it is None."""
         return np.ones(self.steps, dtype=bool) if self.active is None else self.active

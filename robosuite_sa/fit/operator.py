@@ -300,13 +300,6 @@ def _low_near(eef: FloatArray, goal: FloatArray) -> NDArray[np.bool_]:
     return (SAFE_XY_LOW < xy) & (xy < SAFE_XY_HIGH) & (eef[:, 2] < goal[:, 2] + SAFE_HEIGHT)
 
 
-def _own_goal(e: EpisodeData) -> FloatArray:
-    idx = np.maximum(e.own, 0)
-    pos = e.goals[np.arange(e.steps), idx]
-    pos[e.own < 0] = np.nan
-    return pos
-
-
 def _stalled(e: EpisodeData, goal: FloatArray, d: int, w: int) -> NDArray[np.bool_]:
     """Per step, the operator model's stall test
     (:func:`~robosuite_sa.operators.participant_model.stalled`) on what it saw ``d`` steps ago: the
@@ -330,7 +323,7 @@ def _lagged(episodes: Sequence[EpisodeData], d: int, steady: float, window: int 
     parts: dict[str, list[Any]] = {k: [] for k in _Lagged.__dataclass_fields__}
     for e in episodes:
         own, top, lead = e.shown_own()
-        goal = _own_goal(e)
+        goal = e.own_goals()
         dist = np.linalg.norm(goal - e.eef, axis=1)
         low = _low_near(e.eef, goal) & (e.phase == "reach_item")
         n = e.steps
@@ -515,7 +508,7 @@ def _motion_features(
     for e in episodes:
         n = e.steps
         dt = 1.0 / e.control_freq
-        goal = _own_goal(e)
+        goal = e.own_goals()
         t = np.arange(n)
         seen, past = t - d, t - d - w
         ok = past >= 0
@@ -657,8 +650,8 @@ def _nearest_push(episodes: Sequence[EpisodeData]) -> float:
         known = e.own >= 0
         pushing = known & (np.abs(e.human[:, :3]).max(axis=1) > 0.0)
         if pushing.any():
-            goal = e.goals[np.arange(e.steps), np.maximum(e.own, 0)]
-            out = min(out, float(np.linalg.norm(goal - e.eef, axis=1)[pushing].min()))
+            distance = np.linalg.norm(e.own_goals() - e.eef, axis=1)
+            out = min(out, float(distance[pushing].min()))
     return out
 
 

@@ -84,8 +84,7 @@ def fit_rim_pushes(episodes: Sequence[EpisodeData], logs: Sequence[Any] = ()) ->
         dots.append(np.einsum("ij,ij->i", v[1:][both], v[:-1][both]))
         own = e.own >= 0
         if own.any():
-            goal = e.goals[np.arange(e.steps), np.maximum(e.own, 0)]
-            close = own & (np.linalg.norm(goal - e.eef, axis=1) < NEAR_GOAL)
+            close = own & (np.linalg.norm(e.own_goals() - e.eef, axis=1) < NEAR_GOAL)
             near.append(size[pushing & close])
     every = np.concatenate(sizes) if sizes else np.zeros(0)
     out: dict[str, float] = {"pushes": float(every.size)}

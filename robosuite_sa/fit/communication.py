@@ -263,11 +263,11 @@ def plot_communication_effect(effect: CommunicationEffect, path: Path) -> Path:
                 handles, labels = h, lab
     fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, frameon=False)
     fig.suptitle(
-        f"What operators do given the belief shown ({len(effect.participants)} participants; "
+        f"What operators do given the belief shown\n({len(effect.participants)} participants; "
         "bands: 95 % bootstrap over participants)",
         fontsize=9,
     )
-    fig.tight_layout(rect=(0, 0.04, 1, 0.95))
+    fig.tight_layout(rect=(0, 0.04, 1, 0.93))
     fig.savefig(path)
     plt.close(fig)
     return Path(path)

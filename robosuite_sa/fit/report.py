@@ -34,9 +34,25 @@ def _pyplot() -> Any:
     return plt
 
 
+def _bar_ends(b: Any) -> tuple[float, float]:
+    """The ends of a fit's interval bar: an open end drawn to a factor 100 from the estimate."""
+    lo = b.beta_low if b.beta_low > 0 else b.beta / 100.0
+    hi = b.beta_high if math.isfinite(b.beta_high) else b.beta * 100.0
+    return lo, hi
+
+
 def plot_beta(fits: Sequence[ModelFit], path: Path) -> Path:
-    """``beta`` per participant (and pooled) and mode under both models, 95 % profile
+    """``beta`` per participant (and pooled) and mode under every model, 95 % profile
     intervals as bars (on a log scale where the values span more than a factor 4)."""
+    plt = _pyplot()
+    fig = beta_figure(fits)
+    fig.savefig(path)
+    plt.close(fig)
+    return Path(path)
+
+
+def beta_figure(fits: Sequence[ModelFit]) -> Any:
+    """The figure of :func:`plot_beta` (a matplotlib ``Figure``), not yet saved."""
     plt = _pyplot()
     modes = [m for m in MODES if any(f.mode == m for f in fits)]
     people = list(dict.fromkeys(f.participant for f in fits))
@@ -59,6 +75,9 @@ def plot_beta(fits: Sequence[ModelFit], path: Path) -> Path:
         if math.isfinite(x) and x > 0
     ]
     wide = bool(shown) and max(shown) / min(shown) > 4.0  # log scale only where it helps
+    ends = [x for f in fits for b in f.fits.values() for x in _bar_ends(b) if x > 0]
+    # 1-2-5 ticks; over nine decades or more matplotlib's LogLocator gives none with them
+    subs = (1.0, 2.0, 5.0) if ends and max(ends) / min(ends) < 1e8 else (1.0,)
 
     for ax, mode in zip(axes[0], modes, strict=True):
         for k, name in enumerate(_MODEL_STYLE):
@@ -71,13 +90,11 @@ def plot_beta(fits: Sequence[ModelFit], path: Path) -> Path:
                 if b is None:
                     continue
                 y = i + (k - 1.0) * 0.25
-                lo = b.beta_low if b.beta_low > 0 else b.beta / 100.0
-                hi = b.beta_high if math.isfinite(b.beta_high) else b.beta * 100.0
-                ax.plot([lo, hi], [y, y], color=color, lw=1.2)
+                ax.plot(_bar_ends(b), [y, y], color=color, lw=1.2)
                 ax.plot([b.beta], [y], marker, color=color, ms=4, label=label if i == 0 else None)
         if wide:
             ax.set_xscale("log")
-            ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+            ax.xaxis.set_major_locator(LogLocator(subs=subs))
             ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
             ax.xaxis.set_minor_formatter(NullFormatter())  # log minor labels overlap
         ax.set_title(mode, fontsize=9)
@@ -90,9 +107,7 @@ def plot_beta(fits: Sequence[ModelFit], path: Path) -> Path:
     fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7, frameon=False)
     fig.suptitle("β by maximum likelihood, 95 % profile-likelihood intervals", fontsize=9)
     fig.tight_layout(rect=(0, 0.08, 1, 1))
-    fig.savefig(path)
-    plt.close(fig)
-    return Path(path)
+    return fig
 
 
 def plot_held_out(hypothesis: dict[str, Any], path: Path) -> Path:
@@ -116,7 +131,11 @@ def plot_held_out(hypothesis: dict[str, Any], path: Path) -> Path:
     )
     ax.set_xlim(-0.4, 1.4)
     ax.set_ylabel("held-out LL, b(θ)|u| − |u| (nats/step)", fontsize=8)
-    ax.set_title(f"{len(rows)} participants (red: mean)", fontsize=9)
+    drawn = sum(
+        any(r.get(k) is not None and math.isfinite(r[k]) for k in ("d_with", "d_without"))
+        for r in rows
+    )
+    ax.set_title(f"{drawn} participants with held-out episodes (red: mean)", fontsize=9)
     ax.grid(alpha=0.3, axis="y")
     fig.tight_layout()
     fig.savefig(path)

@@ -279,3 +279,31 @@ def test_a_row_a_population_cannot_give_is_not_compared() -> None:
     rows = comparison_rows(real, {"a": real, "b": unseen})
     other = next(r for r in rows if r["metric"] == "p_let_go_other")
     assert math.isnan(other["b"]) and not other["compared"] and "closest" not in other
+
+
+def test_the_beta_figure_numbers_its_axis_over_many_decades() -> None:
+    """The paper's logs give β from 0.1 to 10000 with open intervals (drawn to a factor 100):
+    eleven decades, over which matplotlib's 1-2-5 log ticks vanish. The axis still shows
+    numbers, and the rows name the participants."""
+    import matplotlib.pyplot as plt
+
+    from robosuite_sa.fit.beta import BetaFit
+    from robosuite_sa.fit.human_model import ModelFit
+    from robosuite_sa.fit.report import beta_figure
+
+    def fit(beta: float, low: float, high: float) -> BetaFit:
+        return BetaFit("effort", beta, low, high, -5.0, 0.3, -10.0, 100, 30, 2)
+
+    fits = [
+        ModelFit("p06", "learning", {"effort": fit(10000.0, 7000.0, math.inf)}),
+        ModelFit("p07", "learning", {"effort": fit(1500.0, 1260.0, 1750.0)}),
+        ModelFit("p06", "communication", {"effort": fit(0.1, 0.0, 143.0)}),
+        ModelFit("p07", "communication", {"effort": fit(1400.0, 1170.0, 1670.0)}),
+    ]
+    fig = beta_figure(fits)
+    fig.canvas.draw()
+    for ax in fig.axes:
+        labels = [t.get_text() for t in ax.get_xticklabels() if t.get_text()]
+        assert len(labels) >= 3, labels
+    assert [t.get_text() for t in fig.axes[0].get_yticklabels()] == ["p06", "p07"]
+    plt.close(fig)

@@ -70,6 +70,7 @@ __all__ = [
     "BehaviourTrace",
     "active_window",
     "behaviour_rows",
+    "comparison_figure",
     "comparison_rows",
     "episode_metrics",
     "from_log",
@@ -209,7 +210,7 @@ def from_simulated(
 def _count_every(trace: BehaviourTrace, period: float) -> int:
     """Samples with any input, the stick read every ``period`` s (``study.metrics``'s rule:
     sample ``j`` at ``j x period`` reads the sample then held)."""
-    pressed = np.abs(trace.stick).max(axis=1) > 0.0 if len(trace.stick) else np.zeros(0, bool)
+    pressed = _pushing(trace.stick)
     n = math.floor(len(pressed) * trace.period_s / period + 1e-9)
     idx = np.minimum(
         np.floor(np.arange(n) * period / trace.period_s + 1e-9).astype(int), len(pressed) - 1
@@ -221,7 +222,7 @@ def active_window(stick: FloatArray, eef: FloatArray) -> tuple[int, int] | None:
     """``(first input, first arrival)`` sample indices: the first sample with any stick axis off
     zero, and the first after it within :data:`ARRIVAL_RADIUS` of the last position (the last
     sample if none); None without an input before the arrival."""
-    pushing = np.abs(stick).max(axis=1) > 0.0 if len(stick) else np.zeros(0, dtype=bool)
+    pushing = _pushing(stick)
     if not pushing.any():
         return None
     first = int(np.argmax(pushing))
@@ -248,7 +249,7 @@ def episode_metrics(trace: BehaviourTrace) -> dict[str, float]:
     out["inputs_native"] = float(_count_every(trace, trace.period_s))
     out["input_distance_m"] = counted * PAPER_SAMPLE_PERIOD_S * trace.speed_per_unit
     size = np.linalg.norm(trace.stick, axis=1)
-    pushing = np.abs(trace.stick).max(axis=1) > 0.0
+    pushing = _pushing(trace.stick)
     out["push_n"] = float(pushing.sum())
     out["push_size_sum"] = float(np.minimum(size[pushing], 1.0).sum())
     out["push_norm_sum"] = float(size[pushing].sum())
@@ -382,12 +383,18 @@ def comparison_rows(
 def push_size_histogram(
     traces: Sequence[BehaviourTrace], bins: FloatArray | None = None
 ) -> tuple[FloatArray, FloatArray]:
-    """``(edges, shares)``: the distribution of ``|stick|`` over the pushing samples."""
-    edges = np.linspace(0.0, 1.75, 36) if bins is None else np.asarray(bins, dtype=float)
-    sizes = [np.linalg.norm(t.stick[np.abs(t.stick).max(axis=1) > 0.0], axis=1) for t in traces]
+    """``(edges, shares)``: the distribution of ``min(|stick|, 1)`` (``push_size``'s) over the
+    pushing samples; 20 bins over [0, 1] by default."""
+    edges = np.linspace(0.0, 1.0 + 1e-9, 21) if bins is None else np.asarray(bins, dtype=float)
+    sizes = [np.minimum(np.linalg.norm(t.stick[_pushing(t.stick)], axis=1), 1.0) for t in traces]
     values = np.concatenate(sizes) if sizes else np.zeros(0)
     counts, _ = np.histogram(np.clip(values, edges[0], edges[-1] - 1e-9), bins=edges)
     return edges, counts / max(counts.sum(), 1)
+
+
+def _pushing(stick: FloatArray) -> NDArray[np.bool_]:
+    """``(N,)`` the samples with any stick axis off zero."""
+    return np.abs(stick).max(axis=1) > 0.0 if len(stick) else np.zeros(0, dtype=bool)
 
 
 #: The compared rows the figure draws, in its order (label, metric).
@@ -406,9 +413,21 @@ def plot_comparison(
     populations: dict[str, Sequence[BehaviourTrace]],
     path: Any,
 ) -> Any:
-    """docs/people.md's figure: left, the histogram of ``min(|stick|, 1)`` over pushing samples
-    (real and each population); right, the compared metrics per condition, real beside each
-    population (bars), and the ratio of inputs with the interface over without."""
+    """docs/people.md's figure (:func:`comparison_figure`), saved to ``path``."""
+    import matplotlib.pyplot as plt
+
+    fig = comparison_figure(real, populations)
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def comparison_figure(
+    real: Sequence[BehaviourTrace], populations: dict[str, Sequence[BehaviourTrace]]
+) -> Any:
+    """Left, the histogram of ``min(|stick|, 1)`` over pushing samples (real and each
+    population, :func:`push_size_histogram`); right, the metrics of :data:`FIGURE_ROWS` per
+    condition, real beside each population (bars). A matplotlib ``Figure``, not yet saved."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -418,16 +437,9 @@ def plot_comparison(
     fig, (left, right) = plt.subplots(
         1, 2, figsize=(12.5, 4.8), dpi=110, gridspec_kw={"width_ratios": [1, 2.2]}
     )
-    edges = np.linspace(0.0, 1.0 + 1e-9, 21)
     sources = {"real": real, **populations}
     for name, traces in sources.items():
-        capped = [
-            np.minimum(np.linalg.norm(t.stick[np.abs(t.stick).max(axis=1) > 0.0], axis=1), 1.0)
-            for t in traces
-        ]
-        values = np.concatenate(capped) if capped else np.zeros(0)
-        counts, _ = np.histogram(values, bins=edges)
-        share = counts / max(counts.sum(), 1)
+        edges, share = push_size_histogram(traces)
         left.step(edges[:-1], share, where="post", color=colours.get(name), label=name, lw=1.8)
     left.set_xlabel("push size min(|stick|, 1), pushing samples")
     left.set_ylabel("share of pushing samples")
@@ -449,9 +461,7 @@ def plot_comparison(
     right.set_title("Behaviours, real beside simulated (same definitions, docs/people.md)")
     right.axhline(1.0, color="#999999", lw=0.6)
     fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return fig
 
 
 def push_aim(logs: Sequence[Any]) -> dict[str, float]:
@@ -474,7 +484,7 @@ def push_aim(logs: Sequence[Any]) -> dict[str, float]:
     for log in logs:
         if log.own < 0:
             continue
-        push = np.abs(np.asarray(log.stick)).max(axis=1) > 0.0
+        push = _pushing(np.asarray(log.stick))
         v = np.asarray(log.human_velocity)[push]
         to = (log.goals[log.own] - np.asarray(log.eef))[push]
         nv, nt = np.linalg.norm(v, axis=1), np.linalg.norm(to, axis=1)

@@ -307,3 +307,38 @@ def test_the_beta_figure_numbers_its_axis_over_many_decades() -> None:
         assert len(labels) >= 3, labels
     assert [t.get_text() for t in fig.axes[0].get_yticklabels()] == ["p06", "p07"]
     plt.close(fig)
+
+
+def test_the_comparison_figure_draws_the_behaviours_it_names() -> None:
+    """The bars are behaviour_rows' values (real, then each population, per condition) and the
+    histogram is push_size_histogram's: a full push and a half push, side by side."""
+    import matplotlib.pyplot as plt
+
+    from robosuite_sa.fit.people import FIGURE_ROWS, comparison_figure, push_size_histogram
+
+    stick = np.zeros((40, 3))
+    stick[5:35, 0] = 1.0
+    eef = np.zeros((40, 3))
+    eef[:, 0] = np.linspace(0, 1, 40)
+    half = stick.copy()
+    half[5:35, 0] = 0.5
+    real, sim = [_trace(stick, eef, np.ones(40))], [_trace(half, eef, np.ones(40))]
+    fig = comparison_figure(real, {"fitted": sim})
+    left, right = fig.axes
+    heights = [b.get_height() for b in right.patches]
+    expected = []
+    for _, metric in FIGURE_ROWS:  # the trace is "without_interface": only those bars
+        for traces in (real, sim):
+            value = behaviour_rows(traces).get((metric, "without_interface"), math.nan)
+            if math.isfinite(value):
+                expected.append(value)
+    assert heights == pytest.approx(expected)
+    assert 1.0 in heights and 0.0 in heights  # the real push at the rim, the simulated not
+    (line_real, line_sim) = left.get_lines()
+    np.testing.assert_allclose(line_real.get_ydata(), push_size_histogram(real)[1])
+    edges = push_size_histogram(sim)[0]
+    assert line_real.get_ydata()[-1] == 1.0  # every real push in the last bin, the rim
+    assert (
+        edges[np.argmax(line_sim.get_ydata())] <= 0.5 < edges[np.argmax(line_sim.get_ydata()) + 1]
+    )
+    plt.close(fig)

@@ -23,7 +23,7 @@ __all__ = [
 Mode = Literal["teleop", "learning", "communication", "aligned"]
 Normalizer = Literal["exact", "none"]
 Target = Literal["expected", "argmax"]
-AlignedModel = Literal["release", "paper"]
+AlignedModel = Literal["release", "away", "paper"]
 
 MODES: tuple[str, ...] = ("teleop", "learning", "communication", "aligned")
 """The paper's conditions plus plain teleoperation (docs/design.md, Modes)."""
@@ -31,7 +31,7 @@ INTERFACE_MODES: frozenset[str] = frozenset({"communication", "aligned"})
 """The modes in which the operator sees the belief (overlay and in-scene markers)."""
 NORMALIZERS: tuple[str, ...] = ("exact", "none")
 TARGETS: tuple[str, ...] = ("expected", "argmax")
-ALIGNED_MODELS: tuple[str, ...] = ("release", "paper")
+ALIGNED_MODELS: tuple[str, ...] = ("release", "away", "paper")
 PRESETS: tuple[str, ...] = ("paper", "reference")
 
 #: Metres per unit of OSC_POSE position action per control step, measured on robosuite 1.5.2's
@@ -86,9 +86,13 @@ class AssistConfig:
     aligned_model: AlignedModel = "release"
     """`aligned` only (docs/design.md). `release`: the belief-weighted effort is read where it
     says something: letting go confirms the goal the robot shows (the normaliser of the
-    belief-weighted cost), and a push counts against a goal only for its part that points away
-    from it, weighted by the belief shown in that goal; a push along with a goal never lowers
-    it and a steady push toward another goal always wins (no lock-in). `paper`: the paper's
+    belief-weighted cost), and a push counts against a goal for its part that another goal
+    explains better, measured against how far apart the two goals are and weighted by the
+    belief shown in it (a rebuttal: pushing at the fork while the spoon is shown); the goal
+    that explains a push best never loses by it and a steady push toward another goal always
+    wins (no lock-in). `away`: the same, but a push counts against a goal only for its part
+    that points away from it (the reading before issue 33: between goals less than 90 degrees
+    apart a push straight at one never rebuts the other). `paper`: the paper's
     cost ``b |u|`` with its per-goal normaliser for every input, taken literally (a push
     toward the leader then counts against it, and a weak push toward another goal can count
     for a 0.99 leader, which then never loses)."""

@@ -61,9 +61,10 @@ class SharedAutonomy:
     2. updates the belief from what the step tells (docs/design.md, "What a step tells the
        robot"). A push (``|a_H| >= input_threshold``) is read by the paper's cost with effort
        weight 1, plus in `aligned` the belief shown in each goal times the part of the push
-       that points away from it (:func:`~robosuite_sa.assist.model.push_log_likelihood`): a
-       push along with a goal never lowers it, a push against the goal the robot shows is a
-       rebuttal. Letting go (``|a_H|`` below the threshold) is read by the normaliser of the
+       that another goal explains better (:func:`~robosuite_sa.assist.model.push_log_likelihood`):
+       a push that a goal explains best never lowers it, a push toward another goal than the
+       one the robot shows is a rebuttal of it, as strong between close goals as between far
+       ones. Letting go (``|a_H|`` below the threshold) is read by the normaliser of the
        belief-weighted cost in `aligned` (it confirms the goal the robot shows) and changes
        nothing in the other modes, where the belief is not shown
        (:func:`~robosuite_sa.assist.model.release_log_likelihood`). ``normalizer="none"``
@@ -98,6 +99,7 @@ class SharedAutonomy:
         self._normalize = self.config.normalizer == "exact"
         self._aligned = self.config.effort_weighted_by_belief
         self._literal = self._aligned and self.config.aligned_model == "paper"
+        self._away_only = self.config.aligned_model == "away"
         self._engaged = False  # the operator has given an input in this phase
         self._alpha = self._start_alpha()
         self._schedule_alpha = self.config.alpha_start
@@ -236,7 +238,9 @@ class SharedAutonomy:
         else:
             u = (a_h / norm if norm > 1.0 else a_h) * cfg.k
             rebut = belief if self._aligned else 0.0
-            log_lik = model.push_log_likelihood(offsets, u, rebut, cfg.beta)
+            log_lik = model.push_log_likelihood(
+                offsets, u, rebut, cfg.beta, away_only=self._away_only
+            )
         return model.update_belief(belief, log_lik, cfg.max_belief)
 
     def _next_alpha(self, human_norm: float, opposed: bool) -> float:

@@ -8,7 +8,7 @@ the displacement it asks for in one control step (m), ``U = k`` the largest such
 What :class:`~robosuite_sa.assist.SharedAutonomy` reads from one step (docs/design.md, "What a
 step tells the robot"): a push (``|a_H|`` at least the input threshold) by
 :func:`push_log_likelihood`, the paper's cost with ``w = 1`` plus, in the aligned mode, the
-belief-weighted :func:`rebuttal` (the part of the push that points away from a goal); letting go
+belief-weighted :func:`rebuttal` (the part of the push that another goal explains better); letting go
 by :func:`release_log_likelihood`, which is informative only where the effort weight is the
 belief. :func:`log_likelihood` with the per-goal :func:`log_normalizer` is the paper's
 likelihood taken literally (``aligned_model="paper"``).
@@ -25,6 +25,8 @@ from numpy.typing import NDArray
 
 __all__ = [
     "BELIEF_FLOOR",
+    "REBUTTAL_MIN_ANGLE_DEG",
+    "REBUTTAL_MIN_SEPARATION",
     "GoalOffsets",
     "blend",
     "clip_belief",
@@ -39,6 +41,7 @@ __all__ = [
     "opposes",
     "push_log_likelihood",
     "rebuttal",
+    "rebuttal_away",
     "release_log_likelihood",
     "robot_action",
     "two_panel_nodes",
@@ -296,11 +299,60 @@ def log_normalizer_far(effort_weight: FloatArray, beta: float, radius: float) ->
     return math.log(2.0 * math.pi / beta) + log_sum
 
 
+#: Below this angle between two goals (seen from the arm) a push straight at one rebuts the
+#: other only in proportion: ``1 - cos`` of it is the smallest separation :func:`rebuttal`
+#: divides by, so that goals in line with the arm are not told apart by rounding.
+REBUTTAL_MIN_ANGLE_DEG = 5.0
+#: ``1 - cos`` of :data:`REBUTTAL_MIN_ANGLE_DEG`.
+REBUTTAL_MIN_SEPARATION = 1.0 - math.cos(math.radians(REBUTTAL_MIN_ANGLE_DEG))
+
+
 def rebuttal(offsets: GoalOffsets, u: FloatArray) -> FloatArray:
+    """How much of the push ``u`` rebuts each goal (m): ``|u|`` times its rebuttal share.
+
+    With ``p_i = d(s, theta_i) - d(s + u, theta_i)`` the progress the push makes toward goal
+    ``i`` (the paper's cost is ``-p_i + |u|``), another goal ``j`` explains the push better
+    than ``i`` when ``p_j > p_i``; how decisively is measured against the goals' separation,
+    ``S_ij = |u| max(1 - cos phi_ij, 1 - cos 5 deg)`` (``phi_ij`` the angle between them seen
+    from ``s``), the advantage of ``j`` over ``i`` of a push straight at ``j`` far from both.
+    The share is ``max_j clip((p_j - p_i) / S_ij, 0, 1)``: 0 for the goal that explains the
+    push best (and for a goal at ``s`` itself, which no push points at), 1 for a goal that a
+    push straight at another goal, or straight away from it, leaves behind. Goals 10 degrees
+    apart are told apart as decisively as goals 90 degrees apart: a person aims at an object,
+    not at a difference of distances (docs/design.md, "What a step tells the robot").
+
+    Args:
+        offsets: the goals seen from ``s`` (:func:`goal_offsets`).
+        u: ``(3,)`` displacement asked for in one step (m).
+
+    Returns:
+        ``(G,)`` lengths in metres, each in ``[0, |u|]``.
+    """
+    diff, distance = offsets
+    size = math.sqrt(float(np.dot(u, u)))
+    out = np.zeros_like(distance)
+    if len(distance) < 2 or size == 0.0:
+        return out
+    d_next = np.sqrt(np.maximum(distance * distance - 2.0 * (diff @ u) + size * size, 0.0))
+    progress = distance - d_next
+    here = distance > 1e-12
+    dirs = np.zeros_like(diff)
+    np.divide(diff, distance[:, None], out=dirs, where=here[:, None])
+    separation = np.maximum(1.0 - dirs @ dirs.T, REBUTTAL_MIN_SEPARATION)
+    advantage = (progress[None, :] - progress[:, None]) / (size * separation)
+    np.fill_diagonal(advantage, 0.0)
+    share = np.clip(advantage.max(axis=1), 0.0, 1.0)
+    share[~here] = 0.0
+    return size * share
+
+
+def rebuttal_away(offsets: GoalOffsets, u: FloatArray) -> FloatArray:
     """How far the push ``u`` points away from each goal (m): ``max(0, -u . (theta_i - s) / D_i)``.
 
-    Zero for a push with any component toward the goal, ``|u|`` for a push straight away from
-    it; zero for a goal at ``s`` itself (no direction to push away from).
+    The rebuttal of ``aligned_model="away"`` (the reading before :func:`rebuttal`): zero for a
+    push with any component toward the goal, so that between goals closer than 90 degrees a
+    push straight at one never rebuts the other; ``|u|`` for a push straight away from it;
+    zero for a goal at ``s`` itself (no direction to push away from).
 
     Args:
         offsets: the goals seen from ``s`` (:func:`goal_offsets`).
@@ -317,7 +369,12 @@ def rebuttal(offsets: GoalOffsets, u: FloatArray) -> FloatArray:
 
 
 def push_log_likelihood(
-    offsets: GoalOffsets, u: FloatArray, rebuttal_weight: FloatArray | float, beta: float
+    offsets: GoalOffsets,
+    u: FloatArray,
+    rebuttal_weight: FloatArray | float,
+    beta: float,
+    *,
+    away_only: bool = False,
 ) -> FloatArray:
     """``log P(u | s, theta_i)`` of a push, up to a constant shared by every goal.
 
@@ -325,24 +382,29 @@ def push_log_likelihood(
 
     The paper's cost with the effort weight 1 (the model of `learning` and `communication`),
     plus, in `aligned` (``r_i = b(theta_i)``), the belief shown in a goal times the part of the
-    push that points away from it (:func:`rebuttal`): pushing against a goal the robot shows
-    counts against it the more, the more the robot believes in it, and a push with any
-    component toward a goal never costs that goal anything beyond the paper's baseline. The
-    normaliser of this cost over the ball, taken far from the goals as in
-    :func:`log_normalizer_far`, is the same for every goal, so it cancels.
+    push that another goal explains better (:func:`rebuttal`; with ``away_only`` the part that
+    points away from it, :func:`rebuttal_away`): a push that a goal the robot shows explains
+    worse than another counts against it the more, the more the robot believes in it, and the
+    goal that explains a push best never pays anything beyond the paper's baseline, so no such
+    push lowers it. The robot reads pushes by this cost alone: the normaliser of the
+    belief-weighted rebuttal over the ball (which the human model's fit computes,
+    :mod:`robosuite_sa.fit.likelihood`) would favour the shown leader on every push, whichever
+    way it points, the literal model's lock-in (docs/design.md).
 
     Args:
         offsets: the goals seen from ``s`` (:func:`goal_offsets`).
         u: ``(3,)`` displacement asked for in one step (m).
         rebuttal_weight: ``r_i``, a scalar or ``(G,)`` (0: the baseline model).
         beta: rationality, > 0.
+        away_only: read the rebuttal as the part pointing away (``aligned_model="away"``).
 
     Returns:
         ``(G,)`` log-likelihoods (up to one constant).
     """
     q = cost(offsets, u, 1.0)
     if np.any(rebuttal_weight):
-        q = q + rebuttal_weight * rebuttal(offsets, u)
+        part = rebuttal_away(offsets, u) if away_only else rebuttal(offsets, u)
+        q = q + rebuttal_weight * part
     return -beta * q
 
 

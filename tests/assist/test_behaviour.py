@@ -68,9 +68,13 @@ def test_letting_go_is_uninformative_without_the_normaliser() -> None:
     np.testing.assert_allclose(sa.belief, [0.6, 0.4], atol=1e-9)
 
 
-def steps_until_b_exceeds_half(mode: str, normalizer: str, right: np.ndarray) -> int:
+def steps_until_b_exceeds_half(
+    mode: str, normalizer: str, right: np.ndarray, aligned_model: str = "release"
+) -> int:
     """Steps of a full push toward ``right`` until it leads, from b = 0.8 on A."""
-    sa = SharedAutonomy(AssistConfig.paper(mode, normalizer=normalizer))
+    sa = SharedAutonomy(
+        AssistConfig.paper(mode, normalizer=normalizer, aligned_model=aligned_model)
+    )
     sa.reset(GoalSet(["A", "right"], [A, right]), [0.8, 0.2])
     s = START.copy()
     for step in range(1, 500):
@@ -96,12 +100,16 @@ def test_a_push_away_from_the_leader_is_heard_sooner_in_aligned_mode(normalizer)
 
 
 @pytest.mark.parametrize("normalizer", ["exact", "none"])
-def test_a_push_that_still_points_toward_the_leader_is_heard_as_in_learning(normalizer) -> None:
-    # B is 28 degrees from A: a push toward B has a component toward A, so it rebuts nothing
-    # (it is no evidence against A beyond the paper's baseline), and it is never heard later.
+def test_a_push_toward_a_goal_near_the_leader_is_a_rebuttal_in_aligned_mode(normalizer) -> None:
+    # B is 28 degrees from A: a push toward B still has a component toward A, but B explains
+    # it better, so with A shown at 0.8 it is a rebuttal of A (issue 33), heard in at most
+    # half the steps learning needs; read as before issue 33 (only the part pointing away
+    # from A), it rebutted nothing and was heard as in learning.
     aligned = steps_until_b_exceeds_half("aligned", normalizer, B)
     learning = steps_until_b_exceeds_half("learning", normalizer, B)
-    assert aligned == learning, (aligned, learning)
+    away = steps_until_b_exceeds_half("aligned", normalizer, B, aligned_model="away")
+    assert 2 * aligned <= learning, (aligned, learning)
+    assert away == learning, (away, learning)
 
 
 def engage(sa: SharedAutonomy) -> None:

@@ -1,6 +1,7 @@
 """What one step tells the robot (docs/design.md, "What a step tells the robot").
 
-Issue 18: no push along with a goal ever lowers that goal's belief, in any mode. Issue 25:
+Issue 18: no push along with a goal ever lowers that goal's belief, in any mode; issue 33: no
+push lowers the goal that explains it best, whatever the geometry. Issue 25:
 letting go changes nothing where the belief is not shown and read (`teleop`, `learning`,
 `communication`) and raises the displayed leader in `aligned`; and the robot waits for the
 operator's first input before it assists.
@@ -77,6 +78,42 @@ def test_a_push_along_with_a_goal_never_lowers_it(case, mode, preset) -> None:
     sa.reset(GoalSet([f"g{i}" for i in range(len(goals))], goals), prior)
     before = sa.belief[0]
     after = sa.step(s, a_h).belief[0]
+    assert after >= before - 1e-12, (before, after)
+
+
+@st.composite
+def pushes_any_way(draw):
+    """2-9 goals anywhere 3 cm to 1 m from the end effector, any push, any belief."""
+    g = draw(st.integers(2, 9))
+    s = draw(arrays(np.float64, (3,), elements=st.floats(-0.5, 0.5)))
+    dirs = np.stack([unit(draw(unit_vectors)) for _ in range(g)])
+    distances = np.array([draw(st.floats(0.03, 1.0)) for _ in range(g)])
+    goals = s + dirs * distances[:, None]
+    push = unit(draw(unit_vectors)) * draw(st.floats(0.05, 1.0))
+    return s, goals, push, draw(beliefs(g))
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    pushes_any_way(),
+    st.sampled_from(MODES),
+    st.sampled_from(PRESETS),
+    st.sampled_from(["release", "away"]),
+)
+def test_no_push_lowers_the_goal_that_explains_it_best(case, mode, preset, reading) -> None:
+    # Issue 33's property: whatever the geometry, the goal whose distance a push shortens the
+    # most (the paper's cost is lowest under it) never loses belief by that push, in any mode;
+    # in aligned that holds with the rebuttal of goals near it too.
+    s, goals, a_h, prior = case
+    cfg = AssistConfig.preset(preset, mode, aligned_model=reading)
+    assume(np.linalg.norm(a_h) >= cfg.input_threshold)
+    u = cfg.k * a_h
+    progress = np.linalg.norm(goals - s, axis=1) - np.linalg.norm(goals - (s + u), axis=1)
+    best = int(np.argmax(progress))
+    sa = SharedAutonomy(cfg)
+    sa.reset(GoalSet([f"g{i}" for i in range(len(goals))], goals), prior)
+    before = sa.belief[best]
+    after = sa.step(s, a_h).belief[best]
     assert after >= before - 1e-12, (before, after)
 
 

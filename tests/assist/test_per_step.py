@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -105,6 +107,52 @@ def test_the_far_normalizer_is_the_limit_of_the_per_goal_one() -> None:
     ],
     ids=["toward-away", "sideways", "partly-away"],
 )
-def test_rebuttal_is_the_part_of_the_push_that_points_away(u, expected) -> None:
+def test_rebuttal_away_is_the_part_of_the_push_that_points_away(u, expected) -> None:
     off = model.goal_offsets(np.zeros(3), np.array([[0.3, 0.0, 0.0], [-0.3, 0.0, 0.0]]))
-    np.testing.assert_allclose(model.rebuttal(off, np.array(u)), expected, atol=1e-15)
+    np.testing.assert_allclose(model.rebuttal_away(off, np.array(u)), expected, atol=1e-15)
+
+
+def _two_goals(angle_deg: float) -> model.GoalOffsets:
+    a = math.radians(angle_deg)
+    goals = np.array([[1.0, 0.0, 0.0], [math.cos(a), math.sin(a), 0.0]])
+    return model.goal_offsets(np.zeros(3), goals)
+
+
+@pytest.mark.parametrize("angle", [10.0, 30.0, 90.0, 150.0])
+def test_a_push_straight_at_one_goal_rebuts_the_other_fully_at_any_separation(angle) -> None:
+    # Far from both goals (1 m, one step of 1 mm): pushing straight at goal 1 rebuts goal 0
+    # by nearly the whole push, whether the goals are 10 or 150 degrees apart; goal 1, which
+    # explains the push best, is not rebutted at all.
+    off = _two_goals(angle)
+    u = 1e-3 * off.diff[1]
+    r = model.rebuttal(off, u)
+    assert r[1] == 0.0
+    assert r[0] == pytest.approx(1e-3, rel=2e-3)
+
+
+def test_a_push_between_two_goals_rebuts_the_one_it_explains_worse_in_proportion() -> None:
+    # Goals 20 degrees apart; a push 15 degrees from goal 0 (5 from goal 1) rebuts goal 0 by
+    # sin(15 - 10) / sin(10) of itself (module docstring, far from both), and a push on the
+    # bisector rebuts neither.
+    off = _two_goals(20.0)
+    for angle, share in [(15.0, math.sin(math.radians(5)) / math.sin(math.radians(10))), (10, 0)]:
+        a = math.radians(angle)
+        u = 1e-4 * np.array([math.cos(a), math.sin(a), 0.0])
+        np.testing.assert_allclose(model.rebuttal(off, u), [1e-4 * share, 0.0], atol=1e-7)
+
+
+def test_goals_in_line_with_the_arm_are_not_told_apart_by_rounding() -> None:
+    # Two goals 1 degree apart: a push straight at one rebuts the other only in proportion to
+    # (1 - cos 1) / (1 - cos 5), not fully.
+    off = _two_goals(1.0)
+    u = 1e-4 * off.diff[1]
+    expected = (1 - math.cos(math.radians(1))) / (1 - math.cos(math.radians(5)))
+    assert model.rebuttal(off, u)[0] == pytest.approx(1e-4 * expected, rel=0.02)
+
+
+def test_no_goal_is_rebutted_with_one_goal_or_at_the_goal_itself() -> None:
+    one = model.goal_offsets(np.zeros(3), np.array([[0.3, 0.0, 0.0]]))
+    assert model.rebuttal(one, np.array([-K, 0.0, 0.0]))[0] == 0.0
+    at = model.goal_offsets(np.zeros(3), np.array([[0.0, 0.0, 0.0], [0.3, 0.0, 0.0]]))
+    r = model.rebuttal(at, np.array([K, 0.0, 0.0]))
+    assert r[0] == 0.0 and r[1] == 0.0

@@ -64,6 +64,29 @@ def test_the_paper_literal_aligned_model_locks_in_and_is_kept_selectable() -> No
     assert steps_to_win(cfg, np.stack([WRONG, RIGHT]), np.zeros(3), move=False) == 10_000
 
 
+def steps_to_correct(cfg: AssistConfig, angle_deg: float, prior: float = 0.8) -> int:
+    """Issue 33's geometry: two goals 0.3 m from the arm, ``angle_deg`` apart, ``prior`` on
+    the wrong one, a steady full push straight at the right one, the arm held still."""
+    a = math.radians(angle_deg)
+    goals = np.array([[0.3, 0.0, 0.0], [0.3 * math.cos(a), 0.3 * math.sin(a), 0.0]])
+    sa = SharedAutonomy(cfg)
+    sa.reset(GoalSet(["wrong", "right"], goals), [prior, 1.0 - prior])
+    push = goals[1] / np.linalg.norm(goals[1])
+    for n in range(1, 2001):
+        b = sa.step(np.zeros(3), push).belief
+        if b[1] > b[0]:
+            return n
+    return 10_000
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+@pytest.mark.parametrize("angle", [10.0, 20.0, 30.0])
+def test_aligned_hears_a_correction_between_close_goals_in_half_learnings_steps(preset, angle):
+    aligned = steps_to_correct(AssistConfig.preset(preset, "aligned"), angle)
+    learning = steps_to_correct(AssistConfig.preset(preset, "learning"), angle)
+    assert 2 * aligned <= learning, (angle, aligned, learning)
+
+
 @settings(max_examples=40, deadline=None)
 @given(
     st.floats(0.15, 0.6),

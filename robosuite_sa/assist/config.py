@@ -52,6 +52,7 @@ _NUMBER_FIELDS = (
     "confidence_margin",
     "alpha_unconfident",
     "robot_speed",
+    "rebuttal_gain",
 )
 
 
@@ -96,6 +97,10 @@ class AssistConfig:
     cost ``b |u|`` with its per-goal normaliser for every input, taken literally (a push
     toward the leader then counts against it, and a weak push toward another goal can count
     for a 0.99 leader, which then never loses)."""
+    rebuttal_gain: float = 1.0
+    """`aligned` only: the rebuttal's weight is this times the belief shown in a goal
+    (docs/design.md); 1 charges the belief-weighted effort of the paper's cost on the part of a
+    push another goal explains better, 0 reads pushes as learning does; [0, 100]."""
     max_belief: float = 0.99
     """Upper clip on any one goal's belief, so that the belief can always recover; (0.5, 1]."""
     target: Target = "expected"
@@ -146,6 +151,7 @@ class AssistConfig:
         check_number("max_belief", self.max_belief, 0.5, 1.0, lo_open=True)
         check_number("gain", self.gain, 0.0, 10.0, lo_open=True)
         check_number("robot_speed", self.robot_speed, 0.0, 10.0, lo_open=True)
+        check_number("rebuttal_gain", self.rebuttal_gain, 0.0, 100.0)
         check_number("alpha_min", self.alpha_min, 0.0, 1.0)
         check_number("alpha_max", self.alpha_max, self.alpha_min, 1.0)
         check_number("alpha_start", self.alpha_start, self.alpha_min, self.alpha_max)

@@ -237,7 +237,7 @@ class SharedAutonomy:
             log_lik = model.release_log_likelihood(belief, cfg.beta, cfg.k)
         else:
             u = (a_h / norm if norm > 1.0 else a_h) * cfg.k
-            rebut = belief if self._aligned else 0.0
+            rebut = cfg.rebuttal_gain * belief if self._aligned else 0.0
             log_lik = model.push_log_likelihood(
                 offsets, u, rebut, cfg.beta, away_only=self._away_only
             )

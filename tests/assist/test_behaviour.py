@@ -112,6 +112,20 @@ def test_a_push_toward_a_goal_near_the_leader_is_a_rebuttal_in_aligned_mode(norm
     assert away == learning, (away, learning)
 
 
+def test_the_rebuttal_gain_scales_how_fast_a_correction_is_heard() -> None:
+    # gain 0: a push is read as learning reads it; a larger gain hears a correction sooner.
+    def steps(gain: float, mode: str = "aligned") -> int:
+        sa = SharedAutonomy(AssistConfig.paper(mode, rebuttal_gain=gain))
+        sa.reset(GoalSet(["A", "B"], [A, B]), [0.8, 0.2])
+        for n in range(1, 500):
+            if sa.step(START, unit(B - START)).belief[1] > 0.5:
+                return n
+        raise AssertionError(f"gain {gain}: B never led")
+
+    assert steps(0.0) == steps(1.0, "learning")
+    assert steps(4.0) < steps(1.0) < steps(0.25) < steps(0.0)
+
+
 def engage(sa: SharedAutonomy) -> None:
     """The operator's first input: a push up, off the goals' plane, which favours neither
     (the robot waits for a first input before it assists, AssistConfig.wait_for_input)."""

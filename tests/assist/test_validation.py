@@ -25,6 +25,7 @@ GOALS = GoalSet(["a", "b"], [[0.4, 0.1, 0.0], [0.4, -0.1, 0.0]])
         ("alpha_start", 0.1, "`alpha_start` must be in the range [0.25, 1.0]"),
         ("step_up", -0.1, "`step_up`"),
         ("input_threshold", 1.0, "`input_threshold` must be in the range [0, 1)"),
+        ("rebuttal_gain", -0.5, "`rebuttal_gain` must be in the range [0.0, 100.0]"),
     ],
     ids=lambda v: str(v),
 )
@@ -40,6 +41,7 @@ def test_config_values_out_of_range_are_named(field, value, words) -> None:
         ("mode", "assisted", "teleop, learning, communication, aligned"),
         ("normalizer", "approx", "exact, none"),
         ("target", "nearest", "expected, argmax"),
+        ("aligned_model", "literal", "release, away, paper"),
     ],
 )
 def test_unknown_names_list_the_allowed_values(field, value, allowed) -> None:

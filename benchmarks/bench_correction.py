@@ -13,14 +13,17 @@ One JSON line per cell: ``{"part": "core", "preset", "mode", "reading", "angle_d
 "steps"}`` (``steps`` null: not within 5000).
 
 **env**: the kitchen (robosuite's Panda under the shared-autonomy wrapper, preset ``paper``):
-Seasoning's salt and pepper, Utensil's spoon and fork. A simulated reach toward the wrong item
-(a steady push of ``--reach-size``, 0.3 by default, at its approach target) until the belief the robot holds in it reaches the
-prior (0.8 by default; at most 200 steps), then a steady full push at the right item's target:
-the steps until the right item leads, and how far the arm travelled toward the wrong item
-meanwhile (cm: the largest displacement along the direction from the arm to the wrong item's
-target at the switch). The same env seed in every mode: the same start, items and reach.
-One JSON line per task, pair and mode: ``{"part": "env", "task", "wrong", "right", "mode",
-"reading", "reach_steps", "prior_reached", "steps", "toward_wrong_cm"}``.
+Seasoning's salt and pepper, Utensil's spoon and fork, the same env seed in every mode. Two
+starts: ``reach``, a simulated reach toward the wrong item (a steady push of
+``--reach-size``, 0.3 by default, at its approach target) until the belief in it reaches the
+prior (0.8 by default; at most 200 steps); ``start``, the belief set to the prior on the
+wrong item (the rest shared evenly) with the arm at its start pose, where the pair is closest
+in angle. Then a steady full push at the right item's target: the steps until the right item
+leads, and how far the robot pulled the arm toward the wrong item meanwhile (cm: the largest
+displacement off the line to the right item, toward the wrong one). One JSON line per task,
+pair, start and mode: ``{"part": "env", "task", "start", "wrong", "right", "mode", "reading",
+"reach_steps", "prior_reached", "angle_deg", "steps", "toward_wrong_cm"}`` (``angle_deg``:
+between the two items' targets, seen from the arm when the push begins).
 """
 
 from __future__ import annotations
@@ -118,63 +121,79 @@ def env_rows(tasks: list[str], prior: float, seed: int, reach_size: float) -> li
     rows = []
     for task in tasks:
         for wrong, right in PAIRS[task]:
-            for mode, reading, label in READINGS[:5]:
-                env = suite.make(
-                    task,
-                    robots="Panda",
-                    has_renderer=False,
-                    has_offscreen_renderer=False,
-                    use_camera_obs=False,
-                    control_freq=20,
-                    seed=seed,
-                )
-                cfg = AssistConfig.paper(mode, aligned_model=reading)
-                wrapper = SharedAutonomyWrapper(env, cfg)
-                wrapper.reset()
-                dim = env.action_dim
-                names = list(env.assist_targets().names)
-                iw, ir = names.index(wrong), names.index(right)
-                reach = 0
-                reached = False
-                while reach < REACH_LIMIT:
-                    target = env.assist_targets().positions[iw]
-                    _, _, _, info = wrapper.step(_push_toward(wrapper, target, dim, reach_size))
-                    reach += 1
-                    if info["assist"]["belief"][wrong] >= prior:
-                        reached = True
-                        break
-                start = env.eef_pos().copy()
-                targets = env.assist_targets().positions
-                angle = _angle_deg(start, targets[iw], targets[ir])
-                to_wrong = targets[iw] - start
-                to_wrong /= np.linalg.norm(to_wrong)
-                toward = 0.0
-                steps = None
-                for n in range(1, ENV_LIMIT + 1):
-                    target = env.assist_targets().positions[ir]
-                    _, _, _, info = wrapper.step(_push_toward(wrapper, target, dim))
-                    toward = max(toward, float((env.eef_pos() - start) @ to_wrong))
-                    b = info["assist"]["belief"]
-                    if max(b, key=b.__getitem__) == right:
-                        steps = n
-                        break
-                env.close()
-                rows.append(
-                    {
-                        "part": "env",
-                        "task": task,
-                        "wrong": wrong,
-                        "right": right,
-                        "mode": mode,
-                        "reading": label,
-                        "reach_steps": reach,
-                        "prior_reached": reached,
-                        "angle_deg": round(angle, 1),
-                        "steps": steps,
-                        "toward_wrong_cm": round(100.0 * toward, 2),
-                    }
-                )
+            for start_from in ("reach", "start"):
+                for mode, reading, label in READINGS[:5]:
+                    env = suite.make(
+                        task,
+                        robots="Panda",
+                        has_renderer=False,
+                        has_offscreen_renderer=False,
+                        use_camera_obs=False,
+                        control_freq=20,
+                        seed=seed,
+                    )
+                    wrapper = SharedAutonomyWrapper(
+                        env, AssistConfig.paper(mode, aligned_model=reading)
+                    )
+                    wrapper.reset()
+                    row = _correct(wrapper, wrong, right, prior, reach_size, start_from)
+                    env.close()
+                    rows.append(
+                        {
+                            "part": "env",
+                            "task": task,
+                            "start": start_from,
+                            "wrong": wrong,
+                            "right": right,
+                            "mode": mode,
+                            "reading": label,
+                            **row,
+                        }
+                    )
     return rows
+
+
+def _correct(wrapper, wrong: str, right: str, prior: float, reach_size: float, start: str) -> dict:
+    """One correction in the env (module docstring): ``start`` ``reach`` (a reach toward
+    ``wrong`` until its belief reaches ``prior``) or ``start`` (the belief set to ``prior`` on
+    ``wrong`` at the start pose, the rest shared evenly, no reach)."""
+    env = wrapper.env
+    dim = env.action_dim
+    names = list(env.assist_targets().names)
+    iw, ir = names.index(wrong), names.index(right)
+    reach, reached = 0, False
+    if start == "start":
+        b0 = np.full(len(names), (1.0 - prior) / (len(names) - 1))
+        b0[iw] = prior
+        wrapper.assist.reset(env.assist_targets(), b0)
+        reached = True
+    while not reached and reach < REACH_LIMIT:
+        target = env.assist_targets().positions[iw]
+        _, _, _, info = wrapper.step(_push_toward(wrapper, target, dim, reach_size))
+        reach += 1
+        reached = info["assist"]["belief"][wrong] >= prior
+    s0 = env.eef_pos().copy()
+    targets = env.assist_targets().positions
+    to_w = (targets[iw] - s0) / np.linalg.norm(targets[iw] - s0)
+    to_r = (targets[ir] - s0) / np.linalg.norm(targets[ir] - s0)
+    side = to_w - (to_w @ to_r) * to_r  # off the line to the right item, toward the wrong one
+    side /= max(np.linalg.norm(side), 1e-12)
+    pulled, steps = 0.0, None
+    for n in range(1, ENV_LIMIT + 1):
+        target = env.assist_targets().positions[ir]
+        _, _, _, info = wrapper.step(_push_toward(wrapper, target, dim))
+        pulled = max(pulled, float((env.eef_pos() - s0) @ side))
+        b = info["assist"]["belief"]
+        if max(b, key=b.__getitem__) == right:
+            steps = n
+            break
+    return {
+        "reach_steps": reach,
+        "prior_reached": reached,
+        "angle_deg": round(_angle_deg(s0, targets[iw], targets[ir]), 1),
+        "steps": steps,
+        "toward_wrong_cm": round(100.0 * pulled, 2),
+    }
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -8,9 +8,9 @@ the displacement it asks for in one control step (m), ``U = k`` the largest such
 What :class:`~robosuite_sa.assist.SharedAutonomy` reads from one step (docs/design.md, "What a
 step tells the robot"): a push (``|a_H|`` at least the input threshold) by
 :func:`push_log_likelihood`, the paper's cost with ``w = 1`` plus, in the aligned mode, the
-belief-weighted :func:`rebuttal` (the part of the push that another goal explains better); letting go
-by :func:`release_log_likelihood`, which is informative only where the effort weight is the
-belief. :func:`log_likelihood` with the per-goal :func:`log_normalizer` is the paper's
+belief-weighted :func:`rebuttal` (the part of the push that another goal explains better);
+letting go by :func:`release_log_likelihood`, which is informative only where the effort weight
+is the belief. :func:`log_likelihood` with the per-goal :func:`log_normalizer` is the paper's
 likelihood taken literally (``aligned_model="paper"``).
 """
 

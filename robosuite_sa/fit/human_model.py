@@ -30,6 +30,7 @@ from robosuite_sa.assist.config import INTERFACE_MODES, MODES
 from robosuite_sa.fit.beta import BetaFit, HeldOut, fit_beta, held_out
 from robosuite_sa.fit.data import EpisodeData
 from robosuite_sa.fit.likelihood import (
+    COMPARED_MODELS,
     HUMAN_MODELS,
     StepTable,
     concat,
@@ -58,6 +59,8 @@ def episode_table(episode: EpisodeData, index: int) -> tuple[StepTable, int]:
     keep = (episode.own >= 0) & np.isfinite(own_shown) & episode.active_steps()
     t = np.flatnonzero(keep)
     target = episode.targets[t, episode.own[t]]
+    others = episode.targets[t].astype(np.float64)  # every goal but the own (NaN rows)
+    others[np.arange(len(t)), episode.own[t]] = np.nan
     table = step_table(
         episode.eef[t],
         target,
@@ -66,6 +69,7 @@ def episode_table(episode: EpisodeData, index: int) -> tuple[StepTable, int]:
         k=float(episode.config["k"]),
         input_threshold=float(episode.config["input_threshold"]),
         episode=index,
+        others=others,
     )
     return table, int((~keep).sum())
 
@@ -165,7 +169,7 @@ class AcrossHeldOut:
 
 
 def held_out_across_participants(
-    episodes: Sequence[EpisodeData], models: Sequence[str] = HUMAN_MODELS
+    episodes: Sequence[EpisodeData], models: Sequence[str] = COMPARED_MODELS
 ) -> list[AcrossHeldOut]:
     """Leave each episode out in turn, fit every model on the other episodes of its mode
     (every participant's) and score the held-out one.

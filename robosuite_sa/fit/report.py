@@ -22,6 +22,7 @@ _MODEL_STYLE = {
     "effort": ("#4c72b0", "o", "|u|"),
     "belief": ("#c44e52", "s", "b(θ)|u|"),
     "aligned": ("#55a868", "^", "release + rebuttal"),
+    "away": ("#8172b2", "v", "release + away-rebuttal"),
 }
 
 
@@ -288,11 +289,11 @@ def _beta_lines(result: FitResult) -> list[str]:
         "paper's Boltzmann model with a release atom (docs/fit.md): `|u|` is the cost "
         "without communication, `b(θ)|u|` with it, *aligned* the robot's own reading in the "
         "aligned mode (letting go through the normaliser of `b(θ)|u|`, a push by `|u|` plus the "
-        "belief shown times its part away from the goal). β in 1/m (the assistance uses 60); "
-        "the interval is the 95 % profile likelihood; P(let go) is the fitted atom of `|u|` at "
-        "the median step; *held-out* is the log-likelihood per step of `b(θ)|u|` minus `|u|` on "
-        "episodes left out of the fit (each episode in turn), > 0 where `b(θ)|u|` explains them "
-        "better.",
+        "belief shown times its part that another goal explains better). β in 1/m (the "
+        "assistance uses 60); the interval is the 95 % profile likelihood; P(let go) is the "
+        "fitted atom of `|u|` at the median step; *held-out* is the log-likelihood per step of "
+        "`b(θ)|u|` minus `|u|` on episodes left out of the fit (each episode in turn), > 0 "
+        "where `b(θ)|u|` explains them better.",
         "",
         "| participant | mode | steps (let go) | β, \\|u\\| [95 %] | β, b(θ)\\|u\\| [95 %] "
         "| β, aligned [95 %] | P(let go) | LL \\|u\\| | LL b(θ)\\|u\\| | LL aligned "
@@ -366,18 +367,22 @@ def _across_lines(rows: list[dict[str, Any]]) -> list[str]:
         "every other episode of its mode, whoever's, and scores the held-out episode "
         "(log-likelihood per step, nats, step-weighted over the held-out episodes; higher is "
         "better). This needs no second episode of the same person in the same mode, which a "
-        "real study rarely has.",
+        "real study rarely has. *aligned* is the robot's reading now (a push counts against "
+        "the goal shown by its part that another goal explains better, issue 33), *away* the "
+        "reading before it (only the part pointing away from the goal).",
         "",
         "| mode | participant | episodes (steps) | \\|u\\| | b(θ)\\|u\\| − \\|u\\| "
-        "| aligned − \\|u\\| | episodes best: \\|u\\| / b(θ)\\|u\\| / aligned |",
-        "|---|---|---|---|---|---|---|",
+        "| aligned − \\|u\\| | away − \\|u\\| "
+        "| episodes best: \\|u\\| / b(θ)\\|u\\| / aligned / away |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| {r['mode']} | {r['participant']} | {r['episodes']} ({r['steps']}) | "
             f"{_f(r['effort_per_step'], 4)} | {_f(r.get('belief_minus_effort'), 4)} | "
-            f"{_f(r.get('aligned_minus_effort'), 4)} | {r.get('effort_best_episodes', 0)} / "
-            f"{r.get('belief_best_episodes', 0)} / {r.get('aligned_best_episodes', 0)} |"
+            f"{_f(r.get('aligned_minus_effort'), 4)} | {_f(r.get('away_minus_effort'), 4)} | "
+            f"{r.get('effort_best_episodes', 0)} / {r.get('belief_best_episodes', 0)} / "
+            f"{r.get('aligned_best_episodes', 0)} / {r.get('away_best_episodes', 0)} |"
         )
     lines.append("")
     return lines

@@ -38,7 +38,8 @@ class BoltzmannParticipant:
         log_volume: ``log V`` of the release atom (V in m^3).
         human_model: ``effort`` (``w = 1``), ``belief`` (``w = b(theta)`` shown) or
             ``aligned`` (lets go as ``belief`` does, pushes with the shown belief as the
-            rebuttal's weight, :func:`~robosuite_sa.fit.likelihood.sample_input`).
+            rebuttal's weight, :func:`~robosuite_sa.fit.likelihood.sample_input`) or
+            ``away`` (the same with the rebuttal before issue 33).
     """
 
     beta: float
@@ -97,7 +98,9 @@ def simulate_boltzmann(
                 participant.beta,
                 participant.log_volume,
                 cfg.k,
-                rebuttal_weight=b if participant.human_model == "aligned" else None,
+                rebuttal_weight=b if participant.human_model in ("aligned", "away") else None,
+                others=np.delete(goals, own, axis=0),
+                away_only=participant.human_model == "away",
             )
             a_h = u / cfg.k
             out = sa.step(s, a_h)
@@ -116,6 +119,7 @@ def simulate_boltzmann(
                 k=cfg.k,
                 input_threshold=cfg.input_threshold,
                 episode=first_episode + e,
+                others=np.repeat(np.delete(goals, own, axis=0)[None], len(eef), axis=0),
             )
         )
     return concat(tables)

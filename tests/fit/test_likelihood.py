@@ -12,7 +12,10 @@ from robosuite_sa.fit.beta import fit_beta
 from robosuite_sa.fit.likelihood import (
     ball_volume,
     concat,
+    direction_nodes,
+    far_shares,
     log_likelihood_steps,
+    log_normalizer_layout,
     log_normalizer_rebuttal,
     sample_input,
     step_table,
@@ -92,7 +95,7 @@ def test_beta_is_recovered_from_data_the_model_generated(human_model) -> None:
     """Within 20 % (the issue's target), and inside its profile interval."""
     rng = np.random.default_rng(4)
     truth = BoltzmannParticipant(beta=120.0, log_volume=LOG_V, human_model=human_model)
-    table = simulate_boltzmann(rng, truth, "aligned", episodes=5, horizon=150)
+    table = simulate_boltzmann(rng, truth, "aligned", episodes=8, horizon=150)
     fit = fit_beta(table, human_model)
     assert abs(fit.beta / truth.beta - 1) < 0.2
     assert fit.beta_low < truth.beta < fit.beta_high
@@ -115,3 +118,80 @@ def test_the_generating_model_explains_new_episodes_better(truth_model) -> None:
         scores[name] = float(log_likelihood_steps(test, name, fit.beta, fit.log_volume).sum())
     other = "belief" if truth_model == "effort" else "effort"
     assert scores[truth_model] > scores[other]
+
+
+def _layout_offsets(eef: np.ndarray, goal: np.ndarray, others: list) -> model.GoalOffsets:
+    return model.goal_offsets(eef, np.vstack([goal[None], np.asarray(others, float)]))
+
+
+def test_the_layout_normaliser_is_the_plain_one_without_rebuttal() -> None:
+    # Far from the goal (the closed form) and near it (the radial rule), a share of 0
+    # everywhere gives the effort model's normaliser.
+    _, _, w = direction_nodes()
+    for goal in (np.array([0.3, 0.1, 0.85]), GOAL):
+        d = np.array([np.linalg.norm(goal - EEF)])
+        zero = np.zeros((1, len(w)))
+        got = log_normalizer_layout(d, zero, np.array([0.7]), BETA, K)
+        plain = model.log_normalizer(d, np.ones(1), BETA, K)
+        np.testing.assert_allclose(got, plain, atol=1e-3)
+
+
+def test_the_layout_normaliser_with_the_away_share_is_the_away_models() -> None:
+    # The share of rebuttal_away (max(0, -c) for every direction) through the layout rule
+    # reproduces log_normalizer_rebuttal, which integrates it in closed form.
+    c, _, _ = direction_nodes()
+    away = np.maximum(0.0, -c)[None, :]
+    for d in (np.array([0.35]), np.array([0.05])):  # the far rule and the near one
+        for g in (0.3, 1.0):
+            for beta in (BETA, 2000.0):
+                got = log_normalizer_layout(d, away, np.array([g]), beta, K)
+                exact = log_normalizer_rebuttal(d, np.array([g]), beta, K)
+                np.testing.assert_allclose(got, exact, atol=2e-3)
+
+
+def test_the_far_shares_are_the_cores_rebuttal_far_from_the_goals() -> None:
+    # Goals 1 m away: the share at each node direction is what assist.model.rebuttal says of
+    # a 1 mm push that way (goal 0 among a goal 15 degrees away and one 100 degrees away).
+    rng = np.random.default_rng(3)
+    a, b = math.radians(15), math.radians(100)
+    goals = np.array([[1.0, 0, 0], [math.cos(a), math.sin(a), 0], [math.cos(b), 0, math.sin(b)]])
+    off = model.goal_offsets(np.zeros(3), goals)
+    shares = far_shares(off)
+    c, phi, _ = direction_nodes()
+    z = np.array([1.0, 0.0, 0.0])
+    for m in rng.choice(len(c), 40, replace=False):
+        # every direction at cosine c[m] from goal 0: the share depends on the azimuth only
+        # through the cosines with the other goals, so rebuild the node's direction in the
+        # same frame as far_shares (x = z cross e_y, y = z cross x)
+        x = np.cross(z, np.array([0.0, 1.0, 0.0]))
+        x /= np.linalg.norm(x)
+        y = np.cross(z, x)
+        sin = math.sqrt(max(1 - c[m] ** 2, 0.0))
+        u = 1e-4 * (c[m] * z + sin * math.cos(phi[m]) * x + sin * math.sin(phi[m]) * y)
+        assert shares[m] == pytest.approx(model.rebuttal(off, u)[0] / 1e-4, abs=1e-3)
+    assert shares.max() == pytest.approx(1.0)
+    assert shares[np.argmax(c)] == 0.0  # straight at goal 0: goal 0 explains it best
+
+
+@pytest.mark.parametrize("human_model", ["aligned", "away"])
+def test_the_rebuttal_models_sum_to_one_among_other_goals(human_model) -> None:
+    """The aligned models' pushes with two other goals near the own one (the new rebuttal
+    depends on them) and the atom sum to 1 (Monte Carlo of the density over the ball)."""
+    rng = np.random.default_rng(2)
+    eef = np.array([0.0, 0.0, 0.9])
+    goal = np.array([0.3, 0.0, 0.85])
+    others = np.array([[0.3, 0.08, 0.85], [0.25, -0.15, 0.9]])
+    u = _uniform_ball(rng, 20000)
+    n = len(u) + 1
+    table = step_table(
+        np.repeat(eef[None], n, 0),
+        np.repeat(goal[None], n, 0),
+        np.vstack([np.zeros(3), u / K]),
+        np.full(n, 0.8),
+        k=K,
+        input_threshold=1e-9,
+        others=np.repeat(others[None], n, 0),
+    )
+    ll = log_likelihood_steps(table, human_model, BETA, LOG_V)
+    total = math.exp(ll[0]) + ball_volume(K) * np.exp(ll[1:]).mean()
+    assert total == pytest.approx(1.0, abs=0.03)

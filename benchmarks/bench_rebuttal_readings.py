@@ -1,7 +1,8 @@
 """Which reading of a push explains recorded operators best: held-out log-likelihood per step.
 
-Run: ``python benchmarks/bench_rebuttal_readings.py PATH... [--gains 0 0.25 0.5 1 2 4]``
-(prints figures; no assertions). ``PATH``: anything ``robosuite-sa-fit`` reads (a robot-log
+Run: ``python benchmarks/bench_rebuttal_readings.py PATH... [--gains 0 0.25 0.5 1 2 4]
+[--modes communication aligned]`` (prints figures; no assertions; on a recorded Study 2 of
+6 participants each mode takes minutes). ``PATH``: anything ``robosuite-sa-fit`` reads (a robot-log
 directory such as ``../shared/people/paper_study1``, a recorded study's ``recorded/``
 folder, session or collection directories).
 
@@ -65,12 +66,13 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("paths", nargs="+")
     parser.add_argument("--gains", nargs="+", type=float, default=[0.0, 0.25, 0.5, 1.0, 2.0, 4.0])
+    parser.add_argument("--modes", nargs="+", choices=MODES, default=list(MODES))
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.WARNING)
     started = time.perf_counter()
     data = read_episodes(args.paths)
     tables = [episode_table(e, i)[0] for i, e in enumerate(data.episodes)]
-    for mode in MODES:
+    for mode in args.modes:
         idx = [
             i
             for i, e in enumerate(data.episodes)

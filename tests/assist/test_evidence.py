@@ -94,18 +94,13 @@ def pushes_any_way(draw):
 
 
 @settings(max_examples=200, deadline=None)
-@given(
-    pushes_any_way(),
-    st.sampled_from(MODES),
-    st.sampled_from(PRESETS),
-    st.sampled_from(["release", "away"]),
-)
-def test_no_push_lowers_the_goal_that_explains_it_best(case, mode, preset, reading) -> None:
+@given(pushes_any_way(), st.sampled_from(MODES), st.sampled_from(PRESETS))
+def test_no_push_lowers_the_goal_that_explains_it_best(case, mode, preset) -> None:
     # Issue 33's property: whatever the geometry, the goal whose distance a push shortens the
     # most (the paper's cost is lowest under it) never loses belief by that push, in any mode;
     # in aligned that holds with the rebuttal of goals near it too.
     s, goals, a_h, prior = case
-    cfg = AssistConfig.preset(preset, mode, aligned_model=reading)
+    cfg = AssistConfig.preset(preset, mode)
     assume(np.linalg.norm(a_h) >= cfg.input_threshold)
     u = cfg.k * a_h
     progress = np.linalg.norm(goals - s, axis=1) - np.linalg.norm(goals - (s + u), axis=1)
@@ -115,6 +110,19 @@ def test_no_push_lowers_the_goal_that_explains_it_best(case, mode, preset, readi
     before = sa.belief[best]
     after = sa.step(s, a_h).belief[best]
     assert after >= before - 1e-12, (before, after)
+
+
+def test_the_away_reading_can_lower_the_goal_that_explains_a_push_best() -> None:
+    # Why the property above is the new reading's: under issue 18's reading a push pointing
+    # away from every goal rebuts each by its belief, so the best-explaining goal, shown at
+    # 0.5, falls (the case Hypothesis found: two goals straight below, one below and aside).
+    goals = np.array([[0.0, 0.0, -1.0], [0.0, -0.7071, -0.7071], [0.0, 0.0, -1.0]])
+    push = np.full(3, 1.0 / math.sqrt(3.0))
+    for reading, falls in (("away", True), ("release", False)):
+        sa = SharedAutonomy(AssistConfig.paper("aligned", aligned_model=reading))
+        sa.reset(GoalSet(["a", "b", "c"], goals), [0.5, 0.25, 0.25])
+        after = sa.step(np.zeros(3), push).belief[0]
+        assert (after < 0.5) == falls, (reading, after)
 
 
 def test_the_old_reading_of_a_push_fails_the_property() -> None:

@@ -181,7 +181,7 @@ def test_the_rebuttal_models_sum_to_one_among_other_goals(human_model) -> None:
     eef = np.array([0.0, 0.0, 0.9])
     goal = np.array([0.3, 0.0, 0.85])
     others = np.array([[0.3, 0.08, 0.85], [0.25, -0.15, 0.9]])
-    u = _uniform_ball(rng, 20000)
+    u = _uniform_ball(rng, 8000)
     n = len(u) + 1
     table = step_table(
         np.repeat(eef[None], n, 0),

@@ -21,7 +21,7 @@ export PYNPUT_BACKEND ?= dummy
 $(VENV)/.installed: pyproject.toml requirements/lerobot-no-deps.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[dev,gym,ray,lerobot]'
+	$(PY) -m pip install --quiet -e '.[dev,gym,ray,lerobot,online]'
 	$(PY) -m pip install --quiet --no-deps -r requirements/lerobot-no-deps.txt
 	$(PY) -m compileall -q robosuite_sa
 	$(PY) -c "$$WARM_NUMBA"

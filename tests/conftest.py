@@ -113,6 +113,8 @@ def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None) -> 
 #: pytest-xdist they go to the workers first and no worker is left with one of them at the end
 #: while the other idles. Order only; a module not listed runs after these.
 SLOW_FIRST = (
+    "tests/online/test_browser_crowd.py",
+    "tests/online/test_browser.py",
     "tests/study/test_study_durable.py",
     "tests/faults/test_killed_study.py",
     "tests/session/test_session_sim.py",

@@ -9,7 +9,7 @@ tree for an API nobody calls.
 The flow of a participant (``step`` counts the pages answered): 0 the instructions, 1 the
 qualifying question (a wrong answer ends the survey, recorded as not qualified), then one
 interaction per (setting, condition) in the order of the participant's row of the sessions'
-balanced Latin square (:func:`robosuite_sa.session.design.balanced_latin_square`; participant
+balanced Latin square (:func:`robosuite_sa.session.latin.balanced_latin_square`; participant
 ``P``, numbered in enrolment order from 1, runs row ``(P - 1) mod R``), then the
 questionnaire's ``session`` items on one page, then the end. The page shown is always the one
 for the participant's next unanswered step, computed from the database, so a reload, the back
@@ -46,7 +46,7 @@ from robosuite_sa.online import pages
 from robosuite_sa.online.motion import Motion, robot_motion
 from robosuite_sa.online.settings import StudySettings
 from robosuite_sa.online.store import Answer, Participant, Store
-from robosuite_sa.session.design import balanced_latin_square
+from robosuite_sa.session.latin import balanced_latin_square
 from robosuite_sa.session.questionnaire import Questionnaire
 
 __all__ = ["CONDITIONS", "MAX_BODY", "OnlineStudy", "create_app"]

@@ -25,7 +25,6 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from robosuite_sa.errors import RobosuiteSAError
-from robosuite_sa.scripts._common import configure_logging
 
 __all__ = ["main"]
 
@@ -138,7 +137,10 @@ def _expected(dirs: list[Path]) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; the exit status."""
     args = _parser().parse_args(argv)
-    configure_logging(logging.INFO if args.command == "simulate" else logging.WARNING)
+    # not scripts._common's configure_logging: that module imports robosuite, which nothing
+    # here needs (the server starts in 0.4 s without it)
+    level = logging.INFO if args.command == "simulate" else logging.WARNING
+    logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
     try:
         if args.command == "serve":
             return _serve(args)

@@ -72,7 +72,7 @@ def _centroid(img: np.ndarray, rgb: np.ndarray, tol: int = 30) -> np.ndarray:
 def test_the_round_shows_the_objects_the_robot_and_the_percentages_only_with_the_interface(
     tmp_path, driver, condition
 ) -> None:
-    study = make_study(tmp_path, animation_s=0.8)
+    study = make_study(tmp_path, animation_s=2.0)
     with serve_in_thread(create_app(study)) as base:
         driver.set_window_size(500, 1000)
         driver.get(base + "/start")
@@ -87,10 +87,12 @@ def test_the_round_shows_the_objects_the_robot_and_the_percentages_only_with_the
         setting, motion = study.settings.setting(sid), study.motions[sid]
         driver.get(url)
         body = driver.find_element("tag name", "body")
-        assert body.get_attribute("data-ready") == "0"  # the choices wait for the motion
-        assert driver.find_element("css selector", "button[value='continue']").get_property(
-            "disabled"
+        # read at once, as the page has loaded: the choices wait for the motion
+        ready, disabled = driver.execute_script(
+            "return [document.body.dataset.ready,"
+            " document.querySelector(\"button[value='continue']\").disabled]"
         )
+        assert (ready, disabled) == ("0", True)
         while body.get_attribute("data-ready") != "1":
             time.sleep(0.02)
         assert driver.execute_script("return window.sa.frame") == len(motion.positions) - 1

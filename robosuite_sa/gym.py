@@ -108,6 +108,10 @@ class SharedAutonomyGymEnv(GymWrapper):
     ) -> tuple[NDArray[np.float32], dict[str, Any]]:
         """Reset; with ``seed``, the env's generator restarts from it (placements, intent)."""
         self._check_open("reset")
+        if seed is not None:
+            from robosuite_sa.checks import check_seed
+
+            seed = check_seed(seed, "`seed` of reset()")
         gymnasium.Env.reset(self, seed=seed)
         if seed is not None:
             self.robosuite_env.reseed(seed)

@@ -42,7 +42,7 @@ from robosuite_sa.envs.goal_markers import GoalMarkersMixin
 from robosuite_sa.envs.observables import task_observables
 from robosuite_sa.envs.robots import CONTACT_EXCLUDES, check_single_arm, default_gripper
 from robosuite_sa.envs.task_state import TaskStateMixin
-from robosuite_sa.errors import InvalidInput
+from robosuite_sa.errors import InvalidConfig, InvalidInput
 from robosuite_sa.render.context import (
     carry_render_context,
     cheap_model_settings,
@@ -67,6 +67,27 @@ physics is the same to the bit: in MuJoCo 3 these sizes bound memory, not contac
 free_contexts_in_their_own()  # robosuite is imported: its contexts free in their own GL context
 
 logger = logging.getLogger(__name__)
+
+
+#: The longest horizon an env takes (control steps): 10**7 is six days at 20 Hz.
+MAX_HORIZON = 10**7
+
+
+def _check_horizon_and_seed(kwargs: dict[str, Any]) -> None:
+    """``horizon`` an integer in [1, 10**7] and ``seed`` None or an integer in [0, 2**63), if
+    given: robosuite takes a horizon of 0 or -1 and ends every episode at once, and numpy's
+    message for a negative seed names no seed."""
+    from robosuite_sa.checks import check_seed
+
+    if "horizon" in kwargs:
+        h = kwargs["horizon"]
+        if isinstance(h, bool) or not isinstance(h, int | np.integer) or not 1 <= h <= MAX_HORIZON:
+            raise InvalidConfig(
+                f"`horizon` must be an integer in [1, {MAX_HORIZON}] (control steps), got {h!r}"
+            )
+        kwargs["horizon"] = int(h)
+    if kwargs.get("seed") is not None:
+        kwargs["seed"] = check_seed(kwargs["seed"], "`seed`")
 
 
 class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metaclass=SAEnvMeta):
@@ -128,6 +149,7 @@ class SharedAutonomyEnv(TaskStateMixin, GoalMarkersMixin, ManipulationEnv, metac
         **kwargs: Any,
     ) -> None:
         default_gripper(check_single_arm(robots), kwargs)
+        _check_horizon_and_seed(kwargs)
         self.table_full_size = tuple(table_full_size)
         self.table_friction = tuple(table_friction)
         self.table_offset = np.array((0.0, 0.0, self.TABLE_TOP_Z))

@@ -109,3 +109,26 @@ def test_unknown_task_options_name_the_allowed_values(
 def test_out_of_range_jitter_is_refused() -> None:
     with pytest.raises(InvalidConfig, match="jitter"):
         suite.make("Drink", robots="Panda", has_offscreen_renderer=False, jitter=0.2)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "words"),
+    [
+        ({"horizon": 0}, "`horizon` must be an integer in [1, 10000000]"),
+        ({"horizon": -1}, "`horizon` must be an integer in [1, 10000000]"),
+        ({"horizon": 2.5}, "`horizon` must be an integer"),
+        ({"seed": -3}, "`seed` must be in the range [0, 2**63), got -3"),
+        ({"seed": "a"}, "`seed` must be an integer in the range [0, 2**63)"),
+    ],
+    ids=["horizon-0", "horizon-minus-1", "horizon-float", "seed-negative", "seed-str"],
+)
+def test_a_bad_horizon_or_seed_is_named_before_the_model_is_built(kwargs, words) -> None:
+    # Issue 35: robosuite took horizon 0 or -1 (every episode over at once), and a negative
+    # seed gave numpy's message, which names no seed; the Gymnasium env passes both through.
+    import robosuite as suite
+
+    from robosuite_sa.errors import InvalidConfig
+
+    with pytest.raises(InvalidConfig) as err:
+        suite.make("Seasoning", robots="Panda", has_renderer=False, use_camera_obs=False, **kwargs)
+    assert words in str(err.value)

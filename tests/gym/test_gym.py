@@ -65,3 +65,20 @@ def test_the_wrapper_says_which_order_to_use_around_gymnasium() -> None:
     with pytest.raises(UnknownName, match="aligned"):
         sa_gym.make_env("ReachCube", mode="nonsense")
     env.close()
+
+
+def test_a_bad_horizon_or_seed_is_named() -> None:
+    # Issue 35: horizon 0 or -1 was accepted (every episode over at once) and seed=-3 gave
+    # numpy's message, which names no seed.
+    for kwargs, words in [
+        ({"horizon": 0}, "`horizon` must be an integer in [1, 10000000]"),
+        ({"horizon": -1}, "`horizon` must be an integer in [1, 10000000]"),
+        ({"seed": -3}, "`seed` must be in the range [0, 2**63), got -3"),
+    ]:
+        with pytest.raises(InvalidConfig) as err:
+            gymnasium.make("robosuite_sa/ReachCube-v0", **kwargs)
+        assert words in str(err.value)
+    env = gymnasium.make("robosuite_sa/ReachCube-v0")
+    with pytest.raises(InvalidConfig, match=r"`seed` of reset\(\) must be in the range"):
+        env.reset(seed=-3)
+    env.close()

@@ -99,6 +99,24 @@ class EpisodeResult:
         return sum(late <= ON_TIME_S for late in self.step_late_s)
 
 
+def _check_parts(wrapper: Any, source: Any) -> None:
+    """A clear error for a wrapper or a source that is not one (before any step)."""
+    needs = ("reset", "step", "hud_state")  # what a SharedAutonomyWrapper has, a raw env not
+    if not all(callable(getattr(wrapper, m, None)) for m in needs) or not hasattr(
+        wrapper, "config"
+    ):
+        raise InvalidConfig(
+            f"loop.run needs a SharedAutonomyWrapper around a task env, got "
+            f"{type(wrapper).__name__}; wrap it: SharedAutonomyWrapper(env, AssistConfig.paper())"
+        )
+    missing = [m for m in ("start", "action") if not callable(getattr(source, m, None))]
+    if missing:
+        raise InvalidConfig(
+            f"loop.run needs an action source (with start() and action(hud)), got "
+            f"{type(source).__name__} without {', '.join(missing)}; see robosuite_sa.sources"
+        )
+
+
 def run(
     wrapper: Any,
     source: ActionSource,
@@ -135,6 +153,7 @@ def run(
             a ``seed`` without ``reset``, or an env whose step info lacks ``success``.
     """
     _check_arguments(horizon, seed, reset, success_hold, rate_hz)
+    _check_parts(wrapper, source)
     if reset:
         if seed is not None:
             wrapper.reseed(seed)

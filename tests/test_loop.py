@@ -268,3 +268,18 @@ def test_a_replay_plays_its_actions_then_saves() -> None:
     np.testing.assert_array_equal(np.array(wrapper.actions), actions)
     result = loop.run(wrapper, source, horizon=2)  # start() rewinds it
     np.testing.assert_array_equal(np.array(wrapper.actions[4:]), actions[:2])
+
+
+def test_a_raw_env_or_no_source_is_refused_before_any_step() -> None:
+    # Issue 35: both raised AttributeError from inside the loop.
+    class RawEnv:  # what robosuite.make gives: reset and step, no config, no HUD
+        def reset(self) -> None: ...
+
+        def step(self, action: Any) -> None: ...
+
+    with pytest.raises(InvalidConfig, match=r"needs a SharedAutonomyWrapper.*got RawEnv"):
+        loop.run(RawEnv(), Scripted(3), horizon=5)
+    wrapper = FakeWrapper()
+    with pytest.raises(InvalidConfig, match=r"needs an action source .*got NoneType"):
+        loop.run(wrapper, None, horizon=5)  # type: ignore[arg-type]
+    assert wrapper.resets == 0 and wrapper.actions == []

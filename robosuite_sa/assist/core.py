@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..checks import check_array, check_belief
-from ..errors import InvalidInput
+from ..errors import InvalidConfig, InvalidInput
 from . import model
 from .config import AssistConfig
 from .goals import MAX_POSITION_M, GoalSet, check_position_range
@@ -93,6 +93,11 @@ class SharedAutonomy:
     """
 
     def __init__(self, config: AssistConfig | None = None) -> None:
+        if config is not None and not isinstance(config, AssistConfig):
+            raise InvalidConfig(
+                f"`config` must be an AssistConfig (AssistConfig.paper(mode), or "
+                f"AssistConfig.from_dict for a mapping) or None, got {type(config).__name__}"
+            )
         self.config = config if config is not None else AssistConfig.paper()
         self._goals: GoalSet | None = None
         self._belief = np.ones(1)

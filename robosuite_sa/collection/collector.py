@@ -380,6 +380,13 @@ class Collector:
         A full disk ends the run too (``report.no_space`` says what could not be written):
         every episode saved before is durable, and ``demo.hdf5`` is assembled if it fits.
         """
+        for name, value in (("episodes", episodes), ("max_attempts", max_attempts)):
+            if value is not None and (
+                isinstance(value, bool) or not isinstance(value, int) or value < 1
+            ):
+                raise InvalidConfig(
+                    f"`{name}` must be an integer of at least 1 or None, got {value!r}"
+                )
         self.lock.acquire()  # held since __init__, or taken again for a second run
         report = CollectionReport()
         bar = self._progress(episodes) if progress else None

@@ -123,6 +123,25 @@ class SharedAutonomyWrapper(Wrapper):
                 "inside: GymWrapper(SharedAutonomyWrapper(env)), or use "
                 "gymnasium.make('robosuite_sa/<Task>-v0') after `import robosuite_sa.gym`"
             )
+        if config is not None and not isinstance(config, AssistConfig):
+            raise InvalidConfig(
+                f"`config` must be an AssistConfig (for example AssistConfig.paper('aligned')) "
+                f"or None, got {type(config).__name__} {config!r:.60}"
+            )
+        inner = env
+        while isinstance(inner, Wrapper):
+            if isinstance(inner, SharedAutonomyWrapper):
+                raise InvalidConfig(
+                    "the env is already inside a SharedAutonomyWrapper: a second one would "
+                    "blend the assistance twice; wrap the task env once"
+                )
+            inner = inner.env
+        listeners = list(belief_listeners)
+        bad = [repr(x) for x in listeners if not callable(x)]
+        if bad:
+            raise InvalidConfig(
+                f"`belief_listeners` must be callables taking the belief, got {', '.join(bad)}"
+            )
         super().__init__(env)
         self.config = config if config is not None else AssistConfig.paper("aligned")
         check_number("arm_scale", arm_scale, 0.0, 1.0, lo_open=True)
@@ -131,7 +150,7 @@ class SharedAutonomyWrapper(Wrapper):
         self.hold_orientation = (
             self.config.mode != "teleop" if hold_orientation is None else hold_orientation
         )
-        self.belief_listeners = list(belief_listeners)
+        self.belief_listeners = listeners
         self._base = base_env(env)
         missing = [name for name in _SA_API if not hasattr(self._base, name)]
         if missing:

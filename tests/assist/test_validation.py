@@ -119,3 +119,10 @@ def test_step_before_reset_says_so() -> None:
 def test_bad_priors(prior) -> None:
     with pytest.raises(InvalidInput):
         SharedAutonomy().reset(GOALS, prior)
+
+
+@pytest.mark.parametrize("config", [{"mode": "aligned"}, "aligned"], ids=["dict", "str"])
+def test_the_core_refuses_a_config_that_is_not_one(config) -> None:
+    # Issue 35: SharedAutonomy({...}) raised AttributeError ('normalizer').
+    with pytest.raises(InvalidConfig, match=r"must be an AssistConfig .*from_dict"):
+        SharedAutonomy(config)

@@ -17,6 +17,7 @@ from collect_cli import paced_collect_args
 
 from robosuite_sa.collection import CollectionSettings, Collector, check_hdf5, list_episode_files
 from robosuite_sa.collection import collector as collector_module
+from robosuite_sa.errors import InvalidConfig
 from robosuite_sa.locking import DirectoryLock, DirectoryLocked
 from robosuite_sa.scripts.collect import main
 
@@ -210,3 +211,22 @@ def test_collect_exits_non_zero_when_no_demo_file_was_written(
     assert main([*args, "--max-attempts", "1", "--quiet", "--directory", str(directory)]) == 1
     assert "no demo.hdf5 written" in capsys.readouterr().out
     assert not (directory / "demo.hdf5").exists()
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize(
+    ("episodes", "attempts"), [(-3, None), (0, None), (2.5, None), (1, 0)], ids=str
+)
+def test_a_run_of_no_episodes_is_refused_naming_the_count(
+    tmp_path: Path, reach_env: tuple[Any, str], episodes: Any, attempts: Any
+) -> None:
+    # Issue 35: Collector.run(episodes=-3) was accepted.
+    env, env_info = reach_env
+    settings = CollectionSettings(task="ReachCube", device="sim", horizon=30, keep="all")
+    collector = Collector(tmp_path / "demos", settings, env=env, env_info=env_info)
+    try:
+        with pytest.raises(InvalidConfig, match=r"must be an integer of at least 1 or None"):
+            collector.run(episodes, max_attempts=attempts)
+    finally:
+        collector.lock.release()
+    assert list((tmp_path / "demos" / "episodes").glob("*.hdf5")) == []

@@ -326,3 +326,19 @@ def test_the_arm_stays_put_until_the_first_push_and_info_says_it_waits(mode: str
         assert info["assist"]["waiting"] is False
     assert np.linalg.norm(env.eef_pos() - start) > 0.01
     env.close()
+
+
+def test_a_config_that_is_not_one_a_second_wrapper_and_bad_listeners_are_refused(plain) -> None:
+    # Issue 35: SharedAutonomyWrapper(env, "aligned") raised AttributeError ('normalizer'); a
+    # wrapper around a wrapper blended the assistance twice; belief_listeners=[3] failed only
+    # at the first step.
+    env = plain
+    wrapper = SharedAutonomyWrapper(env)
+    with pytest.raises(InvalidConfig, match=r"`config` must be an AssistConfig .*got str"):
+        SharedAutonomyWrapper(env, "aligned")  # type: ignore[arg-type]
+    with pytest.raises(InvalidConfig, match="already inside a SharedAutonomyWrapper"):
+        SharedAutonomyWrapper(wrapper)
+    with pytest.raises(InvalidConfig, match="already inside a SharedAutonomyWrapper"):
+        SharedAutonomyWrapper(ActionRecorder(wrapper))
+    with pytest.raises(InvalidConfig, match=r"`belief_listeners` must be callables.*3"):
+        SharedAutonomyWrapper(env, belief_listeners=[print, 3])  # type: ignore[list-item]

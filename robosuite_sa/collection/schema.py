@@ -160,6 +160,13 @@ def check_hdf5(path: str | Path) -> DemoFileSummary:
     import h5py
 
     path = Path(path)
+    if path.is_dir():
+        hint = (
+            " (a collection directory's file is DIR/demo.hdf5)"
+            if (path / "demo.hdf5").is_file()
+            else ""
+        )
+        raise DemoFileError(f"{path} is a directory, not a demo file{hint}")
     if not path.is_file():
         raise DemoFileError(f"{path}: no such file")
     try:
@@ -210,6 +217,12 @@ _STEP_KINDS: dict[str, tuple[int, str]] = {
     "rewards": (1, "f"),
     "dones": (1, "b"),
 }
+
+
+#: The action streams whose values :func:`check_demo_values` bounds, and the bound: env actions
+#: are in [-1, 1] per axis, and nothing a device or the blend gives comes near 10.
+ACTION_STREAMS = ("actions", "human_actions", "robot_actions")
+ACTION_BOUND = 10.0
 
 
 def check_demo_values(group: Any, where: str) -> None:
@@ -271,6 +284,13 @@ def _check_dataset(group: Any, name: str, ndim: int, kind: str, where: str) -> N
         )
     if name in ("alpha", "belief") and ((values < 0) | (values > 1)).any():
         raise DemoFileError(f"{where}: `{name}` holds values outside [0, 1]")
+    if name in ACTION_STREAMS and values.size and np.abs(values).max() > ACTION_BOUND:
+        step = int(np.argwhere(np.abs(values) > ACTION_BOUND)[0][0])
+        raise DemoFileError(
+            f"{where}: `{name}` holds {np.abs(values).max():.3g} (first beyond "
+            f"{ACTION_BOUND:g} at step {step}); env actions stay in [-1, 1] (devices and the "
+            "controller clip them), so the demo is damaged"
+        )
 
 
 def _check_demo_attrs(group: Any, where: str) -> None:

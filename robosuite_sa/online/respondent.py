@@ -130,11 +130,13 @@ return {page:b.getAttribute('data-page'), ready:b.getAttribute('data-ready'),
 
 def _snapshot(driver: Any, timeout: float = 30.0) -> dict[str, Any]:
     """What the page shows, in one round trip (waits for the page to have loaded)."""
+    from selenium.common.exceptions import WebDriverException
+
     end = time.monotonic() + timeout
     while time.monotonic() < end:
         try:
             snap = driver.execute_script(_SNAPSHOT)
-        except Exception:
+        except WebDriverException:  # mid-navigation: the document is being replaced
             snap = None
         if snap is not None:
             return dict(snap)

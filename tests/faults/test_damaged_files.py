@@ -41,6 +41,11 @@ def _inf_action(g: Any) -> None:
     _replace(g, "actions", actions)
 
 
+def _huge_human_action(g: Any) -> None:
+    # Issue 35: human_actions times 1e6 passed every check and went into the LeRobot export.
+    _replace(g, "human_actions", g["human_actions"][()] * 1e6)
+
+
 def _model_not_xml(g: Any) -> None:
     g.attrs["model_file"] = "not a model"
 
@@ -56,11 +61,19 @@ def _states_short(g: Any) -> None:
 DAMAGE: list[tuple[Callable[[Any], None], str]] = [
     (_nan_state, "`states` holds 1 NaN or infinite value(s) (first at step 4)"),
     (_inf_action, "`actions` holds 1 NaN or infinite value(s) (first at step 2)"),
+    (_huge_human_action, "env actions stay in [-1, 1] (devices and the controller clip them)"),
     (_model_not_xml, "attribute `model_file` is not MuJoCo XML"),
     (_model_bad_xml, "attribute `model_file` is not well-formed XML"),
     (_states_short, "`states` has 57 columns but its `model_file`'s state has 60"),
 ]
-IDS = ["nan-state", "inf-action", "model-not-xml", "model-bad-xml", "states-3-short"]
+IDS = [
+    "nan-state",
+    "inf-action",
+    "huge-human-action",
+    "model-not-xml",
+    "model-bad-xml",
+    "states-3-short",
+]
 
 
 @pytest.mark.parametrize(("damage", "message"), DAMAGE, ids=IDS)
@@ -140,3 +153,9 @@ def test_the_state_width_from_the_model_is_mujocos(reach_episodes: Path) -> None
         assert model_state_size(env.sim.model.get_xml()) == len(env.sim.get_state().flatten())
     finally:
         env.close()
+
+
+def test_a_directory_given_as_the_demo_file_is_named_as_one(reach_episodes: Path) -> None:
+    # Issue 35: the exports said "no such file" of a directory.
+    with pytest.raises(DemoFileError, match=r"is a directory, not a demo file \(a collection"):
+        check_hdf5(reach_episodes)

@@ -53,11 +53,15 @@ def _participant(text: str) -> int:
     from robosuite_sa.session.design import check_participant
 
     try:
-        return check_participant(int(text))
-    except (ValueError, InvalidConfig):
+        number = int(text)
+    except ValueError:
         raise argparse.ArgumentTypeError(
             f"must be a positive integer (1, 2, ...), got {text!r}"
         ) from None
+    try:
+        return check_participant(number)
+    except InvalidConfig as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("--participant ")) from None
 
 
 def _build_parser() -> argparse.ArgumentParser:

@@ -51,10 +51,22 @@ PRACTICE_KEY = 3
 """The second element of the spawn key of practice seeds (the simulated study uses 0-2)."""
 
 
+#: The largest participant number: the design simulates every participant up to ``P`` to
+#: give ``P`` the seeds of simulated participant ``P - 1`` (10**6 took 100 s and 1.3 GB; 10**30
+#: never ended), and no lab runs more than ten thousand people through one study.
+MAX_PARTICIPANT = 10_000
+
+
 def check_participant(value: object, label: str = "--participant") -> int:
-    """``value`` as a participant number (an integer of at least 1), else InvalidConfig."""
+    """``value`` as a participant number (an integer in [1, :data:`MAX_PARTICIPANT`]), else
+    InvalidConfig."""
     if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
         raise InvalidConfig(f"{label} must be a positive integer (1, 2, ...), got {value!r}")
+    if value > MAX_PARTICIPANT:
+        raise InvalidConfig(
+            f"{label} must be at most {MAX_PARTICIPANT} (participants are numbered 1, 2, ...), "
+            f"got {value}"
+        )
     return int(value)
 
 

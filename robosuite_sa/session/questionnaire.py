@@ -187,6 +187,10 @@ class Questionnaire:
             raise QuestionnaireError(
                 f"--questionnaire {path}: cannot read it ({exc.strerror})"
             ) from None
+        except UnicodeDecodeError as exc:
+            raise QuestionnaireError(
+                f"--questionnaire {path}: not UTF-8 text (byte {exc.start}); save it as UTF-8"
+            ) from None
         try:
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
@@ -323,6 +327,10 @@ class AnswerSheet:
             text = path.read_text(encoding="utf-8")
         except OSError as exc:
             raise QuestionnaireError(f"--answers {path}: cannot read it ({exc.strerror})") from None
+        except UnicodeDecodeError as exc:
+            raise QuestionnaireError(
+                f"--answers {path}: not UTF-8 text (byte {exc.start}); save it as UTF-8"
+            ) from None
         try:
             data = json.loads(text) if path.suffix == ".json" else tomllib.loads(text)
         except (ValueError, tomllib.TOMLDecodeError) as exc:

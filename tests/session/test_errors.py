@@ -140,3 +140,27 @@ def test_a_directory_in_use_is_refused_naming_its_holder(
         code, err = _run(["--resume", str(out)], capsys)
     assert code == 2 and "another session, or a report, is using it" in err
     assert f"pid {os.getpid()}" in err
+
+
+@pytest.mark.parametrize("huge", ["10001", "9223372036854775808", str(10**30)])
+def test_a_huge_participant_number_is_refused_at_once(
+    huge: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Issue 35: the design simulates every participant up to P, so 10**30 never ended.
+    code, err = _run([*OPTIONS, "--participant", huge, "--out", str(tmp_path / "p")], capsys)
+    assert code == 2 and "must be at most 10000" in err and huge in err
+    assert not (tmp_path / "p").exists()
+
+
+def test_a_questionnaire_that_is_not_utf8_is_named(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Issue 35: a Latin-1 file raised UnicodeDecodeError.
+    path = tmp_path / "q.toml"
+    path.write_bytes('name = "caf\xe9"\n'.encode("latin-1"))
+    out = tmp_path / "out"
+    code, err = _run(
+        [*OPTIONS, "--participant", "1", "--out", str(out), "--questionnaire", str(path)], capsys
+    )
+    assert code == 2 and "not UTF-8 text (byte 11)" in err and str(path) in err
+    assert not out.exists()

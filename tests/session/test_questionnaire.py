@@ -88,3 +88,11 @@ def test_answers_by_item_and_mode_with_the_midpoint_default() -> None:
     ):
         with pytest.raises(QuestionnaireError, match=message):
             AnswerSheet(q, bad)
+
+
+def test_an_answers_file_that_is_not_utf8_is_named(tmp_path: Path) -> None:
+    # Issue 35: a Latin-1 --answers file raised UnicodeDecodeError.
+    path = tmp_path / "a.toml"
+    path.write_bytes('control = "\xe9"\n'.encode("latin-1"))
+    with pytest.raises(QuestionnaireError, match=r"--answers .*a\.toml: not UTF-8 text"):
+        AnswerSheet.from_file(default_questionnaire("study2"), path)

@@ -39,9 +39,27 @@ def test_the_trial_shows_the_scene_between_the_screens(
     monkeypatch.setattr(Window, "show", record)
     monkeypatch.setattr(Window, "_kind", "screen", raising=False)
     monkeypatch.setattr(SessionIO, "trial_view", view)
-    argv = ["study2", "--participant", "1", "--out", str(tmp_path / "p"), "--device", "sim",
-            "--tasks", "Seasoning", "--modes", "teleop", "--practice", "0", "--horizon", "8",
-            "--max-fr", "0", "--size", "256"]
+    argv = [
+        "study2",
+        "--participant",
+        "1",
+        "--out",
+        str(tmp_path / "p"),
+        "--device",
+        "sim",
+        "--tasks",
+        "Seasoning",
+        "--modes",
+        "teleop",
+        "--practice",
+        "0",
+        "--horizon",
+        "8",
+        "--max-fr",
+        "0",
+        "--size",
+        "256",
+    ]
     assert run_session(argv) == 0
     trial = [f for kind, f in shown if kind == "trial"]
     screens = [f for kind, f in shown if kind == "screen"]

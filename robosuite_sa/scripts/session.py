@@ -184,8 +184,24 @@ def _check_files(options: Any) -> None:
     from robosuite_sa.session.questionnaire import AnswerSheet
 
     questionnaire = load_questionnaire(options)
+    _check_items_fit(questionnaire, options.size, options.questionnaire)
     if options.answers:
         AnswerSheet.from_file(questionnaire, options.answers)
+
+
+def _check_items_fit(questionnaire: Any, size: int, path: str | None) -> None:
+    """Every item's text fits the question screen at ``size`` (before anything starts: an item
+    too long used to crash the first questionnaire screen, and every resume after it)."""
+    from robosuite_sa.errors import InvalidConfig
+    from robosuite_sa.render.screens import ScreenPainter
+    from robosuite_sa.session.questionnaire import QuestionnaireError
+
+    painter = ScreenPainter(size)
+    for item in questionnaire.items:
+        try:
+            painter.check_item_fits(item.text, item.id)
+        except InvalidConfig as exc:
+            raise QuestionnaireError(f"{path or 'the questionnaire'}: {exc}") from None
 
 
 def _resumed_device(out: Path) -> str:

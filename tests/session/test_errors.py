@@ -164,3 +164,35 @@ def test_a_questionnaire_that_is_not_utf8_is_named(
     )
     assert code == 2 and "not UTF-8 text (byte 11)" in err and str(path) in err
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    "text", ["word " * 120, "line\\n" * 20], ids=["600-characters", "20-lines"]
+)
+def test_an_item_too_long_for_its_screen_is_refused_before_the_session(
+    text: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Issue 35: it passed the file check, then crashed the first questionnaire screen
+    # ("could not broadcast (20,11,3) into (0,11,3)") and every resume after it.
+    path = tmp_path / "q.toml"
+    path.write_text(
+        '[scale]\npoints = 7\nlow = "a"\nhigh = "b"\n[[items]]\nid = "long"\n'
+        f'text = "{text}"\nwhen = "session"\n'
+    )
+    out = tmp_path / "out"
+    code, err = _run(
+        [*OPTIONS, "--participant", "1", "--out", str(out), "--questionnaire", str(path)], capsys
+    )
+    assert code == 2 and "item `long` takes" in err and "fit: shorten it" in err
+    assert str(path) in err and not out.exists()
+
+
+def test_the_question_screen_refuses_what_does_not_fit_instead_of_crashing() -> None:
+    from robosuite_sa.errors import InvalidConfig
+    from robosuite_sa.render.screens import ScreenPainter
+
+    painter = ScreenPainter(512)
+    frame, _ = painter.likert("Question 1 of 1", "word " * 40, 7, "a", "b", 4)
+    assert frame.shape == (512, 512, 3)
+    with pytest.raises(InvalidConfig, match="lines on the question screen"):
+        painter.likert("Question 1 of 1", "word " * 120, 7, "a", "b", 4)

@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import json
 import logging
+import math
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -424,10 +425,25 @@ def _check_mode(group: Any, where: str) -> str:
 def _config(group: Any, where: str) -> dict[str, Any]:
     config = json.loads(_text(group.attrs["assist_config"]))
     for key in ("k", "input_threshold", "yield_cos"):
-        if not isinstance(config.get(key), int | float):
+        if not isinstance(config.get(key), int | float) or isinstance(config.get(key), bool):
             raise FitDataError(
                 f"{where}: attribute `assist_config` has no number `{key}`; the fit needs the "
                 "assistance's k, input_threshold and yield_cos"
+            )
+    for key, lo, hi, closed in (
+        ("k", 0.0, 1.0, False),
+        ("input_threshold", 0.0, 1.0, True),
+        ("yield_cos", -1.0, 1.0, True),
+    ):
+        value = float(config[key])
+        ok = math.isfinite(value) and (lo <= value if closed else lo < value)
+        ok = ok and (value < hi if key == "input_threshold" else value <= hi)
+        if not ok:
+            kind = "[" if closed else "("
+            end = ")" if key == "input_threshold" else "]"
+            raise FitDataError(
+                f"{where}: attribute `assist_config` has `{key}` = {value!r}; it must be in "
+                f"{kind}{lo:g}, {hi:g}{end} (AssistConfig's range)"
             )
     return config
 

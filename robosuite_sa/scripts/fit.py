@@ -27,16 +27,27 @@ __all__ = ["main", "parse_args"]
 PROG = "robosuite-sa-fit"
 
 
+#: The most bootstrap resamples: 10**12 was a MemoryError; 10**5 take minutes already.
+MAX_RESAMPLES = 100_000
+
+
+def _path(text: str) -> Path:
+    """argparse ``type`` of a path: an empty one would be the current directory."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("an empty path; give a file or directory")
+    return Path(text)
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
     parser.add_argument(
         "paths",
         nargs="+",
-        type=Path,
+        type=_path,
         metavar="DIR_OR_FILE",
         help="collection, session or recorded-study directories; demo.hdf5 or episode files",
     )
-    parser.add_argument("--out", type=Path, required=True, help="output directory")
+    parser.add_argument("--out", type=_path, required=True, help="output directory")
     parser.add_argument(
         "--skip-bad",
         action="store_true",
@@ -59,8 +70,8 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
 
     parser = _parser()
     args = parser.parse_args(argv)
-    if args.resamples < 0:
-        parser.error(f"--resamples must be at least 0, got {args.resamples}")
+    if not 0 <= args.resamples <= MAX_RESAMPLES:
+        parser.error(f"--resamples must be in [0, {MAX_RESAMPLES}], got {args.resamples}")
     for path in args.paths:
         if not path.exists():
             parser.error(f"{path}: no such file or directory")

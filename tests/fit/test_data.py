@@ -3,6 +3,7 @@ is an error naming the file and the dataset (or, with skip_bad, a counted skip).
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
@@ -66,7 +67,19 @@ DAMAGES = {
     ),
     "NaN": (lambda g: _set(g, "actions", 2, np.nan), ["actions"]),
     "unknown mode": (lambda g: g.attrs.__setitem__("mode", "shared"), ["mode", "shared"]),
+    # issue 35: a NaN threshold was accepted, a negative k gave "math domain error"
+    "NaN input_threshold": (
+        lambda g: _edit_config(g, input_threshold=float("nan")),
+        ["`input_threshold` = nan", "[0, 1)"],
+    ),
+    "negative k": (lambda g: _edit_config(g, k=-0.01), ["`k` = -0.01", "(0, 1]"]),
 }
+
+
+def _edit_config(group, **changes) -> None:
+    config = json.loads(group.attrs["assist_config"])
+    config.update(changes)
+    group.attrs["assist_config"] = json.dumps(config)
 
 
 def _damaged(recorded, tmp_path: Path, case: str) -> Path:

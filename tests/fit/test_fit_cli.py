@@ -65,3 +65,23 @@ def test_an_empty_directory_exits_2_naming_it(tmp_path, capsys) -> None:
     err = capsys.readouterr().err
     assert f"{tmp_path / 'empty'} holds no recorded episodes" in err
     assert not (tmp_path / "out" / "fit.json").exists()
+
+
+@pytest.mark.parametrize(
+    ("argv", "words"),
+    [
+        (["", "--out", "OUT"], "an empty path"),
+        (["IN", "--out", ""], "an empty path"),
+        (["IN", "--out", "OUT", "--resamples", str(10**12)], "--resamples must be in [0, 100000]"),
+    ],
+    ids=["empty-input", "empty-out", "huge-resamples"],
+)
+def test_empty_paths_and_huge_resamples_exit_2(tmp_path, capsys, argv, words) -> None:
+    # Issue 35: `--out ''` wrote into the current directory, an empty input read it, and
+    # --resamples 10**12 was a MemoryError.
+    (tmp_path / "IN").mkdir()
+    argv = [str(tmp_path / a) if a in ("IN", "OUT") else a for a in argv]
+    with pytest.raises(SystemExit) as exc:
+        fit.main(argv)
+    assert exc.value.code == 2 and words in capsys.readouterr().err
+    assert not (tmp_path / "OUT").exists()

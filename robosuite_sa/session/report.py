@@ -15,6 +15,7 @@ variants first), paired t-tests and Wilcoxon tests between modes
 
 from __future__ import annotations
 
+import errno
 import json
 import logging
 import math
@@ -100,16 +101,15 @@ def read_session(directory: str | Path) -> SessionData:
         )
     try:
         with DirectoryLock(directory, "report"):
-            session = json.loads((directory / SESSION_FILE).read_text(encoding="utf-8"))
-            entries = [e for _, e in read_lines(directory / JOURNAL_FILE, check_entry)]
-            invalid = {
-                (e["trial_id"], int(e["attempt"])) for _, e in read_lines(directory / INVALID_FILE)
-            }
-            raw_answers = [e for _, e in read_lines(directory / ANSWERS_FILE)]
+            session, entries, invalid, raw_answers = _read_parts(directory)
     except DirectoryLocked as exc:
         raise DirectoryLocked(f"{exc}: a session is running there; report when it ends") from None
-    except (OSError, ValueError) as exc:
-        raise InvalidConfig(f"{directory}/{SESSION_FILE} is missing or not JSON: {exc}") from None
+    except OSError as exc:
+        if exc.errno not in (errno.EROFS, errno.EACCES, errno.EPERM):
+            raise InvalidConfig(f"{directory}: cannot read it ({exc.strerror})") from None
+        # a read-only directory (an archive, a copy): no session can be writing it, and
+        # reading needs no lock
+        session, entries, invalid, raw_answers = _read_parts(directory)
     last: dict[tuple[str, str], dict[str, Any]] = {}
     for answer in raw_answers:
         last[(answer["trial_id"], answer["item"])] = answer
@@ -125,6 +125,79 @@ def read_session(directory: str | Path) -> SessionData:
     )
 
 
+def _read_parts(
+    directory: Path,
+) -> tuple[dict[str, Any], list[dict[str, Any]], set[tuple[str, int]], list[dict[str, Any]]]:
+    """session.json, the journal, the invalid marks and the answers, each checked, a bad one
+    named with its file and line."""
+    path = directory / SESSION_FILE
+    try:
+        session = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise InvalidConfig(f"{path} is missing; is {directory} a session's directory?") from None
+    except (OSError, ValueError) as exc:
+        raise InvalidConfig(f"{path} is not readable JSON: {exc}") from None
+    if not isinstance(session, dict) or not isinstance(session.get("design"), dict):
+        raise InvalidConfig(f"{path} has no `design`; the session's record is damaged")
+    questionnaire = session.get("questionnaire")
+    if not isinstance(questionnaire, dict):
+        raise InvalidConfig(f"{path} has no `questionnaire`; the session's record is damaged")
+    entries = [e for _, e in read_lines(directory / JOURNAL_FILE, check_entry)]
+    invalid = {
+        (e["trial_id"], e["attempt"])
+        for _, e in _checked_lines(directory / INVALID_FILE, _check_invalid)
+    }
+    answers = [
+        e
+        for _, e in _checked_lines(
+            directory / ANSWERS_FILE, lambda e: _check_answer(e, questionnaire)
+        )
+    ]
+    return session, entries, invalid, answers
+
+
+def _checked_lines(path: Path, check: Any) -> list[tuple[int, dict[str, Any]]]:
+    """The lines of ``path`` (torn last line repaired), each checked: a bad one raises
+    InvalidConfig naming the file, the line and the field."""
+    lines = read_lines(path)
+    for number, entry in lines:
+        try:
+            check(entry)
+        except (KeyError, TypeError, ValueError) as exc:
+            raise InvalidConfig(f"{path}: line {number}: {exc}") from None
+    return lines
+
+
+def _check_invalid(entry: dict[str, Any]) -> None:
+    if not isinstance(entry.get("trial_id"), str):
+        raise ValueError("`trial_id` must be a string")
+    attempt = entry.get("attempt")
+    if isinstance(attempt, bool) or not isinstance(attempt, int):
+        raise ValueError(f"`attempt` must be an integer, got {attempt!r}")
+
+
+def _check_answer(entry: dict[str, Any], questionnaire: dict[str, Any]) -> None:
+    """An answer line: its trial, an item of the session's questionnaire, a known mode (or
+    none, for an item asked once), and an integer on the scale."""
+    from robosuite_sa.assist.config import MODES
+
+    if not isinstance(entry.get("trial_id"), str):
+        raise ValueError("`trial_id` must be a string")
+    items = [i.get("id") for i in questionnaire.get("items", []) if isinstance(i, dict)]
+    if entry.get("item") not in items:
+        raise ValueError(
+            f"`item` {entry.get('item')!r} is not one of the session's questionnaire "
+            f"({', '.join(map(str, items))})"
+        )
+    mode = entry.get("mode")
+    if mode is not None and mode not in MODES:
+        raise ValueError(f"`mode` {mode!r}; allowed: {', '.join(MODES)} or null")
+    points = int(questionnaire.get("scale", {}).get("points", 0))
+    answer = entry.get("answer")
+    if isinstance(answer, bool) or not isinstance(answer, int) or not 1 <= answer <= points:
+        raise ValueError(f"`answer` must be an integer from 1 to {points}, got {answer!r:.40}")
+
+
 def _check_same_study(sessions: Sequence[SessionData]) -> None:
     first = sessions[0].session["design"]
     seen: dict[int, Path] = {}
@@ -136,6 +209,14 @@ def _check_same_study(sessions: Sequence[SessionData]) -> None:
                     f"{s.directory} ran another design ({key} {design[key]!r}) than "
                     f"{sessions[0].directory} ({first[key]!r}); report each design on its own"
                 )
+        if s.session["questionnaire"] != sessions[0].session["questionnaire"]:
+            mine = [i.get("id") for i in s.session["questionnaire"].get("items", [])]
+            theirs = [i.get("id") for i in sessions[0].session["questionnaire"].get("items", [])]
+            raise InvalidConfig(
+                f"{s.directory} asked another questionnaire (items {', '.join(map(str, mine))}) "
+                f"than {sessions[0].directory} ({', '.join(map(str, theirs))}); report the "
+                "sessions of each questionnaire on their own"
+            )
         if s.participant in seen:
             raise InvalidConfig(
                 f"{s.directory} and {seen[s.participant]} both hold participant "
@@ -375,4 +456,3 @@ def _likert_lines(
             *tests_table(tests, "item", decimals=2),
         ]
     return lines
-

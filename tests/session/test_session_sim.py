@@ -170,3 +170,114 @@ def test_report_drops_an_incomplete_participant_and_says_why(
     [dropped] = summary["participants_dropped"]
     assert dropped["participant"] == 3 and "1 of 6 conditions not done" in dropped["why"]
     assert "participant 3" in (tmp_path / "report" / "report.md").read_text()
+
+
+def _copy_as(source: Path, target: Path, participant: int) -> Path:
+    import shutil
+
+    shutil.copytree(source, target)
+    session = json.loads((target / "session.json").read_text())
+    session["design"]["participant"] = participant
+    (target / "session.json").write_text(json.dumps(session))
+    return target
+
+
+def _edit_first_answer(directory: Path, **changes) -> None:
+    lines = (directory / "answers.jsonl").read_text().splitlines()
+    first = json.loads(lines[0])
+    first.update(changes)
+    for key, value in list(first.items()):
+        if value is _DROP:
+            del first[key]
+    (directory / "answers.jsonl").write_text("\n".join([json.dumps(first), *lines[1:]]) + "\n")
+
+
+_DROP = object()
+
+
+@pytest.mark.parametrize(
+    ("changes", "words"),
+    [
+        ({"answer": 99}, "`answer` must be an integer from 1 to 7, got 99"),
+        ({"answer": "abc"}, "`answer` must be an integer from 1 to 7, got 'abc'"),
+        ({"answer": 10**400}, "`answer` must be an integer from 1 to 7"),
+        ({"item": "nope"}, "`item` 'nope' is not one of the session's questionnaire"),
+        ({"mode": "shared"}, "`mode` 'shared'; allowed: teleop"),
+        ({"trial_id": _DROP}, "`trial_id` must be a string"),
+    ],
+    ids=["99-on-7", "abc", "10**400", "unknown-item", "unknown-mode", "no-trial-id"],
+)
+def test_report_refuses_a_bad_answer_naming_file_and_line(
+    two_sessions: dict[int, Path], tmp_path: Path, changes: dict, words: str
+) -> None:
+    # Issue 35: 99 on a 7-point scale was averaged (mean 51.5), the rest raised tracebacks.
+    from robosuite_sa.errors import InvalidConfig
+    from robosuite_sa.session.report import write_report
+
+    bad = _copy_as(two_sessions[2], tmp_path / "p03", 3)
+    _edit_first_answer(bad, **changes)
+    with pytest.raises(InvalidConfig) as err:
+        write_report([two_sessions[1], bad], tmp_path / "report")
+    assert f"{bad / 'answers.jsonl'}: line 1: " in str(err.value) and words in str(err.value)
+    assert not (tmp_path / "report").exists()
+
+
+def test_report_refuses_sessions_of_two_questionnaires_naming_both(
+    two_sessions: dict[int, Path], tmp_path: Path
+) -> None:
+    # Issue 35: ValueError: 'c0' is not in list.
+    from robosuite_sa.errors import InvalidConfig
+    from robosuite_sa.session.report import write_report
+
+    # participant 3 answered a questionnaire of its own: every item renamed, in the session's
+    # record and in its answers alike (each session is consistent in itself)
+    other = _copy_as(two_sessions[2], tmp_path / "p03", 3)
+    session = json.loads((other / "session.json").read_text())
+    for item in session["questionnaire"]["items"]:
+        item["id"] = "c_" + item["id"]
+    (other / "session.json").write_text(json.dumps(session))
+    answers = [json.loads(x) for x in (other / "answers.jsonl").read_text().splitlines()]
+    for a in answers:
+        a["item"] = "c_" + a["item"]
+    (other / "answers.jsonl").write_text("".join(json.dumps(a) + "\n" for a in answers))
+    with pytest.raises(InvalidConfig, match=r"asked another questionnaire \(items c_"):
+        write_report([two_sessions[1], other], tmp_path / "report")
+
+
+def test_report_reads_a_read_only_session_and_names_a_bad_invalid_line(
+    two_sessions: dict[int, Path], tmp_path: Path
+) -> None:
+    # Issue 35: a read-only session could not be reported (its lock file), and a bad
+    # invalid.jsonl line was called "session.json is missing or not JSON".
+    import os
+    import stat
+
+    from robosuite_sa.errors import InvalidConfig
+    from robosuite_sa.session.report import read_session
+
+    copy = _copy_as(two_sessions[2], tmp_path / "ro", 2)
+    (copy / ".lock").unlink(missing_ok=True)
+    mode = copy.stat().st_mode
+    os.chmod(copy, stat.S_IRUSR | stat.S_IXUSR)
+    try:
+        if os.access(copy, os.W_OK):  # root writes anyway: make the lock fail as on a RO mount
+            import robosuite_sa.locking as locking
+
+            real = locking.DirectoryLock.acquire
+
+            def read_only(self):
+                raise OSError(30, "Read-only file system", str(copy / ".lock"))
+
+            locking.DirectoryLock.acquire = read_only
+            try:
+                data = read_session(copy)
+            finally:
+                locking.DirectoryLock.acquire = real
+        else:
+            data = read_session(copy)
+        assert data.participant == 2 and data.answers
+    finally:
+        os.chmod(copy, mode)
+    (copy / "invalid.jsonl").write_text('{"trial_id": "t03", "attempt": "one"}\n{"x": 1}\n')
+    with pytest.raises(InvalidConfig, match=r"invalid\.jsonl: line 1: `attempt` must be an int"):
+        read_session(copy)

@@ -61,9 +61,9 @@ test: lint
 	$(PY) -m pytest -n $(TEST_WORKERS) --durations=30
 
 # The fast subset: no MuJoCo model is built (the markers are enforced, see tests/sim_guard.py),
-# and no test marked slow (one that starts Ray) runs.
+# and no test marked slow (one that starts Ray) or browser (headless Chromium) runs.
 test-fast: $(VENV)/.installed
-	$(PY) -m pytest -m "not sim and not slow" -n $(TEST_WORKERS)
+	$(PY) -m pytest -m "not sim and not slow and not browser" -n $(TEST_WORKERS)
 
 bench: $(VENV)/.installed
 	for b in benchmarks/bench_*.py; do echo "== $$b"; $(PY) $$b || exit 1; done

@@ -416,9 +416,9 @@ def log_normalizer_layout(
     if len(near):
         t, wr = model.gauss_legendre_unit(model.QUAD_NODES)
         r = (radius * t)[None, :, None]
-        log_weights = np.log(w)[None, None, :] + np.log(radius * wr * t * t * radius**2)[
-            None, :, None
-        ]
+        log_weights = (
+            np.log(w)[None, None, :] + np.log(radius * wr * t * t * radius**2)[None, :, None]
+        )
         for lo in range(0, len(near), _NEAR_CHUNK):  # (steps, radial nodes, directions)
             i = near[lo : lo + _NEAR_CHUNK]
             di = d[i][:, None, None]

@@ -281,3 +281,29 @@ def test_report_reads_a_read_only_session_and_names_a_bad_invalid_line(
     (copy / "invalid.jsonl").write_text('{"trial_id": "t03", "attempt": "one"}\n{"x": 1}\n')
     with pytest.raises(InvalidConfig, match=r"invalid\.jsonl: line 1: `attempt` must be an int"):
         read_session(copy)
+
+
+def test_report_out_must_be_a_directory_of_its_own(
+    two_sessions: dict[int, Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Issue 35: --out onto a simulated study overwrote its episodes.csv and report.md, --out
+    # inside an input session wrote into it, and --out onto a file raised a traceback.
+    from robosuite_sa.scripts.study import main
+
+    study = tmp_path / "study"
+    study.mkdir()
+    (study / "run.json").write_text("{}")
+    (study / "episodes.csv").write_text("mine\n")
+    a_file = tmp_path / "file"
+    a_file.write_text("x")
+    inside = two_sessions[1] / "report"
+    for out, words in [
+        (study, "holds a study or a session (run.json)"),
+        (inside, "is inside the session directory"),
+        (two_sessions[2], "is inside the session directory"),
+        (a_file, "is a file; give a directory"),
+    ]:
+        code = main(["report", str(two_sessions[1]), str(two_sessions[2]), "--out", str(out)])
+        assert code == 2 and words in capsys.readouterr().err
+    assert (study / "episodes.csv").read_text() == "mine\n" and not inside.exists()
+    assert a_file.read_text() == "x"

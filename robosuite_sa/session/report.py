@@ -93,6 +93,11 @@ def read_session(directory: str | Path) -> SessionData:
     if not directory.is_dir():
         raise InvalidConfig(f"{directory}: no such session directory")
     run = read_run_file(directory)
+    if run is None and (directory / SESSION_FILE).exists():
+        raise InvalidConfig(
+            f"{directory} is a session's directory without its run.json; the session's "
+            "record is damaged (robosuite-sa-session writes run.json first)"
+        )
     if run is None or run.get("kind") != SESSION_KIND:
         what = "a simulated study's" if (directory / JOURNAL_FILE).exists() else "no session's"
         raise InvalidConfig(

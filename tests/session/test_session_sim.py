@@ -307,3 +307,16 @@ def test_report_out_must_be_a_directory_of_its_own(
         assert code == 2 and words in capsys.readouterr().err
     assert (study / "episodes.csv").read_text() == "mine\n" and not inside.exists()
     assert a_file.read_text() == "x"
+
+
+def test_a_session_without_run_json_is_called_a_damaged_session(
+    two_sessions: dict[int, Path], tmp_path: Path
+) -> None:
+    # Issue 35: it was called "a simulated study's directory".
+    from robosuite_sa.errors import InvalidConfig
+    from robosuite_sa.session.report import read_session
+
+    copy = _copy_as(two_sessions[1], tmp_path / "p01", 1)
+    (copy / "run.json").unlink()
+    with pytest.raises(InvalidConfig, match=r"is a session.s directory without its run\.json"):
+        read_session(copy)

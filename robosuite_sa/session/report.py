@@ -144,10 +144,15 @@ def _read_parts(
         raise InvalidConfig(f"{path} is not readable JSON: {exc}") from None
     if not isinstance(session, dict) or not isinstance(session.get("design"), dict):
         raise InvalidConfig(f"{path} has no `design`; the session's record is damaged")
+    participant = session["design"].get("participant")
+    if isinstance(participant, bool) or not isinstance(participant, int) or participant < 1:
+        raise InvalidConfig(
+            f"{path}: `design.participant` must be a positive integer, got {participant!r:.40}"
+        )
     questionnaire = session.get("questionnaire")
     if not isinstance(questionnaire, dict):
         raise InvalidConfig(f"{path} has no `questionnaire`; the session's record is damaged")
-    entries = [e for _, e in read_lines(directory / JOURNAL_FILE, check_entry)]
+    entries = [e for _, e in read_lines(directory / JOURNAL_FILE, _check_session_entry)]
     invalid = {
         (e["trial_id"], e["attempt"])
         for _, e in _checked_lines(directory / INVALID_FILE, _check_invalid)
@@ -159,6 +164,29 @@ def _read_parts(
         )
     ]
     return session, entries, invalid, answers
+
+
+#: What a session's trial row has beside a simulated study's (:data:`ROW_FIELDS`).
+SESSION_ROW_FIELDS: dict[str, type | tuple[type, ...]] = {
+    "practice": bool,
+    "trial_id": str,
+    "attempt": int,
+    "wall_s": (int, float),
+}
+
+
+def _check_session_entry(entry: Any) -> str:
+    """A session's journal line: a study's (:func:`check_entry`) and the session's own fields
+    (ValueError naming the field; the journal reader adds the file and the line)."""
+    key = check_entry(entry)
+    row = entry["row"]
+    for name, kind in SESSION_ROW_FIELDS.items():
+        value = row.get(name)
+        if name not in row:
+            raise ValueError(f"`row.{name}` is missing")
+        if (isinstance(value, bool) and kind is not bool) or not isinstance(value, kind):
+            raise ValueError(f"`row.{name}` has the wrong kind: {value!r:.40}")
+    return key
 
 
 def _checked_lines(path: Path, check: Any) -> list[tuple[int, dict[str, Any]]]:

@@ -320,3 +320,43 @@ def test_a_session_without_run_json_is_called_a_damaged_session(
     (copy / "run.json").unlink()
     with pytest.raises(InvalidConfig, match=r"is a session.s directory without its run\.json"):
         read_session(copy)
+
+
+@pytest.mark.parametrize(
+    ("edit", "words"),
+    [
+        (lambda row: row.pop("practice"), "`row.practice` is missing"),
+        (lambda row: row.update(wall_s="x"), "`row.wall_s` has the wrong kind: 'x'"),
+        (lambda row: row.update(attempt="one"), "`row.attempt` has the wrong kind"),
+    ],
+    ids=["no-practice", "wall_s-x", "attempt-one"],
+)
+def test_report_names_a_bad_trial_row(
+    two_sessions: dict[int, Path], tmp_path: Path, edit, words: str
+) -> None:
+    # Issue 35: each raised a traceback in the report.
+    from robosuite_sa.errors import InvalidConfig
+    from robosuite_sa.session.report import read_session
+
+    copy = _copy_as(two_sessions[1], tmp_path / "p01", 1)
+    lines = (copy / "episodes.jsonl").read_text().splitlines()
+    first = json.loads(lines[0])
+    edit(first["row"])
+    (copy / "episodes.jsonl").write_text("\n".join([json.dumps(first), *lines[1:]]) + "\n")
+    with pytest.raises(InvalidConfig) as err:
+        read_session(copy)
+    assert "episodes.jsonl, line 1: " in str(err.value) and words in str(err.value)
+
+
+def test_report_names_a_participant_that_is_not_a_number(
+    two_sessions: dict[int, Path], tmp_path: Path
+) -> None:
+    from robosuite_sa.errors import InvalidConfig
+    from robosuite_sa.session.report import read_session
+
+    copy = _copy_as(two_sessions[1], tmp_path / "p01", 1)
+    session = json.loads((copy / "session.json").read_text())
+    session["design"]["participant"] = "three"
+    (copy / "session.json").write_text(json.dumps(session))
+    with pytest.raises(InvalidConfig, match=r"`design\.participant` must be a positive integer"):
+        read_session(copy)

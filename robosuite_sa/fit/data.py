@@ -263,8 +263,12 @@ def _groups_of(path: Path) -> tuple[list[str], dict[str, str]]:
         )
 
 
-def find_episodes(paths: Sequence[str | Path]) -> tuple[list[EpisodeRef], list[Skipped]]:
-    """Every recorded episode in ``paths`` (files or directories), and the copies skipped.
+def find_episodes(
+    paths: Sequence[str | Path], *, skip_bad: bool = False
+) -> tuple[list[EpisodeRef], list[Skipped]]:
+    """Every recorded episode in ``paths`` (files or directories), and the copies skipped;
+    with ``skip_bad``, also the files that cannot be opened (empty, truncated, not HDF5 or
+    holding no episode), each skipped with its reason.
 
     Raises:
         FitDataError: for a path that does not exist, a directory with no ``.hdf5`` file under
@@ -296,7 +300,14 @@ def find_episodes(paths: Sequence[str | Path]) -> tuple[list[EpisodeRef], list[S
                 if skip is not None:
                     skipped.append(Skipped(f"{path}: episode", skip))
                     continue
-            groups, sources = _groups_of(path)
+            try:
+                groups, sources = _groups_of(path)
+            except FitDataError as exc:
+                if not skip_bad:
+                    raise
+                logger.warning("skipping %s", exc)
+                skipped.append(Skipped(str(path), str(exc)))
+                continue
             for group in groups:
                 source = sources.get(group)
                 if source is not None:
@@ -628,7 +639,7 @@ def read_episodes(
         raw_logs += found
         episodes += [log.to_episode() for log in found]
     rest = [p for p in paths if p not in logs]
-    refs, copies = find_episodes(rest) if rest else ([], [])
+    refs, copies = find_episodes(rest, skip_bad=skip_bad) if rest else ([], [])
     skipped += copies
     envs = _EnvCache()
     try:

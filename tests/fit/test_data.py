@@ -144,3 +144,22 @@ def test_the_same_file_named_twice_is_read_once_and_the_skip_said(recorded) -> N
     refs, skipped = find_episodes([path, recorded.root])
     assert len(refs) == 2
     assert [s.reason for s in skipped] == ["named twice on the command line"]
+
+
+def test_skip_bad_skips_files_that_cannot_be_opened(recorded, tmp_path) -> None:
+    # Issue 35: --skip-bad stopped at an empty, truncated or non-HDF5 file, although the docs
+    # say it skips what cannot be read.
+    good = next(recorded.root.rglob("ep_*.hdf5"))
+    folder = tmp_path / "mixed"
+    folder.mkdir()
+    shutil.copy(good, folder / "ep_000001.hdf5")
+    (folder / "ep_000002.hdf5").write_bytes(b"")
+    (folder / "ep_000003.hdf5").write_bytes(b"not an hdf5 file at all")
+    (folder / "ep_000004.hdf5").write_bytes(good.read_bytes()[:2048])
+    with pytest.raises(FitDataError, match=r"ep_000002\.hdf5 is not a readable HDF5 file"):
+        read_episodes([folder])
+    result = read_episodes([folder], skip_bad=True)
+    assert [e.where for e in result.episodes] == [f"{folder / 'ep_000001.hdf5'}: episode"]
+    skipped = {Path(s.where).name: s.reason for s in result.skipped}
+    assert set(skipped) == {"ep_000002.hdf5", "ep_000003.hdf5", "ep_000004.hdf5"}
+    assert all("not a readable HDF5 file" in r for r in skipped.values())

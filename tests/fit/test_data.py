@@ -73,6 +73,11 @@ DAMAGES = {
         ["`input_threshold` = nan", "[0, 1)"],
     ),
     "negative k": (lambda g: _edit_config(g, k=-0.01), ["`k` = -0.01", "(0, 1]"]),
+    # issue 35: human actions times 1e300 were fitted
+    "huge human actions": (
+        lambda g: _replace(g, "human_actions", g["human_actions"][()] * 1e300),
+        ["human_actions", "env actions stay in [-1, 1]"],
+    ),
 }
 
 

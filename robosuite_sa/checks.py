@@ -39,6 +39,7 @@ __all__ = [
     "check_belief",
     "check_choice",
     "check_color",
+    "check_int",
     "check_number",
     "check_output_dir",
     "check_seed",
@@ -103,6 +104,33 @@ def check_number(
     if (x <= lo if lo_open else x < lo) or (x >= hi if hi_open else x > hi):
         raise error(f"`{name}` must be in the range {allowed}, got {value!r}")
     return x
+
+
+def check_int(
+    name: str,
+    value: object,
+    lo: int,
+    hi: int | None = None,
+    *,
+    none_ok: bool = False,
+    error: type[RobosuiteSAError] = InvalidConfig,
+) -> int | None:
+    """``value`` as an int if it is an integer in ``[lo, hi]`` (``hi`` None: no upper end),
+    or None when ``none_ok``; else ``error`` naming the field, the range and what was given.
+    Bools are not integers here; numpy integers are."""
+    if value is None and none_ok:
+        return None
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, numbers.Integral)
+        or value < lo
+        or (hi is not None and value > hi)
+    ):
+        allowed = f"in [{lo}, {hi}]" if hi is not None else f"of at least {lo}"
+        raise error(
+            f"`{name}` must be an integer {allowed}{' or None' if none_ok else ''}, got {value!r}"
+        )
+    return int(value)
 
 
 SEED_LIMIT = 2**63

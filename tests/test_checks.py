@@ -7,7 +7,7 @@ import re
 import numpy as np
 import pytest
 
-from robosuite_sa.checks import BELIEF_TOLERANCE, check_array, check_belief
+from robosuite_sa.checks import BELIEF_TOLERANCE, check_array, check_belief, check_int
 from robosuite_sa.errors import InvalidConfig, InvalidInput
 
 NAN, INF = float("nan"), float("inf")
@@ -222,3 +222,27 @@ def test_unnormalised_weights_need_only_a_positive_sum() -> None:
     assert "`prior` must be non-negative with a positive sum, got a sum of 0.0" in message
     message = refusal(check_belief, [1.0, -0.5], "prior", normalised=False)
     assert re.search(r"non-negative with a positive sum, got -0\.5 at index 1", message)
+
+
+@pytest.mark.parametrize(
+    ("value", "kwargs", "words"),
+    [
+        (0, {}, "`n` must be an integer of at least 1, got 0"),
+        (True, {}, "`n` must be an integer of at least 1, got True"),
+        (2.0, {}, "`n` must be an integer of at least 1, got 2.0"),
+        (11, {"hi": 10}, "`n` must be an integer in [1, 10], got 11"),
+        (None, {}, "`n` must be an integer of at least 1, got None"),
+        (-3, {"none_ok": True}, "`n` must be an integer of at least 1 or None, got -3"),
+    ],
+)
+def test_check_int_names_the_field_the_range_and_the_value(value, kwargs, words) -> None:
+
+    with pytest.raises(InvalidConfig) as err:
+        check_int("n", value, 1, **kwargs)
+    assert str(err.value) == words
+
+
+def test_check_int_gives_a_plain_int_or_none() -> None:
+
+    assert check_int("n", np.int64(7), 1, 10) == 7 and type(check_int("n", np.int64(7), 1)) is int
+    assert check_int("n", None, 1, none_ok=True) is None

@@ -41,7 +41,7 @@ from tqdm import tqdm
 
 from robosuite_sa import loop as episode_loop
 from robosuite_sa.assist import AssistConfig
-from robosuite_sa.checks import has_display
+from robosuite_sa.checks import check_int, has_display
 from robosuite_sa.collection.directory import (
     attempt_seed,
     check_directory,
@@ -380,13 +380,8 @@ class Collector:
         A full disk ends the run too (``report.no_space`` says what could not be written):
         every episode saved before is durable, and ``demo.hdf5`` is assembled if it fits.
         """
-        for name, value in (("episodes", episodes), ("max_attempts", max_attempts)):
-            if value is not None and (
-                isinstance(value, bool) or not isinstance(value, int) or value < 1
-            ):
-                raise InvalidConfig(
-                    f"`{name}` must be an integer of at least 1 or None, got {value!r}"
-                )
+        check_int("episodes", episodes, 1, none_ok=True)
+        check_int("max_attempts", max_attempts, 1, none_ok=True)
         self.lock.acquire()  # held since __init__, or taken again for a second run
         report = CollectionReport()
         bar = self._progress(episodes) if progress else None

@@ -42,7 +42,7 @@ from robosuite_sa.envs.goal_markers import GoalMarkersMixin
 from robosuite_sa.envs.observables import task_observables
 from robosuite_sa.envs.robots import CONTACT_EXCLUDES, check_single_arm, default_gripper
 from robosuite_sa.envs.task_state import TaskStateMixin
-from robosuite_sa.errors import InvalidConfig, InvalidInput
+from robosuite_sa.errors import InvalidInput
 from robosuite_sa.render.context import (
     carry_render_context,
     cheap_model_settings,
@@ -77,15 +77,10 @@ def _check_horizon_and_seed(kwargs: dict[str, Any]) -> None:
     """``horizon`` an integer in [1, 10**7] and ``seed`` None or an integer in [0, 2**63), if
     given: robosuite takes a horizon of 0 or -1 and ends every episode at once, and numpy's
     message for a negative seed names no seed."""
-    from robosuite_sa.checks import check_seed
+    from robosuite_sa.checks import check_int, check_seed
 
     if "horizon" in kwargs:
-        h = kwargs["horizon"]
-        if isinstance(h, bool) or not isinstance(h, int | np.integer) or not 1 <= h <= MAX_HORIZON:
-            raise InvalidConfig(
-                f"`horizon` must be an integer in [1, {MAX_HORIZON}] (control steps), got {h!r}"
-            )
-        kwargs["horizon"] = int(h)
+        kwargs["horizon"] = check_int("horizon", kwargs["horizon"], 1, MAX_HORIZON)
     if kwargs.get("seed") is not None:
         kwargs["seed"] = check_seed(kwargs["seed"], "`seed`")
 

@@ -37,6 +37,7 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from concurrent.futures.process import BrokenProcessPool
 from typing import TYPE_CHECKING, Any, Protocol
 
+from robosuite_sa.checks import check_int
 from robosuite_sa.errors import InvalidConfig, RobosuiteSAError, unknown_name
 from robosuite_sa.locking import process_alive
 
@@ -93,8 +94,7 @@ def cap_workers(workers: int, *, force: bool = False) -> int:
     Raises:
         InvalidConfig: if ``workers`` is below 1 or not an integer.
     """
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise InvalidConfig(f"`workers` must be an integer of at least 1, got {workers!r}")
+    check_int("workers", workers, 1)
     cpus = os.cpu_count() or 1
     if workers > cpus and not force:
         logger.warning(

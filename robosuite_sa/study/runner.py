@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from robosuite_sa.assist.config import MODES
-from robosuite_sa.checks import check_seed
+from robosuite_sa.checks import check_int, check_seed
 from robosuite_sa.errors import DiskFull, InvalidConfig, RobosuiteSAError, unknown_name
 from robosuite_sa.operators.participant_model import OperatorParams, ParticipantDistribution
 from robosuite_sa.study.executor import Executor, LocalExecutor, WorkerDied
@@ -96,9 +96,7 @@ class StudySpec:
 
     def __post_init__(self) -> None:
         for name in ("participants", "horizon"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                raise InvalidConfig(f"`{name}` must be an integer of at least 1, got {value!r}")
+            check_int(name, getattr(self, name), 1)
         check_seed(self.seed)
         if not self.conditions or not self.modes:
             raise InvalidConfig("a study needs at least one condition and one mode")

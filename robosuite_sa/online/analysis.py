@@ -11,6 +11,7 @@ who failed the qualifying question or did not finish are listed and left out of 
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
 from dataclasses import dataclass
@@ -20,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from robosuite_sa.durable import write_text
-from robosuite_sa.online.app import CONDITIONS
+from robosuite_sa.online.app import CONDITIONS, FIRST_ROUND_STEP
 from robosuite_sa.online.store import DB_NAME, Answer, Store
 from robosuite_sa.study.stats import paired_ttest, wilcoxon_signed_rank
 
@@ -58,7 +59,7 @@ def export_csv(directories: list[Path], out: Path) -> int:
     rows = []
     for directory in directories:
         for a in _open(directory).answers():
-            order = a.step - 1 if a.kind == "interaction" else ""
+            order = a.step - FIRST_ROUND_STEP + 1 if a.kind == "interaction" else ""
             rows.append(
                 {
                     "study": str(directory),
@@ -76,8 +77,6 @@ def export_csv(directories: list[Path], out: Path) -> int:
                 }
             )
     out.parent.mkdir(parents=True, exist_ok=True)
-    import io
-
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=EXPORT_COLUMNS, lineterminator="\n")
     writer.writeheader()

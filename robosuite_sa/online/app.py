@@ -54,6 +54,8 @@ __all__ = ["CONDITIONS", "MAX_BODY", "OnlineStudy", "create_app"]
 log = logging.getLogger(__name__)
 
 CONDITIONS: tuple[str, ...] = ("with_interface", "without_interface")
+#: The step of the first round (0 the instructions, 1 the qualifying question).
+FIRST_ROUND_STEP = 2
 #: The largest request body accepted (bytes).
 MAX_BODY = 4096
 #: The longest response time stored (ms): a participant may leave a page open for an hour.
@@ -138,10 +140,9 @@ def create_app(study: OnlineStudy) -> Starlette:
             return pages.qualify_page(step, study.qualify_options())
         if kind == "interaction":
             sid, condition = detail
-            first = 2
             return pages.interaction_page(
                 step,
-                step - first + 1,
+                step - FIRST_ROUND_STEP + 1,
                 len(study.cells),
                 study.settings.setting(sid),
                 study.motions[sid],
@@ -207,40 +208,18 @@ def create_app(study: OnlineStudy) -> Starlette:
             return _refuse(409, "This answer is for a page you have not reached.", request)
         kind, detail = steps[step]
         choice = form.get("choice", "")
+        base = {"participant": participant.number, "step": step, "kind": kind}
         made = time.time()
-        base = {"participant": participant.number, "step": step, "created": made}
         qualified = None
         if kind == "instructions":
             if choice != "continue":
                 return _refuse(400, "Unknown choice on the instructions.", request)
-            rows = [
-                Answer(
-                    **base,
-                    item="",
-                    kind=kind,
-                    setting=None,
-                    condition=None,
-                    choice=choice,
-                    value=None,
-                    response_ms=None,
-                )
-            ]
+            rows = [Answer(**base, created=made, choice=choice)]
         elif kind == "qualify":
             if choice not in study.qualify_options():
                 return _refuse(400, "Please pick one of the objects.", request)
             qualified = choice == study.goal
-            rows = [
-                Answer(
-                    **base,
-                    item="",
-                    kind=kind,
-                    setting=None,
-                    condition=None,
-                    choice=choice,
-                    value=None,
-                    response_ms=None,
-                )
-            ]
+            rows = [Answer(**base, created=made, choice=choice)]
         elif kind == "interaction":
             sid, condition = detail
             allowed = ["continue"] + [
@@ -257,12 +236,10 @@ def create_app(study: OnlineStudy) -> Starlette:
             rows = [
                 Answer(
                     **base,
-                    item="",
-                    kind=kind,
+                    created=made,
                     setting=sid,
                     condition=condition,
                     choice=choice,
-                    value=None,
                     response_ms=ms,
                 )
             ]
@@ -273,18 +250,7 @@ def create_app(study: OnlineStudy) -> Starlette:
                 raw_value = form.get(item.id, "")
                 if not raw_value.isdigit() or not 1 <= int(raw_value) <= points:
                     return _refuse(400, f"Please answer every question (1 to {points}).", request)
-                rows.append(
-                    Answer(
-                        **base,
-                        item=item.id,
-                        kind=kind,
-                        setting=None,
-                        condition=None,
-                        choice=None,
-                        value=int(raw_value),
-                        response_ms=None,
-                    )
-                )
+                rows.append(Answer(**base, created=made, item=item.id, value=int(raw_value)))
         stored = study.store.add(rows, qualified=qualified)
         if not stored:
             log.info("participant %d: step %d sent again, kept once", participant.number, step)

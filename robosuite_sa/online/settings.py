@@ -31,6 +31,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from robosuite_sa.checks import check_int, check_number
 from robosuite_sa.errors import InvalidConfig
 
 if sys.version_info >= (3, 11):
@@ -120,18 +121,23 @@ def _refuse_unknown(data: dict[str, Any], allowed: tuple[str, ...], where: str) 
         )
 
 
-def _number(value: Any, where: str, lo: float, hi: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise SettingsError(f"{where} must be a finite number, got {value!r}")
-    if not lo <= float(value) <= hi:
-        raise SettingsError(f"{where} must be in [{lo}, {hi}], got {value!r}")
-    return float(value)
+def _checked(check: Any, where: str, *args: Any) -> Any:
+    """``check(*args, error=SettingsError)`` (:mod:`robosuite_sa.checks`), its message led by
+    ``where`` (the file, the setting, the object)."""
+    try:
+        return check(*args, error=SettingsError)
+    except SettingsError as err:
+        raise SettingsError(f"{where}: {err}") from None
 
 
-def _point(value: Any, where: str) -> tuple[float, float]:
+def _point(value: Any, where: str, name: str) -> tuple[float, float]:
     if not isinstance(value, list) or len(value) != 2:
-        raise SettingsError(f"{where} must be a list of two numbers [x, y] (m), got {value!r}")
-    x, y = (_number(v, f"{where}[{i}]", -HALF, HALF) for i, v in enumerate(value))
+        raise SettingsError(
+            f"{where}: `{name}` must be a list of two numbers [x, y] (m), got {value!r}"
+        )
+    x, y = (
+        _checked(check_number, where, f"{name}[{i}]", v, -HALF, HALF) for i, v in enumerate(value)
+    )
     return x, y
 
 
@@ -165,8 +171,8 @@ def _object(data: Any, where: str) -> OnlineObject:
         name,
         shape,
         colour,
-        _point(data["position"], f"{where}: `position`"),
-        _number(data["prior"], f"{where}: `prior`", 1e-6, 1.0),
+        _point(data["position"], where, "position"),
+        _checked(check_number, where, "prior", data["prior"], 1e-6, 1.0),
         goal,
     )
 
@@ -179,7 +185,7 @@ def _setting(data: Any, where: str) -> OnlineSetting:
     where = f"{where} ({sid!r})"
     if "robot_start" not in data:
         raise SettingsError(f"{where}: missing field `robot_start`")
-    start = _point(data["robot_start"], f"{where}: `robot_start`")
+    start = _point(data["robot_start"], where, "robot_start")
     objects = data.get("objects")
     if not isinstance(objects, list) or not 2 <= len(objects) <= MAX_OBJECTS:
         raise SettingsError(f"{where}: `objects` must be a list of 2 to {MAX_OBJECTS} objects")
@@ -229,9 +235,9 @@ def load_settings(path: str | Path | None = None) -> StudySettings:
     if not isinstance(motion, dict):
         raise SettingsError(f"{source}: `motion` must be a table")
     _refuse_unknown(motion, ("steps",), f"{source}: [motion]")
-    steps = motion.get("steps", 36)
-    if isinstance(steps, bool) or not isinstance(steps, int) or not 1 <= steps <= MAX_STEPS:
-        raise SettingsError(f"{source}: [motion] `steps` must be an integer in [1, {MAX_STEPS}]")
+    steps = _checked(
+        check_int, f"{source}: [motion]", "steps", motion.get("steps", 36), 1, MAX_STEPS
+    )
     raw = data.get("settings")
     if not isinstance(raw, list) or not raw:
         raise SettingsError(f"{source}: needs at least one [[settings]] table")

@@ -15,7 +15,7 @@ import sqlite3
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
 
 __all__ = ["DB_NAME", "Answer", "Participant", "Store"]
@@ -62,14 +62,18 @@ class Answer:
 
     participant: int
     step: int
-    item: str
     kind: str
-    setting: str | None
-    condition: str | None
-    choice: str | None
-    value: int | None
-    response_ms: float | None
     created: float
+    item: str = ""
+    """The questionnaire item (``""`` for every other page)."""
+    setting: str | None = None
+    condition: str | None = None
+    choice: str | None = None
+    value: int | None = None
+    response_ms: float | None = None
+
+
+_ANSWER_COLUMNS = tuple(f.name for f in fields(Answer))
 
 
 class Store:
@@ -148,24 +152,9 @@ class Store:
                     db.execute("ROLLBACK")
                     return False
                 db.executemany(
-                    "INSERT OR IGNORE INTO answers (participant, step, item, kind, setting, "
-                    "condition, choice, value, response_ms, created) VALUES "
-                    "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-                    [
-                        (
-                            a.participant,
-                            a.step,
-                            a.item,
-                            a.kind,
-                            a.setting,
-                            a.condition,
-                            a.choice,
-                            a.value,
-                            a.response_ms,
-                            a.created,
-                        )
-                        for a in answers
-                    ],
+                    f"INSERT OR IGNORE INTO answers ({', '.join(_ANSWER_COLUMNS)}) VALUES "
+                    f"({', '.join('?' * len(_ANSWER_COLUMNS))})",
+                    [tuple(getattr(a, c) for c in _ANSWER_COLUMNS) for a in answers],
                 )
                 if qualified is not None:
                     db.execute(
@@ -180,14 +169,11 @@ class Store:
 
     def answers(self, number: int | None = None) -> list[Answer]:
         """Every stored answer (of ``number`` only, if given), by participant and step."""
-        query = (
-            "SELECT participant, step, item, kind, setting, condition, choice, value, "
-            "response_ms, created FROM answers"
-        )
+        query = f"SELECT {', '.join(_ANSWER_COLUMNS)} FROM answers"
         args: tuple[int, ...] = ()
         if number is not None:
             query += " WHERE participant = ?"
             args = (number,)
         with self._connect() as db:
             rows = db.execute(query + " ORDER BY participant, step, item", args).fetchall()
-        return [Answer(*r) for r in rows]
+        return [Answer(**dict(zip(_ANSWER_COLUMNS, r, strict=True))) for r in rows]

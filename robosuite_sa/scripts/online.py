@@ -23,8 +23,12 @@ import logging
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from robosuite_sa.errors import RobosuiteSAError
+
+if TYPE_CHECKING:
+    from robosuite_sa.online.app import OnlineStudy
 
 __all__ = ["main"]
 
@@ -65,7 +69,7 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _study(args: argparse.Namespace) -> object:
+def _study(args: argparse.Namespace) -> OnlineStudy:
     from robosuite_sa.durable import write_text
     from robosuite_sa.online.app import OnlineStudy
     from robosuite_sa.online.settings import SettingsError, load_settings
@@ -112,11 +116,11 @@ def _serve(args: argparse.Namespace) -> int:
     from robosuite_sa.online.app import create_app
 
     study = _study(args)
-    app = create_app(study)  # type: ignore[arg-type]
+    app = create_app(study)
     log.warning(
         "%s: serving %s at http://%s:%d/start (answers in %s)",
         PROG,
-        study.settings.name,  # type: ignore[attr-defined]
+        study.settings.name,
         args.host,
         args.port,
         args.out / "online.sqlite",

@@ -7,6 +7,7 @@ import csv
 import json
 
 import numpy as np
+import pytest
 
 from robosuite_sa.online.app import create_app
 from robosuite_sa.online.serving import serve_in_thread
@@ -60,7 +61,16 @@ def test_export_and_report_compute_the_papers_comparison(tmp_path, capsys) -> No
     assert summary["likert"]["preferred_belief_shown"]["mean"] == 6.0
     report = (tmp_path / "r" / "report.md").read_text()
     assert "t(3) = 1.000" in report and "not qualified" in report
-    assert (tmp_path / "r" / "let_go.png").stat().st_size > 0
+    # the figure draws the two means: the bar with the interface (orange) three times the
+    # height of the one without (blue), 0.75 against 0.25
+    from PIL import Image
+
+    img = np.asarray(Image.open(tmp_path / "r" / "let_go.png").convert("RGB")).astype(int)
+    heights = {}
+    for name, rgb in (("without", (0x4C, 0x72, 0xB0)), ("with", (0xDD, 0x84, 0x52))):
+        rows = np.nonzero((np.abs(img - rgb).sum(axis=2) < 12).any(axis=1))[0]
+        heights[name] = rows.max() - rows.min() + 1
+    assert heights["with"] / heights["without"] == pytest.approx(3.0, rel=0.05)
 
 
 def test_bad_input_exits_2_naming_it(tmp_path, capsys) -> None:

@@ -58,7 +58,11 @@ def test_a_file_of_ones_own_loads(tmp_path) -> None:
         ("prior = 0.4", "prior = 0.3", "must sum to 1, got 0.900"),
         ('shape = "circle"', 'shape = "star"', "`shape` 'star'; allowed: square, circle"),
         ('colour = "red"', 'colour = "pink"', "`colour` 'pink'; allowed: green, red"),
-        ("position = [0.2, 0.3]", "position = [0.7, 0.3]", "`position`[0] must be in [-0.5, 0.5]"),
+        (
+            "position = [0.2, 0.3]",
+            "position = [0.7, 0.3]",
+            "`position[0]` must be in the range [-0.5, 0.5], got 0.7",
+        ),
         ("position = [0.2, 0.3]", "position = [0.2]", "must be a list of two numbers"),
         ("prior = 0.4", "prior = 0.4\ngoal = true", "exactly one object must have `goal"),
         ('id = "a"', 'id = "a"\ncolor = 3', "unknown field(s) color"),

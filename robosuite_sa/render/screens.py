@@ -116,26 +116,26 @@ class ScreenPainter:
             lines.append(line)
         return lines
 
-    def item_lines(self, text: str) -> tuple[int, int]:
-        """``(lines, most)``: how many lines a Likert item's ``text`` takes on the question
-        screen, and how many fit above its row of boxes (the layout scales with the size, so
-        what fits at one size fits at every size, give or take a line's rounding)."""
+    def _item_rows(self) -> tuple[int, int, int]:
+        """``(top, step, most)`` of a Likert item's text: its first row, the rows' pitch and
+        how many rows fit above the row of boxes (the layout scales with the size, so what
+        fits at one size fits at every size, give or take a line's rounding)."""
         step = int(self.body_px * 1.15)
         top = self.margin + int(self.hint_px * 2.2)
         bottom = self.size * 11 // 20 + self.body_px  # the boxes' row, a little lower at most
-        return len(self.wrap(text, self.body_px, self.size - 2 * self.margin)), (
-            bottom - top
-        ) // step
+        return top, step, (bottom - top) // step
+
+    def item_lines(self, text: str) -> tuple[int, int]:
+        """``(lines, most)``: how many lines a Likert item's ``text`` takes on the question
+        screen, and how many fit above its row of boxes."""
+        lines = len(self.wrap(text, self.body_px, self.size - 2 * self.margin))
+        return lines, self._item_rows()[2]
 
     def check_item_fits(self, text: str, item_id: str = "") -> None:
         """Refuse a Likert item whose text does not fit its screen (InvalidConfig)."""
         lines, most = self.item_lines(text)
         if lines > most:
-            name = f" `{item_id}`" if item_id else ""
-            raise InvalidConfig(
-                f"questionnaire item{name} takes {lines} lines on the question screen "
-                f"({len(text)} characters); at most {most} fit: shorten it"
-            )
+            _item_too_long(item_id, lines, most, len(text))
 
     def _canvas(self) -> NDArray[np.uint8]:
         return np.full((self.size, self.size, 3), BACKGROUND, dtype=np.uint8)
@@ -227,12 +227,12 @@ class ScreenPainter:
         marked answer's label (when the scale has labels) and the keys at the bottom."""
         if not 1 <= marked <= points:
             raise InvalidConfig(f"`marked` must be 1 to {points}, got {marked!r}")
-        self.check_item_fits(text)
         frame = self._canvas()
         lines = [self._put(frame, header, self.hint_px, self.margin, self.margin, DIM)]
-        item_lines, y = self._paragraph(
-            frame, text, self.body_px, self.margin + int(self.hint_px * 2.2)
-        )
+        top, step, most = self._item_rows()
+        item_lines, y = self._paragraph(frame, text, self.body_px, top)
+        if y > top + most * step:  # the paragraph's rows, read off its end (no second wrap)
+            _item_too_long("", (y - top) // step, most, len(text))
         lines += item_lines
         width = self.size - 2 * self.margin
         gap = max(2, width // (points * 8))
@@ -276,3 +276,11 @@ class ScreenPainter:
             )
         lines += self._bottom(frame, hint, "")
         return frame, ScreenLayout(tuple(lines), tuple(boxes), marked)
+
+
+def _item_too_long(item_id: str, lines: int, most: int, chars: int) -> None:
+    name = f" `{item_id}`" if item_id else ""
+    raise InvalidConfig(
+        f"questionnaire item{name} takes {lines} lines on the question screen ({chars} "
+        f"characters); at most {most} fit: shorten it"
+    )

@@ -411,7 +411,7 @@ def log_normalizer_layout(
         # same with and without the rebuttal: take it out with the exact plain normaliser.
         plain = math.log(float((_radial_unit(beta * radius * (1.0 - c)) * w).sum()))
         exact = model.log_normalizer(d[far], np.ones(int(far.sum())), beta, radius)
-        out[far] = 3.0 * math.log(radius) + layout - plain + (exact - 3.0 * math.log(radius))
+        out[far] = exact + layout - plain  # the factors U^3 of both far forms cancel
     near = np.flatnonzero(~far)
     if len(near):
         t, wr = model.gauss_legendre_unit(model.QUAD_NODES)
